@@ -1,6 +1,9 @@
 # The gdcbf command line program: parses options and calls the libraries.
 add_executable(gdcbf
   main.cpp
+  check_report.cpp
+  verb_audit.cpp
+  verb_verify.cpp
   interrupt.cpp
   verb_convert.cpp
   verb_leakage.cpp

@@ -36,6 +36,8 @@ int main(int argc, char** argv) {
     runners[verb] = registrar(*verb);
   };
   add("solve", "Iterate the safety operator B on a model to its fixed point Q_h*", gdcbf::app::register_solve);
+  add("verify", "Check every statement of the paper on one model, with witnesses", gdcbf::app::register_verify);
+  add("audit", "Check the statements over thousands of generated models", gdcbf::app::register_audit);
   add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
   add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);
   add("convert", "Write a model as gdcbf-mdp/1 JSON, PRISM explicit files or Storm DRN", gdcbf::app::register_convert);

@@ -14,5 +14,7 @@ Runner register_solve(CLI::App& app);
 Runner register_leakage(CLI::App& app);
 Runner register_render(CLI::App& app);
 Runner register_convert(CLI::App& app);
+Runner register_verify(CLI::App& app);
+Runner register_audit(CLI::App& app);
 
 }  // namespace gdcbf::app

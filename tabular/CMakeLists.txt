@@ -1,5 +1,12 @@
 # gdcbf::tabular: exact iteration of the safety operator on finite stochastic MDPs.
 add_library(gdcbf_tabular
+  src/audit.cpp
+  src/check_barrier.cpp
+  src/check_context.cpp
+  src/check_dataset.cpp
+  src/check_expectile.cpp
+  src/check_minimality.cpp
+  src/check_operator.cpp
   src/dataset_restriction.cpp
   src/drn.cpp
   src/exact_safe_set.cpp
@@ -15,7 +22,8 @@ add_library(gdcbf_tabular
   src/model_builder.cpp
   src/prism_explicit.cpp
   src/state_labels.cpp
-  src/solution_json.cpp)
+  src/solution_json.cpp
+  src/verify_model.cpp)
 add_library(gdcbf::tabular ALIAS gdcbf_tabular)
 set_target_properties(gdcbf_tabular PROPERTIES EXPORT_NAME tabular OUTPUT_NAME gdcbf_tabular)
 target_include_directories(gdcbf_tabular PUBLIC

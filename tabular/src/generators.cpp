@@ -224,6 +224,28 @@ Model corridor(std::uint32_t n, double slip, double gamma) {
   return m;
 }
 
+Model chute(std::uint32_t n, double gamma) {
+  if (n < 2) throw InputError("gen:chute", "", "a chute needs at least 2 cells");
+  ModelBuilder b(fmt::format("chute{}", n), gamma);
+  for (Index i = 0; i < n; ++i) {
+    b.add_state(fmt::format("c{}", i), i == 0);
+    if (i + 1 == n) {
+      b.add_choice("stay", 0.0, 1.0);
+      b.add_successor(i, 1.0);
+      continue;
+    }
+    if (i == 0) {
+      b.add_choice("stay", 0.0, 0.0);
+      b.add_successor(0, 1.0);
+    }
+    b.add_choice("forward", 1.0, 0.0);
+    b.add_successor(i + 1, 1.0);
+  }
+  Model m = b.finish("gen:chute");
+  for (Index i = 0; i < n; ++i) m.position.push_back({float(i), 0.0f});
+  return m;
+}
+
 Model random_mdp(const RandomMdpSpec& spec) {
   if (spec.states == 0 || spec.actions == 0 || spec.branching == 0 || spec.branching > spec.states)
     throw InputError("gen:random", "", "need states >= 1, actions >= 1 and 1 <= branching <= states");
@@ -255,7 +277,7 @@ Model random_mdp(const RandomMdpSpec& spec) {
 
 bool is_generator_spec(const std::string& text) { return text.rfind("gen:", 0) == 0; }
 
-std::vector<std::string> generator_names() { return {"leakage", "grid", "corridor", "random"}; }
+std::vector<std::string> generator_names() { return {"leakage", "grid", "corridor", "chute", "random"}; }
 
 Model generate(const std::string& text) {
   Spec spec(text);
@@ -293,6 +315,13 @@ Model generate(const std::string& text) {
     const double gamma = spec.take_gamma();
     spec.finish();
     return corridor(n, slip, gamma);
+  }
+  if (spec.generator == "chute") {
+    spec.expect_positional(1, "chute:N[:gamma=G]");
+    const auto n = spec.parse_number<std::uint32_t>("N", spec.positional[0]);
+    const double gamma = spec.take_gamma();
+    spec.finish();
+    return chute(n, gamma);
   }
   if (spec.generator == "random") {
     spec.expect_positional(1, "random:N[:actions=A][:branching=B][:unsafe=F][:seed=S][:gamma=G]");

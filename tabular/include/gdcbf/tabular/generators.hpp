@@ -3,6 +3,7 @@
 //   gen:leakage[:gamma=G]
 //   gen:grid:WxH[:slip=P][:hazards=F][:walls=F][:seed=S][:gamma=G]
 //   gen:corridor:N[:slip=P][:gamma=G]
+//   gen:chute:N[:gamma=G]
 //   gen:random:N[:actions=A][:branching=B][:unsafe=F][:seed=S][:gamma=G]
 // ASCII maps (`#` wall, `H` hazard, `G` goal, `S` start, `.` free) load from .map files.
 #pragma once
@@ -44,6 +45,11 @@ GridSpec parse_grid_map(const std::string& text, const std::string& source);
 // cell with probability 1 - slip and stay otherwise; left at 0 stays. State i is n-1-i steps from the
 // hazard: the corridor shows how far ahead each mixing function sees a violation coming.
 Model corridor(std::uint32_t n, double slip = 0.0, double gamma = 0.99);
+
+// A chute: cells 0 .. n-1 with the hazard at n-1 (absorbing, cost 1). Cell 0 may `stay` (safe for ever)
+// or go `forward`; every other cell can only go forward. The pair (i, forward) is doomed n-1-i steps
+// ahead, so the chute shows how many steps ahead each mixing function sees an unavoidable violation.
+Model chute(std::uint32_t n, double gamma = 0.99);
 
 // A random MDP: `actions` choices per state, each with `branching` distinct random successors and
 // random probabilities, cost 1 with probability `unsafe` (else 0), reward uniform in [0, 1).

@@ -1,0 +1,170 @@
+// gdcbf audit: the theorem checks over thousands of generated models (tabular/audit.hpp). Prints the
+// statement x mixing function table, the derived conditions checked over the same models, and saves
+// the smallest counterexample of each failing cell as gdcbf-mdp/1. Ctrl-C stops after the cases in
+// flight and reports the finished ones.
+#include "check_report.hpp"
+#include "interrupt.hpp"
+#include "verbs.hpp"
+
+#include "gdcbf/tabular/audit.hpp"
+#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/tabular/mdp_json.hpp"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <filesystem>
+#include <memory>
+#include <sstream>
+
+namespace gdcbf::app {
+namespace {
+
+struct AuditArgs {
+  std::uint64_t seed = 1;
+  std::size_t cases = 5000;
+  int threads = 0;
+  std::string counterexamples = "audit-counterexamples";
+  std::string json, markdown;
+};
+
+constexpr const char* psi_columns[] = {"maximum", "smooth", "additive"};
+
+std::string cell_text(const tabular::AuditCell& cell) {
+  const std::size_t decided = cell.holds + cell.fails;
+  if (decided + cell.undecided == 0) return "n/a";
+  const std::size_t n = decided + cell.undecided;
+  std::string text = cell.fails > 0 ? fmt::format("fails {}/{}", cell.fails, n) : fmt::format("holds {}/{}", cell.holds, n);
+  if (cell.undecided > 0) text += fmt::format(" ({} undecided)", cell.undecided);
+  return text;
+}
+
+// The summary as a Markdown table: what proofs/README.md quotes and the audit test compares.
+std::string markdown_table(const tabular::AuditResult& r, std::uint64_t seed) {
+  std::ostringstream out;
+  out << fmt::format("Audit of {} models (seed {}): `holds k/n` holds in k of the n models where the statement applies,\n"
+                     "`fails k/n` fails in k of them.\n\n", r.completed, seed);
+  out << "| id | paper | statement | maximum | smooth | additive |\n|---|---|---|---|---|---|\n";
+  for (const auto& s : tabular::statements()) {
+    out << fmt::format("| {} | {} | {} |", s.id, s.paper, s.text);
+    for (const char* psi : psi_columns) out << ' ' << cell_text(r.cell(s.id, psi)) << " |";
+    out << '\n';
+  }
+  return out.str();
+}
+
+std::string condition_line(const tabular::AuditCell& cell) {
+  const auto& t = *cell.condition;
+  std::string line = fmt::format("met in {} models ({} fail: {}), not met in {} ({} fail)", t.met_holds + t.met_fails,
+                                 t.met_fails, t.met_fails == 0 ? "no violation" : "VIOLATED", t.unmet_holds + t.unmet_fails,
+                                 t.unmet_fails);
+  if (std::isfinite(t.largest_failing_ratio))
+    line += fmt::format("; search: every failure has ratio <= {:.4g}, the holding models ratio >= {:.4g} (derived threshold 1)",
+                        t.largest_failing_ratio, t.smallest_holding_ratio);
+  return line;
+}
+
+nlohmann::json audit_json(const tabular::AuditResult& r, std::uint64_t seed) {
+  nlohmann::json j{{"format", "gdcbf-audit/1"}, {"seed", seed}, {"cases", r.cases}, {"completed", r.completed},
+                   {"interrupted", r.interrupted}, {"seconds", r.seconds}};
+  for (const auto& [family, count] : r.families) j["families"][family] = count;
+  j["cells"] = nlohmann::json::array();
+  for (const auto& cell : r.cells) {
+    nlohmann::json c{{"id", cell.id}, {"psi", cell.psi}, {"holds", cell.holds}, {"fails", cell.fails},
+                     {"not_applicable", cell.not_applicable}, {"undecided", cell.undecided}};
+    if (cell.smallest) {
+      c["counterexample"] = {{"case", cell.smallest->index}, {"spec", cell.smallest->spec},
+                             {"states", cell.smallest->model.num_states()}, {"check", check_to_json(*cell.smallest_check)}};
+    }
+    if (cell.condition) {
+      const auto& t = *cell.condition;
+      c["condition"] = {{"example", t.example}, {"met_holds", t.met_holds}, {"met_fails", t.met_fails},
+                        {"unmet_holds", t.unmet_holds}, {"unmet_fails", t.unmet_fails}};
+    }
+    j["cells"].push_back(std::move(c));
+  }
+  return j;
+}
+
+int run_audit(const AuditArgs& args) {
+  tabular::AuditOptions options;
+  options.seed = args.seed;
+  options.cases = args.cases;
+  options.threads = args.threads;
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last = std::chrono::steady_clock::now();
+  const auto began = last;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last > std::chrono::milliseconds(terminal ? 200 : 10000) || done == total) {
+      last = now;
+      const double elapsed = std::chrono::duration<double>(now - began).count();
+      const double eta = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
+      fmt::print(stderr, "{}audit: {}/{} models, {:.0f} s, ETA {:.0f} s{}", terminal ? "\r" : "", done, total, elapsed, eta,
+                 terminal ? "   " : "\n");
+    }
+    return !interrupt_requested();
+  };
+  const tabular::AuditResult r = tabular::run_audit(options);
+  if (terminal) fmt::print(stderr, "\n");
+
+  fmt::print("audit: {} of {} models in {:.1f} s (seed {}):", r.completed, r.cases, r.seconds, args.seed);
+  for (const auto& [family, count] : r.families) fmt::print(" {} {}", count, family);
+  fmt::print("\n\n{:<3} {:<20} {:<62} {:<18} {:<18} {:<18}\n", "id", "paper", "statement", "maximum", "smooth", "additive");
+  for (const auto& s : tabular::statements()) {
+    fmt::print("{:<3} {:<20} {:<62}", s.id, s.paper, s.text);
+    for (const char* psi : psi_columns) fmt::print(" {:<18}", cell_text(r.cell(s.id, psi)));
+    fmt::print("\n");
+  }
+
+  fmt::print("\nconditions, where a statement fails (proofs/README.md):\n");
+  for (const auto& cell : r.cells) {
+    if (cell.fails == 0 || !cell.condition) continue;
+    const std::string& text = cell.condition->example;
+    fmt::print("  {} {}: {}\n      {}\n", cell.id, cell.psi, text.substr(0, text.find(':')), condition_line(cell));
+  }
+
+  bool wrote = false;
+  for (const auto& cell : r.cells) {
+    if (!cell.smallest) continue;
+    if (!wrote) {
+      std::filesystem::create_directories(args.counterexamples);
+      fmt::print("\nsmallest counterexamples, in {}/:\n", args.counterexamples);
+      wrote = true;
+    }
+    const std::string path = fmt::format("{}/{}-{}.json", args.counterexamples, cell.id, cell.psi);
+    tabular::write_mdp_json_file(cell.smallest->model, path);
+    fmt::print("  {:<28} {} states: {}\n      {}\n", path, cell.smallest->model.num_states(), cell.smallest->spec,
+               cell.smallest_check->witness);
+  }
+  if (!args.markdown.empty())
+    tabular::write_file_atomically(args.markdown, [&](std::ostream& out) { out << markdown_table(r, args.seed); });
+  if (!args.json.empty())
+    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << audit_json(r, args.seed).dump(2) << '\n'; });
+  if (r.interrupted) {
+    fmt::print(stderr, "gdcbf: audit interrupted after {} of {} models; the tables above count those\n", r.completed, r.cases);
+    return 130;
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner register_audit(CLI::App& verb) {
+  auto args = std::make_shared<AuditArgs>();
+  verb.footer("Example: gdcbf audit --cases 5000 --markdown audit.md\n"
+              "Each case is a generated model (random MDP, gridworld, corridor or chute; gamma 0.6/0.9/0.99; cost\n"
+              "scale 1/4/25) checked for maximum, smooth and additive. `gdcbf verify SPEC --cost-scale M --psi P`\n"
+              "reproduces a case from the spec printed with its counterexample.");
+  verb.add_option("--cases", args->cases, "Number of generated models")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--seed", args->seed, "Seed of the model generator")->capture_default_str();
+  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("--counterexamples", args->counterexamples, "Directory for the smallest counterexamples")
+      ->capture_default_str();
+  verb.add_option("--markdown", args->markdown, "Write the summary table as Markdown here");
+  verb.add_option("--json", args->json, "Write the whole audit as gdcbf-audit/1 JSON here");
+  return [args] { return run_audit(*args); };
+}
+
+}  // namespace gdcbf::app

@@ -1,0 +1,86 @@
+// gdcbf verify: every statement of the paper checked by computation on one model (theorem_checks.hpp),
+// for each mixing function and gamma asked, printed as one table and optionally written as JSON.
+#include "check_report.hpp"
+#include "model_argument.hpp"
+#include "verbs.hpp"
+
+#include "gdcbf/tabular/exact_safe_set.hpp"
+#include "gdcbf/tabular/file_io.hpp"
+
+#include <fmt/core.h>
+
+#include <memory>
+
+namespace gdcbf::app {
+namespace {
+
+struct VerifyArgs {
+  ModelArgument model;
+  std::vector<std::string> psis{"maximum", "smooth", "additive"};
+  std::vector<double> gammas;
+  double cost_scale = 0;  // 0: the model's
+  std::uint64_t seed = 1;
+  bool public_code = false;
+  std::string json;
+};
+
+int run_verify(const VerifyArgs& args) {
+  tabular::Model m = args.model.load_model();
+  if (args.cost_scale > 0) m = tabular::with_cost_scale(std::move(m), args.cost_scale);
+  tabular::VerifyOptions options;
+  options.psis.clear();
+  for (const auto& name : args.psis) options.psis.push_back(*parse_psi_kind(name));
+  options.gammas = args.gammas;
+  options.seed = args.seed;
+  options.public_code = args.public_code;
+  const auto checks = tabular::verify_model(m, options);
+  const auto exact = tabular::compute_exact_safe_set(m);
+  fmt::print("model {}: {} states, {} choices, {} transitions, cost scale {}; exact safe set: {} pairs, {} states\n\n",
+             m.name, m.num_states(), m.num_choices(), m.num_transitions(), m.cost_scale, exact.num_safe_choices,
+             exact.num_safe_states);
+  print_check_table(stdout, checks);
+  std::size_t fails = 0, undecided = 0;
+  for (const auto& c : checks) {
+    fails += c.verdict == tabular::Verdict::fails;
+    undecided += c.verdict == tabular::Verdict::undecided;
+  }
+  fmt::print("\n{} checks: {} fail, {} undecided (seed {})\n", checks.size(), fails, undecided, args.seed);
+  if (!args.json.empty()) {
+    nlohmann::json report{{"format", "gdcbf-verify/1"},
+                          {"model", m.name},
+                          {"states", m.num_states()},
+                          {"choices", m.num_choices()},
+                          {"cost_scale", m.cost_scale},
+                          {"seed", args.seed},
+                          {"public_code", args.public_code}};
+    report["checks"] = nlohmann::json::array();
+    for (const auto& c : checks) report["checks"].push_back(check_to_json(c));
+    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner register_verify(CLI::App& verb) {
+  auto args = std::make_shared<VerifyArgs>();
+  verb.footer("Example: gdcbf verify gen:corridor:8 --psi smooth,additive --gamma 0.9,0.99 --json report.json\n"
+              "Verdicts: holds, fails (with a witness), n/a, undecided (a sign within the error bound of 0).\n"
+              "proofs/README.md explains each statement and the conditions printed for failures.");
+  add_model_argument(verb, args->model);
+  verb.add_option("--psi", args->psis, "Mixing functions, comma-separated")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"maximum", "smooth", "additive"}))
+      ->capture_default_str();
+  verb.add_option("--gamma", args->gammas, "Discounts, comma-separated (default: the model's)")
+      ->delimiter(',')
+      ->check(CLI::Range(1e-6, 1.0 - 1e-9));
+  verb.add_option("--cost-scale", args->cost_scale, "Recompute h = M c with this cost scale M")->check(CLI::PositiveNumber);
+  verb.add_option("--seed", args->seed, "Seed of the random pairs, starts and candidates")->capture_default_str();
+  verb.add_flag("--public-code", args->public_code,
+                "Check the public code's mixing functions (undiscounted maximum, offset additive; DESIGN 5)");
+  verb.add_option("--json", args->json, "Write the checks as gdcbf-verify/1 JSON here");
+  return [args] { return run_verify(*args); };
+}
+
+}  // namespace gdcbf::app
