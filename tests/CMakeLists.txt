@@ -25,6 +25,8 @@ gdcbf_add_suite(tabular_exact_safe_set tabular/exact_safe_set_test.cpp LIBS gdcb
 gdcbf_add_suite(tabular_explicit_formats tabular/explicit_formats_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_dataset_restriction tabular/dataset_restriction_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_renumber tabular/renumber_test.cpp LIBS gdcbf::tabular)
+gdcbf_add_suite(tabular_theorem_checks tabular/theorem_checks_test.cpp LIBS gdcbf::tabular)
+target_compile_definitions(tabular_theorem_checks PRIVATE GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 # The command line contract: exit codes and one-line errors.
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gdcbf>)

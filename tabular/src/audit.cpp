@@ -58,8 +58,10 @@ AuditCase make_audit_case(std::uint64_t seed, std::size_t index) {
   if (c.family == std::string("random")) {
     // Mostly tiny models, so that the smallest counterexamples are small.
     const std::size_t states = 1 + pick(4) * pick(7);
-    spec = fmt::format("gen:random:{}:actions={}:branching={}:unsafe={}:seed={}", states, 1 + pick(3),
-                       1 + pick(std::min<std::size_t>(3, states)), std::array{0.1, 0.25, 0.5}[pick(3)], model_seed % 1000000);
+    // Every other one with rare successors, where expectiles and maxima part.
+    spec = fmt::format("gen:random:{}:actions={}:branching={}:unsafe={}:skew={}:seed={}", states, 1 + pick(3),
+                       1 + pick(std::min<std::size_t>(3, states)), std::array{0.1, 0.25, 0.5}[pick(3)], round % 2 == 0 ? 0 : 6,
+                       model_seed % 1000000);
   } else if (c.family == std::string("grid")) {
     spec = fmt::format("gen:grid:{}x{}:slip={}:hazards={}:walls={}:seed={}", 2 + pick(5), 2 + pick(5),
                        std::array{0.0, 0.1, 0.3}[pick(3)], std::array{0.1, 0.25}[pick(2)], std::array{0.0, 0.1}[pick(2)],

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <charconv>
 #include <limits>
 #include <map>
@@ -268,7 +269,8 @@ Model random_mdp(const RandomMdpSpec& spec) {
       }
       weights.resize(targets.size());
       double total = 0;
-      for (double& w : weights) total += (w = 0.05 + u(rng));
+      // skew > 0 draws weights u^skew, so that some successors are rare (probabilities down to ~1e-4).
+      for (double& w : weights) total += (w = spec.skew > 0 ? 1e-4 + std::pow(u(rng), spec.skew) : 0.05 + u(rng));
       for (std::size_t k = 0; k < targets.size(); ++k) b.add_successor(targets[k], weights[k] / total);
     }
   }
@@ -324,13 +326,15 @@ Model generate(const std::string& text) {
     return chute(n, gamma);
   }
   if (spec.generator == "random") {
-    spec.expect_positional(1, "random:N[:actions=A][:branching=B][:unsafe=F][:seed=S][:gamma=G]");
+    spec.expect_positional(1, "random:N[:actions=A][:branching=B][:unsafe=F][:skew=K][:seed=S][:gamma=G]");
     RandomMdpSpec r;
     r.states = spec.parse_number<std::uint32_t>("N", spec.positional[0]);
     r.actions = spec.take<std::uint32_t>("actions", 2);
     r.branching = spec.take<std::uint32_t>("branching", 2);
     r.unsafe = spec.take_probability("unsafe", 0.1);
     r.seed = spec.take<std::uint64_t>("seed", 1);
+    r.skew = spec.take<double>("skew", 0.0);
+    if (!(r.skew >= 0 && r.skew <= 64)) throw InputError(text, "skew", "must be in [0, 64]");
     r.gamma = spec.take_gamma();
     spec.finish();
     return random_mdp(r);

@@ -34,7 +34,7 @@ const std::vector<Statement>& statements() {
       {"h2", "A.4 (repair)", "dataset iterates follow the discounted closed form"},
       {"h3", "A.4", "the closed form without discount has the iterates' sign"},
       {"i1", "Eq. 11", "the tau-expectile operator is a gamma-contraction"},
-      {"i2", "Eq. 11", "Q_tau -> Q* as tau -> 1, within |B_tau Q* - Q*|/(1-g)"},
+      {"i2", "Eq. 11", "Q_tau -> Q* as tau -> 1, within dist(B_tau Q*, Q*)/(1-g)"},
       {"i3", "Eq. 11", "{Q_tau <= 0} = {Q* <= 0} at the largest tau"},
   };
   return all;

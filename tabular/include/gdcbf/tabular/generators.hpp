@@ -4,7 +4,7 @@
 //   gen:grid:WxH[:slip=P][:hazards=F][:walls=F][:seed=S][:gamma=G]
 //   gen:corridor:N[:slip=P][:gamma=G]
 //   gen:chute:N[:gamma=G]
-//   gen:random:N[:actions=A][:branching=B][:unsafe=F][:seed=S][:gamma=G]
+//   gen:random:N[:actions=A][:branching=B][:unsafe=F][:skew=K][:seed=S][:gamma=G]
 // ASCII maps (`#` wall, `H` hazard, `G` goal, `S` start, `.` free) load from .map files.
 #pragma once
 
@@ -58,6 +58,7 @@ struct RandomMdpSpec {
   std::uint32_t actions = 2;
   std::uint32_t branching = 2;
   double unsafe = 0.1;
+  double skew = 0;  // > 0: weights u^skew (some successors rare), else 0.05 + u
   std::uint64_t seed = 1;
   double gamma = 0.99;
 };
