@@ -31,6 +31,15 @@ target_compile_definitions(tabular_theorem_checks PRIVATE GDCBF_SOURCE_DIR="${PR
 # The command line contract: exit codes and one-line errors.
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gdcbf>)
 
+# gdcbf audit against the table and counterexamples of proofs/README.md (quick in sanitizer builds).
+if(CMAKE_BUILD_TYPE STREQUAL "Debug")
+  set(audit_mode quick)
+else()
+  set(audit_mode full)
+endif()
+add_test(NAME audit_matches_proofs
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/audit_test.sh $<TARGET_FILE:gdcbf> ${PROJECT_SOURCE_DIR} ${audit_mode})
+
 # find_package(gdcbf) from another project, against a fresh install of this build tree.
 set(consumer_prefix ${CMAKE_CURRENT_BINARY_DIR}/consumer-prefix)
 add_test(NAME consumer_clean

@@ -39,7 +39,7 @@ BuiltinPsi psi_named(const std::string& name, double gamma) { return make_builti
 // Statements that hold for every built-in mixing function, and those that hold for some (proofs/README.md).
 const std::set<std::string> holds_for_all{"a", "b", "c", "d2", "g2", "g3", "h2", "i1", "i2"};
 const std::map<std::string, std::set<std::string>> holds_for{
-    {"maximum", {"d", "e", "f1", "f2", "h3", "i3"}}, {"smooth", {"d", "i3"}}, {"additive", {}}};
+    {"maximum", {"d", "e", "f1", "f2", "h3", "i3"}}, {"smooth", {"d"}}, {"additive", {}}};
 
 }  // namespace
 
