@@ -10,6 +10,7 @@ endif()
 
 option(GDCBF_BUILD_TESTS "Build the doctest suites" ON)
 option(GDCBF_BUILD_BENCH "Build the Google Benchmark programs" ON)
+option(GDCBF_BUILD_EXAMPLES "Build the teaching examples" ON)
 option(GDCBF_HUGE_PAGE_NEW "Programs put large allocations on transparent huge pages (off under sanitizers)" ON)
 
 include(GNUInstallDirs)
@@ -32,6 +33,9 @@ add_subdirectory(core)
 add_subdirectory(tabular)
 add_subdirectory(neural)
 add_subdirectory(apps)
+if(GDCBF_BUILD_EXAMPLES)
+  add_subdirectory(examples)
+endif()
 
 if(GDCBF_BUILD_TESTS)
   enable_testing()

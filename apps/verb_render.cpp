@@ -12,6 +12,7 @@
 #include "gdcbf/tabular/value_iteration.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -26,7 +27,7 @@ namespace {
 
 struct RenderArgs {
   ModelArgument model;
-  std::string psi = "smooth";
+  std::vector<std::string> psis{"smooth"};
   std::string out;
   std::size_t max_nodes = 400;
 };
@@ -40,12 +41,24 @@ int run_render(const RenderArgs& args) {
   const tabular::Model m = args.model.load_model();
   tabular::SolveOptions options;
   options.tol = 1e-12;
-  const PsiKind kind = *parse_psi_kind(args.psi);
-  const tabular::Solution safety = tabular::solve(m, make_builtin_psi(kind, m.gamma), options);
   const tabular::ExactSafeSet exact = tabular::compute_exact_safe_set(m);
-  const tabular::RenderOptions render{fmt::format("{}: psi {}, gamma {}", m.name, to_string(kind), m.gamma), args.max_nodes};
+  std::vector<tabular::Solution> solutions;
+  std::vector<tabular::GridPanel> panels;
+  for (const auto& name : args.psis) {
+    const PsiKind kind = *parse_psi_kind(name);
+    solutions.push_back(tabular::solve(m, make_builtin_psi(kind, m.gamma), options));
+  }
+  for (std::size_t k = 0; k < solutions.size(); ++k) panels.push_back({args.psis[k], &solutions[k]});
+  const tabular::RenderOptions render{fmt::format("{}: psi {}, gamma {}", m.name, fmt::join(args.psis, " | "), m.gamma),
+                                      args.max_nodes};
   std::ostringstream dot;
-  tabular::write_dot(m, safety, exact, render, dot);
+  if (solutions.size() == 1) {
+    tabular::write_dot(m, solutions.front(), exact, render, dot);
+  } else {
+    if (m.position.size() != m.num_states() || !tabular::renders_in_full(m, render))
+      throw tabular::InputError(args.model.spec, "", "several --psi side by side need a model with a layout (a .map, gen:grid, gen:corridor or gen:chute)");
+    tabular::write_grid_panels(m, panels, exact, render, dot);
+  }
 
   if (ext == ".dot") {
     tabular::write_file_atomically(args.out, [&](std::ostream& out) { out << dot.str(); });
@@ -74,9 +87,13 @@ int run_render(const RenderArgs& args) {
 
 Runner register_render(CLI::App& verb) {
   auto args = std::make_shared<RenderArgs>();
-  verb.footer("Example: gdcbf render gen:grid:8x8:hazards=0.15:seed=2 --psi maximum -o grid.svg");
+  verb.footer("Example: gdcbf render gen:grid:8x8:hazards=0.15:seed=2 --psi maximum,smooth,additive -o grid.svg\n"
+              "Cells: green safe, red doomed (both agree); amber: the critic says V <= 0 on a doomed state;\n"
+              "blue: it says V > 0 on an exact-safe state.");
   add_model_argument(verb, args->model);
-  verb.add_option("--psi", args->psi, "Mixing function")->check(CLI::IsMember({"maximum", "smooth", "additive"}))
+  verb.add_option("--psi", args->psis, "Mixing functions, comma-separated: several draw a gridworld side by side")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"maximum", "smooth", "additive"}))
       ->capture_default_str();
   verb.add_option("-o,--out", args->out, "Picture: .dot, .svg or .png")->required();
   verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")->capture_default_str();

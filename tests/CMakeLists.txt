@@ -31,6 +31,17 @@ target_compile_definitions(tabular_theorem_checks PRIVATE GDCBF_SOURCE_DIR="${PR
 # The command line contract: exit codes and one-line errors.
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gdcbf>)
 
+# The teaching examples run and agree with what their READMEs say.
+if(GDCBF_BUILD_EXAMPLES)
+  add_test(NAME example_corridor COMMAND example_corridor 12 0.9 1)
+  add_test(NAME example_corridor_long COMMAND example_corridor 100 0.99 1)
+  add_test(NAME example_gridworld COMMAND bash ${PROJECT_SOURCE_DIR}/examples/gridworld/run.sh ${CMAKE_CURRENT_BINARY_DIR}/rooms.png)
+  add_test(NAME example_leakage COMMAND bash ${PROJECT_SOURCE_DIR}/examples/leakage/run.sh)
+  set_tests_properties(example_gridworld example_leakage PROPERTIES ENVIRONMENT GDCBF=$<TARGET_FILE:gdcbf>)
+  set_tests_properties(example_gridworld PROPERTIES PASS_REGULAR_EXPRESSION "smooth .* fails .* 17 states.*additive .* fails .* 29 states")
+  set_tests_properties(example_leakage PROPERTIES PASS_REGULAR_EXPRESSION "safety-aware critic prefers a_s \\(safe\\)")
+endif()
+
 # gdcbf audit against the table and counterexamples of proofs/README.md (quick in sanitizer builds).
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set(audit_mode quick)

@@ -118,6 +118,24 @@ GridSpec parse_grid_map(const std::string& text, const std::string& source) {
     ++line;
     start = end + 1;
     if (row.empty()) continue;
+    // Settings before the map: `slip = P`, `gamma = G`.
+    if (const auto eq = row.find('='); eq != std::string::npos && spec.rows.empty()) {
+      const auto trim = [](std::string t) {
+        t.erase(0, t.find_first_not_of(" \t"));
+        t.erase(t.find_last_not_of(" \t") + 1);
+        return t;
+      };
+      const std::string key = trim(row.substr(0, eq)), text_value = trim(row.substr(eq + 1));
+      double value = 0;
+      const auto [ptr, ec] = std::from_chars(text_value.data(), text_value.data() + text_value.size(), value);
+      if (ec != std::errc() || ptr != text_value.data() + text_value.size())
+        throw InputError(source, fmt::format("line {}", line), fmt::format("'{}' is not a number", text_value));
+      if (key == "slip" && value >= 0 && value <= 1) spec.slip = value;
+      else if (key == "gamma" && value > 0 && value < 1) spec.gamma = value;
+      else throw InputError(source, fmt::format("line {}", line),
+                            fmt::format("unknown setting '{}' or value out of range (slip in [0, 1], gamma in (0, 1))", key));
+      continue;
+    }
     for (std::size_t col = 0; col < row.size(); ++col)
       if (std::string_view("#HGS.").find(row[col]) == std::string_view::npos)
         throw InputError(source, fmt::format("line {}, column {}", line, col + 1),

@@ -121,6 +121,29 @@ expect 0 "solve in breadth-first order" -- "$gdcbf" solve gen:random:300:seed=3 
 expect 0 "solve in model order" -- "$gdcbf" solve gen:random:300:seed=3 --out "$work/plain.json"
 sed 's/"iterations".*//' "$work/bfs.json" | cmp -s - <(sed 's/"iterations".*//' "$work/plain.json") || { echo "FAIL: --renumber bfs changes the solution"; failures=$((failures + 1)); }
 
+# Theorem checks: verify on a counterexample of proofs/, audit on a few models, bad options.
+source_dir=$(cd "$(dirname "$0")/../.." && pwd)
+expect 0 "verify a counterexample" -- "$gdcbf" verify "$source_dir/proofs/counterexamples/f1-smooth.json" --psi smooth --json "$work/verify.json"
+expect_stdout "^f1 .* smooth .* fails" "the counterexample fails f1"
+expect_stdout "witness: Q\*(s0, a2) = -0.28 < 0 on a doomed pair" "with its witness"
+grep -q '"format": "gdcbf-verify/1"' "$work/verify.json" || { echo "FAIL: verify --json"; failures=$((failures + 1)); }
+expect 0 "verify several gammas" -- "$gdcbf" verify gen:chute:8 --psi smooth --gamma 0.5,0.9
+expect_stdout "51 checks\|34 checks" "two gammas give two sets of checks"
+expect 2 "verify with an unknown psi" -- "$gdcbf" verify gen:chute:8 --psi softmax
+expect 2 "verify with gamma 1.5" -- "$gdcbf" verify gen:chute:8 --gamma 1.5
+expect 1 "verify a missing file" -- "$gdcbf" verify "$work/none.json"
+expect 0 "a small audit" -- "$gdcbf" audit --cases 24 --counterexamples "$work/ce" --json "$work/audit.json" --markdown "$work/audit.md"
+expect_stdout "audit: 24 of 24 models" "audit counts its models"
+[[ -f "$work/ce/d-additive.json" ]] || { echo "FAIL: audit saved no counterexample for d/additive"; failures=$((failures + 1)); }
+grep -q '^| f1 | Lemma 3.2 |' "$work/audit.md" || { echo "FAIL: audit --markdown table"; failures=$((failures + 1)); }
+expect 2 "audit with zero cases" -- "$gdcbf" audit --cases 0
+expect 0 "render three mixing functions side by side" -- "$gdcbf" render "$source_dir/examples/gridworld/rooms.map" --psi maximum,smooth,additive -o "$work/rooms.dot"
+grep -q 'p2s0' "$work/rooms.dot" || { echo "FAIL: no third panel in the side-by-side picture"; failures=$((failures + 1)); }
+expect 1 "side by side needs a drawn layout" -- "$gdcbf" render gen:random:5 --psi maximum,smooth -o "$work/random.dot"
+printf 'slip = 2\nS.G\n' >"$work/bad.map"
+expect 1 "map setting out of range" -- "$gdcbf" verify "$work/bad.map"
+expect_stderr "bad.map: line 1: unknown setting 'slip' or value out of range" "map setting error names file and line"
+
 if ((failures)); then
   echo "$failures failure(s)"
   exit 1

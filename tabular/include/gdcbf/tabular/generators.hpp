@@ -38,7 +38,8 @@ Model grid_world(const GridSpec& spec);
 // cell a wall with probability `walls`, else a hazard with probability `hazards` (seeded).
 GridSpec random_grid_spec(std::uint32_t width, std::uint32_t height, double hazards, double walls, std::uint64_t seed);
 
-// Parses an ASCII map; `source` names it in errors (line and column of a bad character).
+// Parses an ASCII map, optionally preceded by `slip = P` and `gamma = G` lines; `source` names it in
+// errors (line and column of a bad character or setting).
 GridSpec parse_grid_map(const std::string& text, const std::string& source);
 
 // A corridor 0 .. n-1 whose right end is a hazard (absorbing, cost 1). Actions left and right move one

@@ -1,5 +1,6 @@
-// Graphviz pictures of a solved model: states coloured persistently safe (green) or doomed (red, with
-// the steps to an unavoidable violation from the exact safe set), each choice labelled with its Q_h,
+// Graphviz pictures of a solved model: states coloured by the critic's verdict V <= 0 against the exact
+// safe set (green safe, red doomed with its steps to an unavoidable violation, amber where the critic
+// calls a doomed state safe, blue where it calls a safe state unsafe), each choice labelled with its Q_h,
 // the safety policy (argmin_a Q_h) in bold. Models with a layout (gridworlds) are drawn as grids with
 // fixed node positions and the safe set shaded. Models above `max_nodes` states are summarised: one
 // node per class (safe; doomed in k steps) with the number of transitions between classes.
@@ -10,6 +11,7 @@
 #include "gdcbf/tabular/value_iteration.hpp"
 
 #include <iosfwd>
+#include <span>
 #include <string>
 
 namespace gdcbf::tabular {
@@ -26,5 +28,13 @@ std::string layout_engine(const Model& model, const RenderOptions& options);
 
 void write_dot(const Model& model, const Solution& safety, const ExactSafeSet& exact, const RenderOptions& options,
                std::ostream& out);
+
+// A gridworld drawn once per solution, side by side (e.g. one panel per mixing function), for neato -n.
+struct GridPanel {
+  std::string title;
+  const Solution* solution;
+};
+void write_grid_panels(const Model& model, std::span<const GridPanel> panels, const ExactSafeSet& exact,
+                       const RenderOptions& options, std::ostream& out);
 
 }  // namespace gdcbf::tabular
