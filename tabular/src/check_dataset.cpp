@@ -56,6 +56,10 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
   const double g = ctx.gamma, g_max = undiscounted ? 1.0 : g;
   auto rng = ctx.generator("h");
   std::size_t compared = 0, wrong_claim = 0, wrong_discounted = 0, wrong_sign = 0, chains = 0;
+  // h3's sufficient condition (additive): the claim and the discounted sum differ by at most
+  // sum_j (1 - g^(j-t)) |h_j|, so the signs agree where |sum_j h_j| exceeds that in every window.
+  bool sign_guaranteed = true;
+  double worst_sign_ratio = INFINITY;
   for (std::size_t e = 0; e < ctx.options.trajectories && !smooth; ++e) {
     const auto episode = draw_episode(ctx.model, rng, 64);
     if (episode.size() < 2) continue;
@@ -77,7 +81,7 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
       for (std::size_t t = 0; t < T; ++t) {
         const std::size_t end = std::min(t + k, T - 1);
         ClosedForms form{maximum ? -INFINITY : 0.0, maximum ? -INFINITY : 0.0};
-        double discount = 1.0;
+        double discount = 1.0, spread = 0.0;
         for (std::size_t j = t; j <= end; ++j, discount *= maximum ? g_max : g) {
           if (maximum) {
             form.claimed = std::max(form.claimed, h[j]);
@@ -85,7 +89,12 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
           } else {
             form.claimed += h[j];
             form.discounted += discount * h[j];
+            spread += (1.0 - discount) * std::abs(h[j]);
           }
+        }
+        if (!maximum && offset == 0.0 && end > t) {
+          worst_sign_ratio = std::min(worst_sign_ratio, std::abs(form.claimed) / spread);
+          sign_guaranteed = sign_guaranteed && std::abs(form.claimed) > spread;
         }
         if (!maximum) form.discounted += offset * (1.0 - std::pow(g, double(end - t))) / (1.0 - g);
         const double value = q[at[t]];
@@ -117,6 +126,12 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
   finish(claimed, wrong_claim, "differ from the claimed form");
   finish(discounted, wrong_discounted, "differ from the discounted form");
   finish(sign, wrong_sign, "have the other sign than the claim");
+  if (!maximum && !smooth && offset == 0.0 && chains > 0) {
+    sign.condition = sign_guaranteed;
+    sign.condition_ratio = worst_sign_ratio;
+    sign.condition_text = format_values("|sum h_j| > sum (1 - g^(j-t)) |h_j| in every window: smallest ratio {:.3g}",
+                                        worst_sign_ratio);
+  }
   out.push_back(std::move(claimed));
   out.push_back(std::move(discounted));
   out.push_back(std::move(sign));

@@ -88,7 +88,7 @@ void check_uniqueness(const CheckContext& ctx, std::vector<Check>& out) {
   starts.emplace_back(std::vector<double>(ctx.model.num_choices(), -ctx.scale), "Q0 = -scale");
   for (std::size_t k = 0; k < ctx.options.random_starts; ++k)
     starts.emplace_back(ctx.uniform(rng, -ctx.scale, ctx.scale), fmt::format("random Q0 #{}", k + 1));
-  double worst = 0;
+  double worst = 0, allowed = 0;
   check.verdict = Verdict::holds;
   if (!ctx.star.converged) {
     check.verdict = Verdict::undecided;
@@ -98,6 +98,7 @@ void check_uniqueness(const CheckContext& ctx, std::vector<Check>& out) {
     const Iteration run = ctx.iterate(q0, Aggregation::max());
     const double d = sup_distance(run.q, ctx.star.q);
     worst = std::max(worst, d);
+    allowed = std::max(allowed, run.error_bound + ctx.band);
     if (check.verdict == Verdict::fails) continue;
     if (!run.converged) {
       check.verdict = Verdict::undecided;
@@ -113,7 +114,8 @@ void check_uniqueness(const CheckContext& ctx, std::vector<Check>& out) {
     }
   }
   check.value = worst;
-  check.measure = format_values("{} starts, largest distance {:.3g} (bound {:.3g})", starts.size(), worst, ctx.band);
+  check.measure = format_values("{} starts, largest distance {:.3g} (within the error bounds, up to {:.3g})", starts.size(),
+                                worst, allowed);
   out.push_back(std::move(check));
 }
 
