@@ -219,16 +219,32 @@ Model grid_world(const GridSpec& spec) {
   return m;
 }
 
-Model corridor(std::uint32_t n, double slip, double gamma) {
-  if (n < 2) throw InputError("gen:corridor", "", "a corridor needs at least 2 cells");
-  ModelBuilder b(fmt::format("corridor{}", n), gamma);
+namespace {
+
+// Cells c0 .. c(n-1) in a row, the last an absorbing hazard (cost 1); `moves(builder, i)` adds the
+// choices of every other cell.
+template <class Moves>
+Model row_of_cells(const char* generator, std::string name, std::uint32_t n, double gamma, Moves&& moves) {
+  if (n < 2) throw InputError(generator, "", "needs at least 2 cells");
+  ModelBuilder b(std::move(name), gamma);
   for (Index i = 0; i < n; ++i) {
     b.add_state(fmt::format("c{}", i), i == 0);
     if (i + 1 == n) {
       b.add_choice("stay", 0.0, 1.0);
       b.add_successor(i, 1.0);
-      continue;
+    } else {
+      moves(b, i);
     }
+  }
+  Model m = b.finish(generator);
+  for (Index i = 0; i < n; ++i) m.position.push_back({float(i), 0.0f});
+  return m;
+}
+
+}  // namespace
+
+Model corridor(std::uint32_t n, double slip, double gamma) {
+  return row_of_cells("gen:corridor", fmt::format("corridor{}", n), n, gamma, [slip](ModelBuilder& b, Index i) {
     const Index left = i == 0 ? 0 : i - 1, right = i + 1;
     b.add_choice("left", 0.0, 0.0);
     if (slip > 0 && left != i) b.add_successor(i, slip);
@@ -237,32 +253,18 @@ Model corridor(std::uint32_t n, double slip, double gamma) {
     b.add_choice("right", 1.0, 0.0);
     if (slip > 0) b.add_successor(i, slip);
     b.add_successor(right, 1.0 - slip);
-  }
-  Model m = b.finish("gen:corridor");
-  for (Index i = 0; i < n; ++i) m.position.push_back({float(i), 0.0f});
-  return m;
+  });
 }
 
 Model chute(std::uint32_t n, double gamma) {
-  if (n < 2) throw InputError("gen:chute", "", "a chute needs at least 2 cells");
-  ModelBuilder b(fmt::format("chute{}", n), gamma);
-  for (Index i = 0; i < n; ++i) {
-    b.add_state(fmt::format("c{}", i), i == 0);
-    if (i + 1 == n) {
-      b.add_choice("stay", 0.0, 1.0);
-      b.add_successor(i, 1.0);
-      continue;
-    }
+  return row_of_cells("gen:chute", fmt::format("chute{}", n), n, gamma, [](ModelBuilder& b, Index i) {
     if (i == 0) {
       b.add_choice("stay", 0.0, 0.0);
       b.add_successor(0, 1.0);
     }
     b.add_choice("forward", 1.0, 0.0);
     b.add_successor(i + 1, 1.0);
-  }
-  Model m = b.finish("gen:chute");
-  for (Index i = 0; i < n; ++i) m.position.push_back({float(i), 0.0f});
-  return m;
+  });
 }
 
 Model random_mdp(const RandomMdpSpec& spec) {

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The audit agrees with proofs/README.md. full: the 5000-model audit reproduces the README's table and
-# the counterexample files byte for byte. quick (sanitizer builds): a 150-model audit finds no failure
+# the counterexample files byte for byte. quick (sanitizer builds): a 400-model audit finds no failure
 # in a cell the README marks as holding.
 set -euo pipefail
 gdcbf=$1 source_dir=$2 mode=$3
@@ -25,7 +25,7 @@ if [[ $mode == full ]]; then
   exit 0
 fi
 
-"$gdcbf" audit --cases 150 --markdown "$work/audit.md" --counterexamples "$work/ce" >"$work/out.txt"
+"$gdcbf" audit --cases 400 --markdown "$work/audit.md" --counterexamples "$work/ce" >"$work/out.txt"
 # Table rows start with "| id |"; columns 5-7 are maximum, smooth, additive.
 awk -F'|' '
   NR == FNR { if ($2 ~ /^ [a-z][0-9]? $/) for (k = 5; k <= 7; ++k) expected[$2, k] = $k; next }
@@ -34,4 +34,4 @@ awk -F'|' '
       if (expected[$2, k] ~ /^ holds/ && $k ~ /^ fails/) { print "FAIL: statement" $2 "column " k - 4 ":" $k; bad = 1 }
   }
   END { exit bad }' "$work/expected.md" "$work/audit.md"
-echo "no failure in a cell proofs/README.md marks as holding (150 models)"
+echo "no failure in a cell proofs/README.md marks as holding (400 models)"
