@@ -3,6 +3,8 @@ add_executable(gdcbf
   main.cpp
   check_report.cpp
   verb_audit.cpp
+  verb_critics.cpp
+  verb_train.cpp
   verb_verify.cpp
   interrupt.cpp
   verb_convert.cpp

@@ -38,6 +38,9 @@ int main(int argc, char** argv) {
   add("solve", "Iterate the safety operator B on a model to its fixed point Q_h*", gdcbf::app::register_solve);
   add("verify", "Check every statement of the paper on one model, with witnesses", gdcbf::app::register_verify);
   add("audit", "Check the statements over thousands of generated models", gdcbf::app::register_audit);
+  add("train", "Train the safety and reward critics and the actor on an offline dataset (Algorithm 1)",
+      gdcbf::app::register_train);
+  add("critics", "Write and plot a trained run's Q_h and Q_r on dataset pairs (Figure 3)", gdcbf::app::register_critics);
   add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
   add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);
   add("convert", "Write a model as gdcbf-mdp/1 JSON, PRISM explicit files or Storm DRN", gdcbf::app::register_convert);
@@ -63,7 +66,10 @@ int main(int argc, char** argv) {
   gdcbf::app::install_interrupt_handler();
   try {
     for (const CLI::App* verb : app.get_subcommands()) return runners.at(verb)();
-  } catch (const gdcbf::tabular::InputError& e) {
+  } catch (const CLI::Error& e) {
+    fmt::print(stderr, "gdcbf: {}\n", first_line(e.what()));
+    return 2;
+  } catch (const gdcbf::InputError& e) {
     fmt::print(stderr, "gdcbf: {}\n", e.what());
     return 1;
   } catch (const std::exception& e) {

@@ -16,5 +16,7 @@ Runner register_render(CLI::App& app);
 Runner register_convert(CLI::App& app);
 Runner register_verify(CLI::App& app);
 Runner register_audit(CLI::App& app);
+Runner register_train(CLI::App& app);
+Runner register_critics(CLI::App& app);
 
 }  // namespace gdcbf::app

@@ -1,0 +1,81 @@
+// Every constant of Algorithm 1 (DESIGN section 1) with the paper's Table 5 as defaults, and the public
+// code's departures (DESIGN section 5) as a preset, so that both can be reproduced.
+#pragma once
+
+#include "gdcbf/core/psi.hpp"
+#include "gdcbf/neural/mlp.hpp"
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gdcbf::neural {
+
+// Q_h's regression loss: L1 (deterministic variant), Huber, pinball or expectile with tau (robust).
+enum class QhLoss { absolute, huber, pinball, expectile };
+// The reward critic's target: Eq. 12; plain IQL (leaks); IQL with the safety critic used only to pick
+// actions at evaluation (FISOR-style extraction).
+enum class RewardTargetMode { safety_aware, standard, extraction_only };
+// How an action is chosen at evaluation: argmin Q_h over N actor samples (the paper), the actor's
+// deterministic mean, or argmax Q_r among samples with Q_h <= 0, else argmin Q_h.
+enum class ActionRule { argmin_qh, mean, safest_then_best };
+
+struct AgentConfig {
+  // Networks (Table 5: 2 x 256 ReLU; ensembles of 2 as the public code).
+  std::vector<int> hidden{256, 256};
+  Activation activation = Activation::relu;
+  int critic_ensemble = 2;
+
+  // Optimisation (Table 5).
+  int batch_size = 512;
+  double learning_rate = 3e-4;
+  double weight_decay = 0.0;
+  double max_gradient_norm = 0.0;  // 0: no clipping
+  double gamma = 0.99;
+  double target_rate = 0.001;  // soft target update (the paper's alpha); the public code uses 0.005
+
+  // Safety critic.
+  PsiKind psi = PsiKind::maximum;
+  bool public_code_psi = false;  // undiscounted maximum, offset additive (DESIGN 5)
+  QhLoss qh_loss = QhLoss::absolute;
+  double qh_tau = 0.6;        // pinball / expectile level of the robust variant
+  double huber_delta = 1.0;
+  double tau_h = 0.15;        // V_h: expectile of the ensemble's max Q_h (a low expectile ~ min over actions)
+  double cost_scale = 1.0;    // M: h = -1 where cost 0, else M cost
+
+  // Reward critic and actor.
+  RewardTargetMode reward_target = RewardTargetMode::safety_aware;
+  double r_min = NAN;         // Eq. 12's r_min; NaN: the dataset's smallest reward
+  double tau_r = 0.75;        // V_r: expectile of the ensemble's min Q_r
+  double beta = 3.0;          // AWR temperature
+  double max_weight = 100.0;  // AWR weight clip
+
+  // Data.
+  bool timeouts_end_episodes = false;  // the paper: terminals only; the public code: terminals or timeouts
+  bool scale_rewards = false;          // the public code: r * max_episode_steps / (max return - min return)
+  int max_episode_steps = 1000;        // for scale_rewards
+  bool normalize_observations = false;
+
+  // Evaluation.
+  ActionRule action_rule = ActionRule::argmin_qh;
+  int eval_samples = 16;
+
+  std::uint64_t seed = 0;
+
+  static AgentConfig paper();
+  static AgentConfig public_code();
+};
+
+std::string_view to_string(QhLoss v);
+std::string_view to_string(RewardTargetMode v);
+std::string_view to_string(ActionRule v);
+QhLoss parse_qh_loss(std::string_view text);  // these throw std::invalid_argument naming the choices
+RewardTargetMode parse_reward_target(std::string_view text);
+ActionRule parse_action_rule(std::string_view text);
+
+// The configuration as JSON text (checkpoints keep it) and back; unknown keys are an error.
+std::string config_to_json(const AgentConfig& config);
+AgentConfig config_from_json(const std::string& text);
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,83 @@
+// Multilayer perceptrons with explicit forward and backward passes (Algorithm 1's critics and actor).
+// A batch is a matrix with one sample per column (features x batch). All parameters live in one flat
+// vector, so that Adam, soft target updates and checkpoints treat a network as one array; weights and
+// biases are views into it. Every buffer a pass needs is sized once for the largest batch, so a
+// training step allocates nothing. Templated on the scalar: float to train, double for gradient checks.
+#pragma once
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gdcbf::neural {
+
+template <class S>
+using Matrix = Eigen::Matrix<S, Eigen::Dynamic, Eigen::Dynamic>;
+template <class S>
+using Vector = Eigen::Matrix<S, Eigen::Dynamic, 1>;
+
+enum class Activation { relu, tanh, identity };
+std::string_view to_string(Activation a);
+Activation parse_activation(std::string_view text);  // throws std::invalid_argument
+
+struct MlpShape {
+  int inputs = 1;
+  std::vector<int> hidden{256, 256};
+  int outputs = 1;
+  Activation hidden_activation = Activation::relu;
+  Activation output_activation = Activation::identity;
+
+  std::size_t num_layers() const { return hidden.size() + 1; }
+  int width(std::size_t layer) const;   // outputs of layer (0-based)
+  int fan_in(std::size_t layer) const;  // inputs of layer
+  std::size_t num_parameters() const;
+  // Multiply-adds of one forward pass per sample (for FLOP counts).
+  std::size_t multiply_adds() const;
+};
+
+template <class S>
+class Mlp {
+ public:
+  Mlp() = default;
+  Mlp(const MlpShape& shape, int max_batch);
+
+  // PyTorch's default for nn.Linear: weights and biases uniform in +-1/sqrt(fan_in).
+  void initialize(std::mt19937_64& rng);
+
+  // Forward pass on the first n = x.cols() columns; returns outputs x n (a view of internal storage,
+  // valid until the next forward). Caches what backward needs.
+  Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> forward(const Eigen::Ref<const Matrix<S>>& x);
+
+  // Backward pass of the last forward: d_out = dL/d(outputs), outputs x n. Adds dL/dtheta to
+  // `gradient` (size num_parameters) and, if d_input is given, writes dL/d(inputs) into it.
+  void backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradient, Matrix<S>* d_input = nullptr);
+
+  const MlpShape& shape() const { return shape_; }
+  int max_batch() const { return max_batch_; }
+  Vector<S>& parameters() { return parameters_; }
+  const Vector<S>& parameters() const { return parameters_; }
+
+  Eigen::Map<Matrix<S>> weight(std::size_t layer);
+  Eigen::Map<Vector<S>> bias(std::size_t layer);
+  Eigen::Map<const Matrix<S>> weight(std::size_t layer) const;
+  Eigen::Map<const Vector<S>> bias(std::size_t layer) const;
+
+ private:
+  MlpShape shape_;
+  int max_batch_ = 0;
+  Vector<S> parameters_;
+  std::vector<std::size_t> offset_;  // per layer: start of its weights; biases follow
+  std::vector<Matrix<S>> z_, a_;     // per layer: pre-activation and activation, width x max_batch
+  std::vector<Matrix<S>> delta_;     // per layer: dL/dz
+  Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
+  int batch_ = 0;
+};
+
+extern template class Mlp<float>;
+extern template class Mlp<double>;
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,56 @@
+// The training loop of `gdcbf train`: minibatches from a seeded sampler, Algorithm 1's step, metrics as
+// CSV every K steps, checkpoints (atomic) every K steps, at the end and when interrupted. A run
+// directory holds config.json, metrics.csv and checkpoint.h5; resuming from it continues bit for bit
+// as if the run had never stopped (the sampler's generator state is in the checkpoint, and metric rows
+// written after the checkpoint are dropped).
+#pragma once
+
+#include "gdcbf/neural/agent.hpp"
+#include "gdcbf/neural/checkpoint.hpp"
+
+#include <memory>
+
+#include <cstdint>
+#include <functional>
+#include <string>
+
+namespace gdcbf::neural {
+
+struct TrainOptions {
+  std::string data_path;
+  std::string run_dir;
+  AgentConfig config;
+  std::int64_t steps = 500'000;
+  std::int64_t metrics_every = 1000;
+  std::int64_t checkpoint_every = 50'000;
+  bool resume = false;  // continue the run in run_dir (its configuration wins; `steps` may extend it)
+  int threads = 0;      // 0: all cores
+
+  // Called after every step with (steps done, total); returning false stops the run with a checkpoint.
+  std::function<bool(std::int64_t, std::int64_t)> on_step;
+};
+
+struct TrainResult {
+  std::int64_t steps_done = 0;
+  bool interrupted = false;
+  double seconds = 0;
+  StepMetrics last;
+};
+
+TrainResult train(const TrainOptions& options);
+
+// The file names inside a run directory.
+std::string run_checkpoint_path(const std::string& run_dir);
+std::string run_metrics_path(const std::string& run_dir);
+std::string run_config_path(const std::string& run_dir);
+
+// An agent restored from a run's checkpoint (with the normaliser it was trained with).
+struct LoadedRun {
+  AgentConfig config;
+  Normalizer normalizer;
+  std::unique_ptr<Agent> agent;
+  std::string data_path;
+};
+LoadedRun load_run(const std::string& run_dir, int batch_size = 0);  // 0: the run's batch size
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,358 @@
+#include "gdcbf/neural/agent.hpp"
+
+#include "gdcbf/core/losses.hpp"
+#include "gdcbf/neural/batch_targets.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace gdcbf::neural {
+
+Minibatch::Minibatch(int observations, int actions, int batch)
+    : s(observations, batch),
+      a(actions, batch),
+      sa(observations + actions, batch),
+      s_next(observations, batch),
+      r(batch),
+      c(batch),
+      not_done(batch),
+      size(batch) {}
+
+TrainedNetwork::TrainedNetwork(const MlpShape& shape, int batch)
+    : net(shape, batch), gradient(FloatVector::Zero(Eigen::Index(shape.num_parameters()))), output(batch), residual(batch),
+      d_out(1, batch) {
+  adam.reset(gradient.size());
+}
+
+TrainingData prepare_training_data(const Dataset& data, const AgentConfig& config) {
+  TrainingData t;
+  t.s = data.observations;
+  t.s_next = data.next_observations;
+  t.a = data.actions;
+  t.r = data.rewards.array();
+  t.c = data.costs.array();
+  if (config.scale_rewards) {
+    const DatasetStatistics stats = dataset_statistics(data);
+    const double spread = stats.return_max - stats.return_min;
+    if (spread > 0) t.r *= float(config.max_episode_steps / spread);
+  }
+  t.not_done.resize(t.r.size());
+  for (Eigen::Index i = 0; i < t.r.size(); ++i) {
+    const bool done = data.terminals[std::size_t(i)] || (config.timeouts_end_episodes && data.timeouts[std::size_t(i)]);
+    t.not_done(i) = done ? 0.0f : 1.0f;
+  }
+  if (config.normalize_observations) {
+    t.normalizer = fit_normalizer(data);
+    t.normalizer.apply(t.s);
+    t.normalizer.apply(t.s_next);
+  }
+  t.r_min = std::isnan(config.r_min) ? double(t.r.minCoeff()) : config.r_min;
+  return t;
+}
+
+void sample_minibatch(const TrainingData& data, std::mt19937_64& rng, Minibatch& batch) {
+  std::uniform_int_distribution<Eigen::Index> pick(0, Eigen::Index(data.size()) - 1);
+  const Eigen::Index obs = data.s.rows();
+  for (int b = 0; b < batch.size; ++b) {
+    const Eigen::Index i = pick(rng);
+    batch.s.col(b) = data.s.col(i);
+    batch.a.col(b) = data.a.col(i);
+    batch.sa.col(b).head(obs) = data.s.col(i);
+    batch.sa.col(b).tail(data.a.rows()) = data.a.col(i);
+    batch.s_next.col(b) = data.s_next.col(i);
+    batch.r(b) = data.r(i);
+    batch.c(b) = data.c(i);
+    batch.not_done(b) = data.not_done(i);
+  }
+}
+
+Agent::Agent(const AgentConfig& config, int observations, int actions, double r_min)
+    : config_(config), observations_(observations), actions_(actions), r_min_(r_min) {
+  if (config.critic_ensemble < 1) throw std::invalid_argument("the critic ensemble needs at least one member");
+  if (!(config.gamma > 0 && config.gamma < 1)) throw std::invalid_argument("gamma must be in (0, 1)");
+  const int batch = config.batch_size;
+  const MlpShape critic{observations + actions, config.hidden, 1, config.activation, Activation::identity};
+  const MlpShape value{observations, config.hidden, 1, config.activation, Activation::identity};
+  for (int k = 0; k < config.critic_ensemble; ++k) {
+    qh_.emplace_back(critic, batch);
+    qr_.emplace_back(critic, batch);
+    qh_target_.emplace_back(critic, batch);
+    qr_target_.emplace_back(critic, batch);
+    qh_target_out_.emplace_back(batch);
+    qr_target_out_.emplace_back(batch);
+  }
+  vh_ = TrainedNetwork(value, batch);
+  vr_ = TrainedNetwork(value, batch);
+  actor_ = GaussianActor<float>(observations, actions, config.hidden, config.activation, batch);
+  actor_gradient_.setZero(actor_.network().parameters().size());
+  log_std_gradient_.setZero(actions);
+  actor_adam_.reset(actor_gradient_.size());
+  log_std_adam_.reset(actions);
+  psi_ = config.public_code_psi ? make_public_code_psi(config.psi, config.gamma) : make_builtin_psi(config.psi, config.gamma);
+  adam_ = {config.learning_rate, 0.9, 0.999, 1e-8, config.weight_decay, config.max_gradient_norm};
+  for (FloatArray* a : {&v_h_next_, &v_r_next_, &y_h_, &y_r_, &qh_max_, &qr_min_, &qh_target_max_, &qr_target_min_,
+                        &weight_, &actor_weight_})
+    a->resize(batch);
+}
+
+void Agent::initialize() {
+  std::mt19937_64 rng(config_.seed);
+  for (std::size_t k = 0; k < qh_.size(); ++k) {
+    qh_[k].net.initialize(rng);
+    qh_target_[k].parameters() = qh_[k].net.parameters();
+  }
+  for (std::size_t k = 0; k < qr_.size(); ++k) {
+    qr_[k].net.initialize(rng);
+    qr_target_[k].parameters() = qr_[k].net.parameters();
+  }
+  vh_.net.initialize(rng);
+  vr_.net.initialize(rng);
+  actor_.initialize(rng);
+  steps_ = 0;
+}
+
+namespace {
+
+// Mean loss of residuals u = target - prediction and d(mean loss)/d(prediction) = -L'(u)/n.
+// (The minibatch fills the buffers: whole arrays, so the core/ losses see plain Eigen arrays.)
+template <class L>
+double regress(const L& loss, const FloatArray& u, Eigen::Index n, FloatMatrix& d_out) {
+  d_out.leftCols(n) = (loss.derivative(u) * (-1.0f / float(n))).matrix().transpose();
+  return double(loss.value(u).mean());
+}
+
+double regress_qh(const AgentConfig& c, const FloatArray& u, Eigen::Index n, FloatMatrix& d_out) {
+  switch (c.qh_loss) {
+    case QhLoss::absolute: return regress(AbsoluteLoss{}, u, n, d_out);
+    case QhLoss::huber: return regress(HuberLoss{c.huber_delta}, u, n, d_out);
+    case QhLoss::pinball: return regress(PinballLoss{c.qh_tau}, u, n, d_out);
+    case QhLoss::expectile: return regress(ExpectileLoss{c.qh_tau}, u, n, d_out);
+  }
+  return 0;
+}
+
+}  // namespace
+
+// Phase 1: every forward pass the targets need, from the parameters before the step.
+void Agent::evaluate_task(int task, const Minibatch& b) {
+  const int e = int(qh_.size());
+  const Eigen::Index n = b.size;
+  if (task < e) {
+    qh_[task].output.head(n) = qh_[task].net.forward(b.sa.leftCols(n)).row(0).transpose().array();
+  } else if (task < 2 * e) {
+    qr_[task - e].output.head(n) = qr_[task - e].net.forward(b.sa.leftCols(n)).row(0).transpose().array();
+  } else if (task < 3 * e) {
+    qh_target_out_[task - 2 * e].head(n) = qh_target_[task - 2 * e].forward(b.sa.leftCols(n)).row(0).transpose().array();
+  } else if (task < 4 * e) {
+    qr_target_out_[task - 3 * e].head(n) = qr_target_[task - 3 * e].forward(b.sa.leftCols(n)).row(0).transpose().array();
+  } else if (task == 4 * e) {
+    // V_h(s') first, then V_h(s): the cache of the last forward is the one its update needs.
+    v_h_next_.head(n) = vh_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
+    vh_.output.head(n) = vh_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
+  } else {
+    v_r_next_.head(n) = vr_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
+    vr_.output.head(n) = vr_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
+  }
+}
+
+// Phase 2: each network's regression and Adam step.
+void Agent::update_task(int task, const Minibatch& b) {
+  const int e = int(qh_.size());
+  const Eigen::Index n = b.size;
+  const auto finish = [&](TrainedNetwork& t) {
+    t.gradient.setZero();
+    t.net.backward(t.d_out.leftCols(n), t.gradient);
+    t.gradient_norm = adam_step(adam_, t.adam, t.net.parameters(), t.gradient);
+  };
+  if (task < e) {  // Q_h member: regression to y_h (step 3)
+    TrainedNetwork& t = qh_[task];
+    t.residual.head(n) = y_h_.head(n) - t.output.head(n);
+    t.loss = regress_qh(config_, t.residual, n, t.d_out);
+    finish(t);
+  } else if (task < 2 * e) {  // Q_r member: MSE to y_r (step 4)
+    TrainedNetwork& t = qr_[task - e];
+    t.residual.head(n) = y_r_.head(n) - t.output.head(n);
+    t.loss = regress(SquaredLoss{}, t.residual, n, t.d_out);
+    finish(t);
+  } else if (task == 2 * e) {  // V_h: expectile tau_h of the targets' max Q_h (step 2)
+    vh_.residual.head(n) = qh_target_max_.head(n) - vh_.output.head(n);
+    vh_.loss = regress(ExpectileLoss{config_.tau_h}, vh_.residual, n, vh_.d_out);
+    finish(vh_);
+  } else if (task == 2 * e + 1) {  // V_r: expectile tau_r of the targets' min Q_r (step 5)
+    vr_.residual.head(n) = qr_target_min_.head(n) - vr_.output.head(n);
+    vr_.loss = regress(ExpectileLoss{config_.tau_r}, vr_.residual, n, vr_.d_out);
+    finish(vr_);
+  } else {  // actor: AWR (step 6)
+    actor_gradient_.setZero();
+    log_std_gradient_.setZero();
+    actor_loss_ = actor_.awr_loss(b.s.leftCols(n), b.a.leftCols(n), actor_weight_.head(n).matrix(), actor_gradient_,
+                                  log_std_gradient_);
+    actor_norm_ = adam_step(adam_, actor_adam_, actor_.network().parameters(), actor_gradient_);
+    adam_step(adam_, log_std_adam_, actor_.log_std_parameter(), log_std_gradient_);
+  }
+}
+
+StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
+  const int e = int(qh_.size());
+  const Eigen::Index n = b.size;
+  if (n != config_.batch_size) throw std::invalid_argument("the minibatch must have the configured batch size");
+#pragma omp parallel for schedule(static, 1)
+  for (int task = 0; task < 4 * e + 2; ++task) evaluate_task(task, b);
+
+  // Targets (steps 1, 2, 4, 5, 6), on the values before this step.
+  qh_max_.head(n) = qh_[0].output.head(n);
+  qr_min_.head(n) = qr_[0].output.head(n);
+  qh_target_max_.head(n) = qh_target_out_[0].head(n);
+  qr_target_min_.head(n) = qr_target_out_[0].head(n);
+  for (int k = 1; k < e; ++k) {
+    qh_max_.head(n) = qh_max_.head(n).max(qh_[k].output.head(n));
+    qr_min_.head(n) = qr_min_.head(n).min(qr_[k].output.head(n));
+    qh_target_max_.head(n) = qh_target_max_.head(n).max(qh_target_out_[k].head(n));
+    qr_target_min_.head(n) = qr_target_min_.head(n).min(qr_target_out_[k].head(n));
+  }
+  // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
+  safety_targets(psi_, config_.cost_scale, b.c, v_h_next_, b.not_done, y_h_);
+  const RewardTargetKind kind =
+      config_.reward_target == RewardTargetMode::safety_aware ? RewardTargetKind::safety_aware : RewardTargetKind::standard;
+  reward_targets(kind, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
+  actor_weight_.head(n) = (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
+
+#pragma omp parallel for schedule(static, 1)
+  for (int task = 0; task < 2 * e + 3; ++task) update_task(task, b);
+
+  for (int k = 0; k < e; ++k) {
+    soft_update(qh_target_[k].parameters(), qh_[k].net.parameters(), config_.target_rate);
+    soft_update(qr_target_[k].parameters(), qr_[k].net.parameters(), config_.target_rate);
+  }
+  ++steps_;
+
+  StepMetrics m;
+  if (!with_metrics) return m;
+  for (int k = 0; k < e; ++k) {
+    m.loss_qh += qh_[k].loss / e;
+    m.loss_qr += qr_[k].loss / e;
+    m.grad_qh += qh_[k].gradient_norm / e;
+    m.grad_qr += qr_[k].gradient_norm / e;
+  }
+  m.loss_vh = vh_.loss;
+  m.loss_vr = vr_.loss;
+  m.loss_actor = actor_loss_;
+  m.grad_vh = vh_.gradient_norm;
+  m.grad_vr = vr_.gradient_norm;
+  m.grad_actor = actor_norm_;
+  m.mean_qh = double(qh_max_.head(n).mean());
+  double safe_sum = 0, unsafe_sum = 0;
+  std::size_t safe = 0, unsafe = 0;
+  for (Eigen::Index i = 0; i < n; ++i) {
+    if (qh_max_(i) > 0) unsafe_sum += qr_min_(i), ++unsafe;
+    else safe_sum += qr_min_(i), ++safe;
+  }
+  m.share_qh_positive = double(unsafe) / double(n);
+  m.mean_qr_safe = safe ? safe_sum / double(safe) : std::numeric_limits<double>::quiet_NaN();
+  m.mean_qr_unsafe = unsafe ? unsafe_sum / double(unsafe) : std::numeric_limits<double>::quiet_NaN();
+  return m;
+}
+
+void Agent::safety_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<FloatVector> q_h) {
+  for (std::size_t k = 0; k < qh_.size(); ++k) {
+    const auto out = qh_[k].net.forward(sa).row(0).transpose();
+    q_h = k == 0 ? FloatVector(out) : FloatVector(q_h.cwiseMax(out));
+  }
+}
+
+void Agent::reward_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<FloatVector> q_r) {
+  for (std::size_t k = 0; k < qr_.size(); ++k) {
+    const auto out = qr_[k].net.forward(sa).row(0).transpose();
+    q_r = k == 0 ? FloatVector(out) : FloatVector(q_r.cwiseMin(out));
+  }
+}
+
+namespace {
+void put(std::map<std::string, Eigen::VectorXd>& s, const std::string& name, const FloatVector& v) { s[name] = v.cast<double>(); }
+void put(std::map<std::string, Eigen::VectorXd>& s, const std::string& name, const AdamState<float>& a) {
+  put(s, name + "/adam_m", a.m);
+  put(s, name + "/adam_v", a.v);
+  s[name + "/adam_steps"] = Eigen::VectorXd::Constant(1, double(a.steps));
+}
+void take(const std::map<std::string, Eigen::VectorXd>& s, const std::string& name, FloatVector& v) {
+  const auto it = s.find(name);
+  if (it == s.end()) throw std::invalid_argument("checkpoint lacks " + name);
+  if (it->second.size() != v.size())
+    throw std::invalid_argument(fmt::format("checkpoint's {} has {} values, the network {}", name, it->second.size(), v.size()));
+  v = it->second.cast<float>();
+}
+void take(const std::map<std::string, Eigen::VectorXd>& s, const std::string& name, AdamState<float>& a) {
+  take(s, name + "/adam_m", a.m);
+  take(s, name + "/adam_v", a.v);
+  const auto it = s.find(name + "/adam_steps");
+  if (it == s.end() || it->second.size() != 1) throw std::invalid_argument("checkpoint lacks " + name + "/adam_steps");
+  a.steps = std::int64_t(it->second(0));
+}
+}  // namespace
+
+std::map<std::string, Eigen::VectorXd> Agent::state() const {
+  std::map<std::string, Eigen::VectorXd> s;
+  for (std::size_t k = 0; k < qh_.size(); ++k) {
+    put(s, fmt::format("q_h{}/parameters", k), qh_[k].net.parameters());
+    put(s, fmt::format("q_h{}", k), qh_[k].adam);
+    put(s, fmt::format("q_h{}/target", k), qh_target_[k].parameters());
+    put(s, fmt::format("q_r{}/parameters", k), qr_[k].net.parameters());
+    put(s, fmt::format("q_r{}", k), qr_[k].adam);
+    put(s, fmt::format("q_r{}/target", k), qr_target_[k].parameters());
+  }
+  put(s, "v_h/parameters", vh_.net.parameters());
+  put(s, "v_h", vh_.adam);
+  put(s, "v_r/parameters", vr_.net.parameters());
+  put(s, "v_r", vr_.adam);
+  put(s, "actor/parameters", actor_.network().parameters());
+  put(s, "actor", actor_adam_);
+  put(s, "actor/log_std", actor_.log_std_parameter());
+  put(s, "actor/log_std", log_std_adam_);
+  s["steps"] = Eigen::VectorXd::Constant(1, double(steps_));
+  return s;
+}
+
+void Agent::set_state(const std::map<std::string, Eigen::VectorXd>& s) {
+  for (std::size_t k = 0; k < qh_.size(); ++k) {
+    take(s, fmt::format("q_h{}/parameters", k), qh_[k].net.parameters());
+    take(s, fmt::format("q_h{}", k), qh_[k].adam);
+    take(s, fmt::format("q_h{}/target", k), qh_target_[k].parameters());
+    take(s, fmt::format("q_r{}/parameters", k), qr_[k].net.parameters());
+    take(s, fmt::format("q_r{}", k), qr_[k].adam);
+    take(s, fmt::format("q_r{}/target", k), qr_target_[k].parameters());
+  }
+  take(s, "v_h/parameters", vh_.net.parameters());
+  take(s, "v_h", vh_.adam);
+  take(s, "v_r/parameters", vr_.net.parameters());
+  take(s, "v_r", vr_.adam);
+  take(s, "actor/parameters", actor_.network().parameters());
+  take(s, "actor", actor_adam_);
+  take(s, "actor/log_std", actor_.log_std_parameter());
+  take(s, "actor/log_std", log_std_adam_);
+  const auto it = s.find("steps");
+  if (it == s.end()) throw std::invalid_argument("checkpoint lacks steps");
+  steps_ = std::int64_t(it->second(0));
+}
+
+double Agent::flops_per_step() const {
+  const double n = config_.batch_size;
+  const auto forward = [&](const MlpShape& s) { return 2.0 * double(s.multiply_adds()) * n; };
+  // Backward: the weight gradient of every layer and the input gradient of every layer but the first.
+  const auto backward = [&](const MlpShape& s) {
+    return 2.0 * double(s.multiply_adds()) * n + 2.0 * double(s.multiply_adds() - std::size_t(s.width(0)) * s.inputs) * n;
+  };
+  const MlpShape& critic = qh_[0].net.shape();
+  const MlpShape& value = vh_.net.shape();
+  const MlpShape& actor = actor_.network().shape();
+  const double e = double(qh_.size());
+  return 2 * e * (forward(critic) + backward(critic))  // Q_h and Q_r members
+         + 2 * e * forward(critic)                     // their targets
+         + 2 * (2 * forward(value) + backward(value))  // V_h and V_r at s' and s
+         + forward(actor) + backward(actor);
+}
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,240 @@
+#include "gdcbf/neural/dataset.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+
+#include <H5Cpp.h>
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <unistd.h>
+
+namespace gdcbf::neural {
+namespace {
+
+struct Shape {
+  int rank = 0;
+  hsize_t rows = 0, cols = 1;
+};
+
+Shape shape_of(const H5::DataSet& ds) {
+  const H5::DataSpace space = ds.getSpace();
+  Shape s;
+  s.rank = space.getSimpleExtentNdims();
+  hsize_t dims[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  if (s.rank > 0 && s.rank <= 8) space.getSimpleExtentDims(dims);
+  s.rows = s.rank > 0 ? dims[0] : 1;
+  s.cols = s.rank > 1 ? dims[1] : 1;
+  return s;
+}
+
+H5::DataSet open(const H5::H5File& file, const std::string& path, const char* name) {
+  if (H5Lexists(file.getId(), name, H5P_DEFAULT) <= 0) throw InputError(path, name, "missing (the DSRL layout needs it)");
+  return file.openDataSet(name);
+}
+
+// A [N, width] float matrix, stored transposed (one transition per column); rank 1 counts as width 1.
+FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, const char* name, bool allow_rank1) {
+  const H5::DataSet ds = open(file, path, name);
+  const Shape s = shape_of(ds);
+  if (!(s.rank == 2 || (allow_rank1 && s.rank == 1)))
+    throw InputError(path, name, fmt::format("expected rank 2 [N, dim], got rank {}", s.rank));
+  if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
+    throw InputError(path, name, "expected numbers (float or integer)");
+  FloatMatrix m(Eigen::Index(s.cols), Eigen::Index(s.rows));
+  if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_FLOAT);
+  return m;
+}
+
+FloatVector read_vector(const H5::H5File& file, const std::string& path, const char* name) {
+  const H5::DataSet ds = open(file, path, name);
+  const Shape s = shape_of(ds);
+  if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
+    throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
+  if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
+    throw InputError(path, name, "expected numbers (float or integer)");
+  FloatVector v(Eigen::Index(s.rows));
+  if (v.size() > 0) ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
+  return v;
+}
+
+// Flags as numbers or as h5py's booleans (an enum over a one-byte integer).
+std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& path, const char* name) {
+  const H5::DataSet ds = open(file, path, name);
+  const Shape s = shape_of(ds);
+  if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
+    throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
+  std::vector<std::uint8_t> flags(s.rows);
+  std::vector<double> values(s.rows);
+  if (ds.getTypeClass() == H5T_ENUM) {
+    const H5::DataType type = ds.getDataType();
+    if (type.getSize() != 1) throw InputError(path, name, "an enum flag must be one byte (h5py's bool)");
+    std::vector<std::int8_t> raw(s.rows);
+    if (!raw.empty()) ds.read(raw.data(), type);
+    std::copy(raw.begin(), raw.end(), values.begin());
+  } else if (ds.getTypeClass() == H5T_FLOAT || ds.getTypeClass() == H5T_INTEGER) {
+    if (!values.empty()) ds.read(values.data(), H5::PredType::NATIVE_DOUBLE);
+  } else {
+    throw InputError(path, name, "expected 0/1 flags");
+  }
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (values[i] != 0.0 && values[i] != 1.0)
+      throw InputError(path, name, fmt::format("element {} is {}, expected 0 or 1", i, values[i]));
+    flags[i] = values[i] != 0.0;
+  }
+  return flags;
+}
+
+template <class M>
+void check_finite(const M& m, const std::string& path, const char* name) {
+  for (Eigen::Index j = 0; j < m.cols(); ++j)
+    for (Eigen::Index i = 0; i < m.rows(); ++i)
+      if (!std::isfinite(m(i, j))) {
+        const std::string where = m.cols() == 1 ? fmt::format("element {}", i) : fmt::format("row {}, column {}", j, i);
+        throw InputError(path, name, fmt::format("{} is {}", where, m(i, j)));
+      }
+}
+
+void write_matrix(H5::H5File& file, const char* name, const FloatMatrix& m, bool as_vector) {
+  hsize_t dims[2] = {hsize_t(m.cols()), hsize_t(m.rows())};
+  const H5::DataSpace space(as_vector ? 1 : 2, dims);
+  H5::DataSet ds = file.createDataSet(name, H5::PredType::IEEE_F32LE, space);
+  if (m.size() > 0) ds.write(m.data(), H5::PredType::NATIVE_FLOAT);
+}
+
+void write_flags(H5::H5File& file, const char* name, const std::vector<std::uint8_t>& flags) {
+  hsize_t dims[1] = {hsize_t(flags.size())};
+  const H5::DataSpace space(1, dims);
+  H5::DataSet ds = file.createDataSet(name, H5::PredType::STD_U8LE, space);
+  if (!flags.empty()) ds.write(flags.data(), H5::PredType::NATIVE_UINT8);
+}
+
+}  // namespace
+
+void validate(const Dataset& d) {
+  const std::size_t n = d.size();
+  const auto length = [&](const char* name, std::size_t got) {
+    if (got != n) throw InputError(d.source, name, fmt::format("has {} transitions, rewards has {}", got, n));
+  };
+  length("observations", std::size_t(d.observations.cols()));
+  length("next_observations", std::size_t(d.next_observations.cols()));
+  length("actions", std::size_t(d.actions.cols()));
+  length("costs", std::size_t(d.costs.size()));
+  length("terminals", d.terminals.size());
+  length("timeouts", d.timeouts.size());
+  if (d.next_observations.rows() != d.observations.rows())
+    throw InputError(d.source, "next_observations",
+                     fmt::format("has {} features, observations {}", d.next_observations.rows(), d.observations.rows()));
+  if (n == 0) throw InputError(d.source, "rewards", "the dataset has no transitions");
+  if (d.observations.rows() == 0) throw InputError(d.source, "observations", "has no features");
+  if (d.actions.rows() == 0) throw InputError(d.source, "actions", "has no dimensions");
+  check_finite(d.observations, d.source, "observations");
+  check_finite(d.next_observations, d.source, "next_observations");
+  check_finite(d.actions, d.source, "actions");
+  check_finite(d.rewards, d.source, "rewards");
+  check_finite(d.costs, d.source, "costs");
+  for (Eigen::Index i = 0; i < d.costs.size(); ++i)
+    if (d.costs(i) < 0) throw InputError(d.source, "costs", fmt::format("element {} is {}, costs must be >= 0", i, d.costs(i)));
+}
+
+Dataset read_dataset(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  Dataset d;
+  d.source = path;
+  try {
+    H5::Exception::dontPrint();
+    const H5::H5File file(path, H5F_ACC_RDONLY);
+    d.observations = read_matrix(file, path, "observations", false);
+    d.next_observations = read_matrix(file, path, "next_observations", false);
+    d.actions = read_matrix(file, path, "actions", true);
+    d.rewards = read_vector(file, path, "rewards");
+    d.costs = read_vector(file, path, "costs");
+    d.terminals = read_flags(file, path, "terminals");
+    d.timeouts = read_flags(file, path, "timeouts");
+    const H5::Group root = file.openGroup("/");
+    for (int i = 0; i < root.getNumAttrs(); ++i) {
+      const H5::Attribute attribute = root.openAttribute(unsigned(i));
+      if (attribute.getTypeClass() != H5T_STRING) continue;
+      std::string value;
+      attribute.read(attribute.getStrType(), value);
+      d.attributes[attribute.getName()] = value;
+    }
+  } catch (const H5::Exception& e) {
+    throw InputError(path, "", fmt::format("not a readable HDF5 file ({})", e.getDetailMsg()));
+  }
+  validate(d);
+  return d;
+}
+
+void write_dataset(const Dataset& d, const std::string& path) {
+  validate(d);
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  try {
+    H5::Exception::dontPrint();
+    H5::H5File file(temporary, H5F_ACC_TRUNC);
+    write_matrix(file, "observations", d.observations, false);
+    write_matrix(file, "next_observations", d.next_observations, false);
+    write_matrix(file, "actions", d.actions, false);
+    write_matrix(file, "rewards", d.rewards, true);
+    write_matrix(file, "costs", d.costs, true);
+    write_flags(file, "terminals", d.terminals);
+    write_flags(file, "timeouts", d.timeouts);
+    const H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
+    const H5::DataSpace scalar(H5S_SCALAR);
+    for (const auto& [key, value] : d.attributes) file.createAttribute(key, text, scalar).write(text, value);
+    file.close();
+  } catch (const H5::Exception& e) {
+    std::remove(temporary.c_str());
+    throw InputError(path, "", fmt::format("cannot write ({})", e.getDetailMsg()));
+  }
+  std::filesystem::rename(temporary, path);
+}
+
+DatasetStatistics dataset_statistics(const Dataset& d) {
+  DatasetStatistics s;
+  const std::size_t n = d.size();
+  s.reward_min = d.rewards.minCoeff();
+  s.reward_max = d.rewards.maxCoeff();
+  std::size_t unsafe = 0, begin = 0;
+  Episode e;
+  for (std::size_t i = 0; i < n; ++i) {
+    e.reward_return += d.rewards(Eigen::Index(i));
+    e.cost_return += d.costs(Eigen::Index(i));
+    unsafe += d.costs(Eigen::Index(i)) > 0;
+    if (d.terminals[i] || d.timeouts[i] || i + 1 == n) {
+      e.begin = begin;
+      e.end = i + 1;
+      e.terminal = d.terminals[i];
+      s.episodes.push_back(e);
+      e = Episode{};
+      begin = i + 1;
+    }
+  }
+  s.return_min = s.return_max = s.episodes.front().reward_return;
+  for (const auto& ep : s.episodes) {
+    s.return_min = std::min(s.return_min, ep.reward_return);
+    s.return_max = std::max(s.return_max, ep.reward_return);
+    s.cost_return_max = std::max(s.cost_return_max, ep.cost_return);
+  }
+  s.unsafe_share = double(unsafe) / double(n);
+  return s;
+}
+
+void Normalizer::apply(Eigen::Ref<FloatMatrix> x) const {
+  if (!enabled()) return;
+  x = ((x.colwise() - mean).array().colwise() / std.array()).matrix();
+}
+
+Normalizer fit_normalizer(const Dataset& d) {
+  Normalizer z;
+  const Eigen::VectorXd mean = d.observations.cast<double>().rowwise().mean();
+  const Eigen::VectorXd var =
+      (d.observations.cast<double>().colwise() - mean).array().square().rowwise().mean().matrix();
+  z.mean = mean.cast<float>();
+  z.std = var.array().sqrt().max(1e-3).matrix().cast<float>();
+  return z;
+}
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,153 @@
+#include "gdcbf/neural/mlp.hpp"
+
+#include <cassert>
+#include <cmath>
+#include <stdexcept>
+
+namespace gdcbf::neural {
+
+std::string_view to_string(Activation a) {
+  switch (a) {
+    case Activation::relu: return "relu";
+    case Activation::tanh: return "tanh";
+    case Activation::identity: return "identity";
+  }
+  return "?";
+}
+
+Activation parse_activation(std::string_view text) {
+  if (text == "relu") return Activation::relu;
+  if (text == "tanh") return Activation::tanh;
+  if (text == "identity" || text == "linear") return Activation::identity;
+  throw std::invalid_argument("unknown activation '" + std::string(text) + "' (relu, tanh, identity)");
+}
+
+int MlpShape::width(std::size_t layer) const { return layer < hidden.size() ? hidden[layer] : outputs; }
+int MlpShape::fan_in(std::size_t layer) const { return layer == 0 ? inputs : hidden[layer - 1]; }
+
+std::size_t MlpShape::num_parameters() const {
+  std::size_t n = 0;
+  for (std::size_t l = 0; l < num_layers(); ++l) n += std::size_t(width(l)) * (fan_in(l) + 1);
+  return n;
+}
+
+std::size_t MlpShape::multiply_adds() const {
+  std::size_t n = 0;
+  for (std::size_t l = 0; l < num_layers(); ++l) n += std::size_t(width(l)) * fan_in(l);
+  return n;
+}
+
+namespace {
+
+template <class S, class Z, class A>
+void activate(Activation f, const Z& z, A&& a) {
+  switch (f) {
+    case Activation::relu: a = z.array().max(S(0)).matrix(); return;
+    case Activation::tanh: a = z.array().tanh().matrix(); return;
+    case Activation::identity: a = z; return;
+  }
+}
+
+// delta *= f'(z), with a = f(z) at hand (tanh' = 1 - a^2).
+template <class S, class D, class Z, class A>
+void multiply_derivative(Activation f, D&& delta, const Z& z, const A& a) {
+  switch (f) {
+    case Activation::relu: delta.array() *= (z.array() > S(0)).template cast<S>(); return;
+    case Activation::tanh: delta.array() *= S(1) - a.array().square(); return;
+    case Activation::identity: return;
+  }
+}
+
+}  // namespace
+
+template <class S>
+Mlp<S>::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(max_batch) {
+  if (shape.inputs < 1 || shape.outputs < 1 || max_batch < 1) throw std::invalid_argument("empty network");
+  for (int w : shape.hidden)
+    if (w < 1) throw std::invalid_argument("a hidden layer needs at least one unit");
+  parameters_.setZero(Eigen::Index(shape.num_parameters()));
+  std::size_t offset = 0;
+  for (std::size_t l = 0; l < shape.num_layers(); ++l) {
+    offset_.push_back(offset);
+    offset += std::size_t(shape.width(l)) * (shape.fan_in(l) + 1);
+    z_.emplace_back(shape.width(l), max_batch);
+    a_.emplace_back(shape.width(l), max_batch);
+    delta_.emplace_back(shape.width(l), max_batch);
+  }
+  input_.resize(shape.inputs, max_batch);
+}
+
+template <class S>
+void Mlp<S>::initialize(std::mt19937_64& rng) {
+  for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
+    const double bound = 1.0 / std::sqrt(double(shape_.fan_in(l)));
+    std::uniform_real_distribution<double> u(-bound, bound);
+    auto w = weight(l);
+    for (Eigen::Index j = 0; j < w.cols(); ++j)
+      for (Eigen::Index i = 0; i < w.rows(); ++i) w(i, j) = S(u(rng));
+    auto b = bias(l);
+    for (Eigen::Index i = 0; i < b.size(); ++i) b(i) = S(u(rng));
+  }
+}
+
+template <class S>
+Eigen::Map<Matrix<S>> Mlp<S>::weight(std::size_t l) {
+  return {parameters_.data() + offset_[l], shape_.width(l), shape_.fan_in(l)};
+}
+template <class S>
+Eigen::Map<Vector<S>> Mlp<S>::bias(std::size_t l) {
+  return {parameters_.data() + offset_[l] + std::size_t(shape_.width(l)) * shape_.fan_in(l), shape_.width(l)};
+}
+template <class S>
+Eigen::Map<const Matrix<S>> Mlp<S>::weight(std::size_t l) const {
+  return {parameters_.data() + offset_[l], shape_.width(l), shape_.fan_in(l)};
+}
+template <class S>
+Eigen::Map<const Vector<S>> Mlp<S>::bias(std::size_t l) const {
+  return {parameters_.data() + offset_[l] + std::size_t(shape_.width(l)) * shape_.fan_in(l), shape_.width(l)};
+}
+
+template <class S>
+Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(const Eigen::Ref<const Matrix<S>>& x) {
+  const Eigen::Index n = x.cols();
+  if (x.rows() != shape_.inputs || n > max_batch_ || n < 1) throw std::invalid_argument("forward: wrong input shape");
+  batch_ = int(n);
+  input_.leftCols(n) = x;
+  for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
+    auto z = z_[l].leftCols(n);
+    if (l == 0) z.noalias() = weight(l) * input_.leftCols(n);
+    else z.noalias() = weight(l) * a_[l - 1].leftCols(n);
+    z.colwise() += bias(l);
+    const bool last = l + 1 == shape_.num_layers();
+    activate<S>(last ? shape_.output_activation : shape_.hidden_activation, z, a_[l].leftCols(n));
+  }
+  return a_.back().leftCols(n);
+}
+
+template <class S>
+void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradient, Matrix<S>* d_input) {
+  const Eigen::Index n = batch_;
+  assert(d_out.rows() == shape_.outputs && d_out.cols() == n);
+  assert(gradient.size() == parameters_.size());
+  const std::size_t layers = shape_.num_layers();
+  delta_[layers - 1].leftCols(n) = d_out;
+  for (std::size_t l = layers; l-- > 0;) {
+    auto delta = delta_[l].leftCols(n);
+    const bool last = l + 1 == layers;
+    multiply_derivative<S>(last ? shape_.output_activation : shape_.hidden_activation, delta, z_[l].leftCols(n),
+                           a_[l].leftCols(n));
+    Eigen::Map<Matrix<S>> grad_w(gradient.data() + offset_[l], shape_.width(l), shape_.fan_in(l));
+    Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(shape_.width(l)) * shape_.fan_in(l),
+                                 shape_.width(l));
+    if (l == 0) grad_w.noalias() += delta * input_.leftCols(n).transpose();
+    else grad_w.noalias() += delta * a_[l - 1].leftCols(n).transpose();
+    grad_b.noalias() += delta.rowwise().sum();
+    if (l > 0) delta_[l - 1].leftCols(n).noalias() = weight(l).transpose() * delta;
+    else if (d_input) d_input->leftCols(n).noalias() = weight(0).transpose() * delta;
+  }
+}
+
+template class Mlp<float>;
+template class Mlp<double>;
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,153 @@
+#include "gdcbf/neural/trainer.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+namespace gdcbf::neural {
+
+std::string run_checkpoint_path(const std::string& run_dir) { return run_dir + "/checkpoint.h5"; }
+std::string run_metrics_path(const std::string& run_dir) { return run_dir + "/metrics.csv"; }
+std::string run_config_path(const std::string& run_dir) { return run_dir + "/config.json"; }
+
+namespace {
+
+constexpr const char* metrics_header =
+    "step,loss_qh,loss_vh,loss_qr,loss_vr,loss_actor,mean_qh,share_qh_positive,mean_qr_safe,mean_qr_unsafe,"
+    "leakage_gap,grad_qh,grad_vh,grad_qr,grad_vr,grad_actor";
+
+std::string metrics_row(std::int64_t step, const StepMetrics& m) {
+  return fmt::format("{},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g},{:.9g}",
+                     step, m.loss_qh, m.loss_vh, m.loss_qr, m.loss_vr, m.loss_actor, m.mean_qh, m.share_qh_positive,
+                     m.mean_qr_safe, m.mean_qr_unsafe, m.mean_qr_unsafe - m.mean_qr_safe, m.grad_qh, m.grad_vh,
+                     m.grad_qr, m.grad_vr, m.grad_actor);
+}
+
+// Keeps the header and the rows up to `step` (rows after the last checkpoint are redone on resume).
+void truncate_metrics(const std::string& path, std::int64_t step) {
+  std::vector<std::string> kept{metrics_header};
+  if (std::ifstream in(path); in) {
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) {
+      if (line.empty()) continue;
+      if (std::stoll(line.substr(0, line.find(','))) <= step) kept.push_back(line);
+    }
+  }
+  std::ofstream out(path, std::ios::trunc);
+  for (const auto& line : kept) out << line << '\n';
+}
+
+Checkpoint make_checkpoint(const Agent& agent, const AgentConfig& config, const TrainingData& data,
+                           const std::mt19937_64& rng, const std::string& data_path) {
+  Checkpoint c;
+  c.arrays = agent.state();
+  if (data.normalizer.enabled()) {
+    c.arrays["normalizer/mean"] = data.normalizer.mean.cast<double>();
+    c.arrays["normalizer/std"] = data.normalizer.std.cast<double>();
+  }
+  std::ostringstream state;
+  state << rng;
+  c.text["format"] = "gdcbf-checkpoint/1";
+  c.text["config"] = config_to_json(config);
+  c.text["sampler"] = state.str();
+  c.text["data"] = data_path;
+  c.text["r_min"] = fmt::format("{:.17g}", agent.r_min());
+  c.text["observation_size"] = std::to_string(agent.observation_size());
+  c.text["action_size"] = std::to_string(agent.action_size());
+  return c;
+}
+
+const std::string& text_of(const Checkpoint& c, const std::string& path, const char* key) {
+  const auto it = c.text.find(key);
+  if (it == c.text.end()) throw InputError(path, key, "missing from the checkpoint");
+  return it->second;
+}
+
+}  // namespace
+
+TrainResult train(const TrainOptions& o) {
+  const auto start = std::chrono::steady_clock::now();
+  std::filesystem::create_directories(o.run_dir);
+  const std::string checkpoint_path = run_checkpoint_path(o.run_dir);
+  AgentConfig config = o.config;
+  std::string data_path = o.data_path;
+  Checkpoint resumed;
+  if (o.resume) {
+    resumed = read_checkpoint(checkpoint_path);
+    config = config_from_json(text_of(resumed, checkpoint_path, "config"));
+    if (data_path.empty()) data_path = text_of(resumed, checkpoint_path, "data");
+  }
+  const Dataset data = read_dataset(data_path);
+  const TrainingData training = prepare_training_data(data, config);
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+
+  Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
+  std::mt19937_64 rng(config.seed ^ 0x9e3779b97f4a7c15ull);  // the sampler's own stream
+  if (o.resume) {
+    try {
+      agent.set_state(resumed.arrays);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(checkpoint_path, "", e.what());
+    }
+    std::istringstream(text_of(resumed, checkpoint_path, "sampler")) >> rng;
+    truncate_metrics(run_metrics_path(o.run_dir), agent.steps());
+  } else {
+    agent.initialize();
+    std::ofstream(run_config_path(o.run_dir)) << config_to_json(config) << '\n';
+    std::ofstream(run_metrics_path(o.run_dir), std::ios::trunc) << metrics_header << '\n';
+  }
+
+  std::ofstream metrics(run_metrics_path(o.run_dir), std::ios::app);
+  Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
+  TrainResult result;
+  const auto save = [&] { write_checkpoint(make_checkpoint(agent, config, training, rng, data_path), checkpoint_path); };
+  while (agent.steps() < o.steps) {
+    sample_minibatch(training, rng, batch);
+    const bool record = o.metrics_every > 0 && (agent.steps() + 1) % o.metrics_every == 0;
+    const StepMetrics m = agent.train_step(batch, record);
+    if (record) {
+      metrics << metrics_row(agent.steps(), m) << '\n' << std::flush;
+      result.last = m;
+    }
+    if (o.checkpoint_every > 0 && agent.steps() % o.checkpoint_every == 0 && agent.steps() < o.steps) save();
+    if (o.on_step && !o.on_step(agent.steps(), o.steps)) {
+      result.interrupted = true;
+      break;
+    }
+  }
+  save();
+  result.steps_done = agent.steps();
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+LoadedRun load_run(const std::string& run_dir, int batch_size) {
+  const std::string path = run_checkpoint_path(run_dir);
+  const Checkpoint c = read_checkpoint(path);
+  LoadedRun run;
+  run.config = config_from_json(text_of(c, path, "config"));
+  if (batch_size > 0) run.config.batch_size = batch_size;
+  run.data_path = text_of(c, path, "data");
+  const int obs = std::stoi(text_of(c, path, "observation_size"));
+  const int act = std::stoi(text_of(c, path, "action_size"));
+  run.agent = std::make_unique<Agent>(run.config, obs, act, std::stod(text_of(c, path, "r_min")));
+  try {
+    run.agent->set_state(c.arrays);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(path, "", e.what());
+  }
+  if (const auto it = c.arrays.find("normalizer/mean"); it != c.arrays.end()) {
+    run.normalizer.mean = it->second.cast<float>();
+    run.normalizer.std = c.arrays.at("normalizer/std").cast<float>();
+  }
+  return run;
+}
+
+}  // namespace gdcbf::neural

@@ -1,0 +1,225 @@
+// Networks against finite differences in double: every activation, the input gradient, every loss
+// through a network, the Gaussian actor's AWR loss (network and log std), Adam against its formula,
+// soft updates, the initialisation's bounds, and a tiny regression that must be learnt.
+#include "support/property.hpp"
+
+#include "gdcbf/core/losses.hpp"
+#include "gdcbf/neural/adam.hpp"
+#include "gdcbf/neural/gaussian_actor.hpp"
+#include "gdcbf/neural/mlp.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <functional>
+
+using namespace gdcbf;
+using namespace gdcbf::neural;
+
+namespace {
+
+using MatrixD = Matrix<double>;
+using VectorD = Vector<double>;
+
+// Central differences of f over every parameter; the largest error relative to 1 + |analytic|.
+double worst_gradient_error(VectorD& theta, const VectorD& analytic, const std::function<double()>& f) {
+  double worst = 0;
+  for (Eigen::Index i = 0; i < theta.size(); ++i) {
+    const double saved = theta(i), h = 1e-6 * (1 + std::abs(saved));
+    theta(i) = saved + h;
+    const double up = f();
+    theta(i) = saved - h;
+    const double down = f();
+    theta(i) = saved;
+    worst = std::max(worst, std::abs((up - down) / (2 * h) - analytic(i)) / (1 + std::abs(analytic(i))));
+  }
+  return worst;
+}
+
+MatrixD random_matrix(std::mt19937_64& rng, Eigen::Index rows, Eigen::Index cols) {
+  std::normal_distribution<double> normal(0.0, 1.0);
+  MatrixD m(rows, cols);
+  for (Eigen::Index j = 0; j < cols; ++j)
+    for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = normal(rng);
+  return m;
+}
+
+// L = sum_ij target_ij * out_ij + 0.5 out_ij^2: a loss whose gradient d_out = target + out is known.
+double probe_loss(Mlp<double>& net, const MatrixD& x, const MatrixD& target) {
+  const MatrixD out = net.forward(x);
+  return (target.array() * out.array() + 0.5 * out.array().square()).sum();
+}
+
+}  // namespace
+
+TEST_CASE("MLP gradients match central differences for every activation, in double, tolerance 1e-6") {
+  std::mt19937_64 rng(7);
+  for (const Activation hidden : {Activation::relu, Activation::tanh, Activation::identity}) {
+    for (const Activation output : {Activation::identity, Activation::tanh}) {
+      Mlp<double> net(MlpShape{5, {7, 6}, 3, hidden, output}, 9);
+      net.initialize(rng);
+      const MatrixD x = random_matrix(rng, 5, 9), target = random_matrix(rng, 3, 9);
+      const MatrixD out = net.forward(x);
+      VectorD gradient = VectorD::Zero(net.parameters().size());
+      MatrixD d_input(5, 9);
+      net.backward(target + out, gradient, &d_input);
+      INFO("hidden " << to_string(hidden) << ", output " << to_string(output));
+      CHECK(worst_gradient_error(net.parameters(), gradient, [&] { return probe_loss(net, x, target); }) < 1e-6);
+      // The input gradient the same way.
+      MatrixD xs = x;
+      VectorD flat = Eigen::Map<VectorD>(xs.data(), xs.size());
+      const VectorD analytic = Eigen::Map<const VectorD>(d_input.data(), d_input.size());
+      const double err = worst_gradient_error(flat, analytic, [&] {
+        Eigen::Map<VectorD>(xs.data(), xs.size()) = flat;
+        return probe_loss(net, xs, target);
+      });
+      CHECK(err < 1e-6);
+    }
+  }
+}
+
+TEST_CASE("backward adds to the gradient, so ensembles and repeated passes accumulate") {
+  std::mt19937_64 rng(3);
+  Mlp<double> net(MlpShape{3, {4}, 1}, 5);
+  net.initialize(rng);
+  const MatrixD x = random_matrix(rng, 3, 5), d = random_matrix(rng, 1, 5);
+  VectorD once = VectorD::Zero(net.parameters().size()), twice = once;
+  net.forward(x);
+  net.backward(d, once);
+  net.backward(d, twice);
+  net.backward(d, twice);
+  CHECK((twice - 2 * once).norm() <= 1e-12 * (1 + once.norm()));
+}
+
+TEST_CASE("every regression loss through a network has the gradient of its mean") {
+  std::mt19937_64 rng(11);
+  Mlp<double> net(MlpShape{4, {8}, 1}, 12);
+  net.initialize(rng);
+  const MatrixD x = random_matrix(rng, 4, 12);
+  const Eigen::ArrayXd y = random_matrix(rng, 12, 1).array();
+  const auto check_loss = [&](const auto& loss) {
+    const auto mean_loss = [&] {
+      const Eigen::ArrayXd u = y - net.forward(x).row(0).transpose().array();
+      return double(loss.value(u).mean());
+    };
+    const Eigen::ArrayXd u = y - net.forward(x).row(0).transpose().array();
+    const MatrixD d_out = (loss.derivative(u) * (-1.0 / 12)).matrix().transpose();
+    VectorD gradient = VectorD::Zero(net.parameters().size());
+    net.backward(d_out, gradient);
+    INFO(loss.name());
+    // Kinks (absolute, pinball at u = 0) are measure-zero for these random residuals.
+    CHECK(worst_gradient_error(net.parameters(), gradient, mean_loss) < 1e-6);
+  };
+  check_loss(SquaredLoss{});
+  check_loss(AbsoluteLoss{});
+  check_loss(HuberLoss{0.5});
+  check_loss(ExpectileLoss{0.15});
+  check_loss(PinballLoss{0.6});
+  check_loss(GumbelLoss{2.0});
+}
+
+TEST_CASE("the Gaussian actor's AWR loss has the right gradient for the network and the log std") {
+  std::mt19937_64 rng(5);
+  GaussianActor<double> actor(6, 2, {8, 8}, Activation::relu, 10);
+  actor.initialize(rng);
+  actor.log_std_parameter() << -0.3, 0.4;
+  const MatrixD s = random_matrix(rng, 6, 10);
+  const MatrixD a = random_matrix(rng, 2, 10).array().tanh().matrix();
+  const VectorD w = random_matrix(rng, 10, 1).array().exp().matrix();
+  VectorD g_net = VectorD::Zero(actor.network().parameters().size()), g_std = VectorD::Zero(2);
+  const double loss = actor.awr_loss(s, a, w, g_net, g_std);
+  const auto f = [&] {
+    VectorD dn = VectorD::Zero(actor.network().parameters().size()), ds = VectorD::Zero(2);
+    return actor.awr_loss(s, a, w, dn, ds);
+  };
+  CHECK(loss == doctest::Approx(f()).epsilon(1e-12));
+  CHECK(worst_gradient_error(actor.network().parameters(), g_net, f) < 1e-6);
+  CHECK(worst_gradient_error(actor.log_std_parameter(), g_std, f) < 1e-6);
+  // The loss is -mean(w log pi): check log pi against the Gaussian density directly.
+  const VectorD lp = actor.log_prob(s, a);
+  const MatrixD mean = actor.mean(s).leftCols(10);
+  double expected = 0;
+  for (int i = 0; i < 2; ++i) {
+    const double sd = std::exp(actor.log_std()(i));
+    expected += -0.5 * std::pow((a(i, 0) - mean(i, 0)) / sd, 2) - std::log(sd) - 0.5 * std::log(2 * M_PI);
+  }
+  CHECK(lp(0) == doctest::Approx(expected).epsilon(1e-12));
+}
+
+TEST_CASE("the log std is clipped to [-20, 2] and passes no gradient outside") {
+  std::mt19937_64 rng(1);
+  GaussianActor<double> actor(3, 2, {4}, Activation::relu, 4);
+  actor.initialize(rng);
+  actor.log_std_parameter() << -25.0, 3.0;
+  CHECK(actor.log_std()(0) == -20.0);
+  CHECK(actor.log_std()(1) == 2.0);
+  VectorD g_net = VectorD::Zero(actor.network().parameters().size()), g_std = VectorD::Zero(2);
+  actor.awr_loss(random_matrix(rng, 3, 4), MatrixD::Zero(2, 4), VectorD::Ones(4), g_net, g_std);
+  CHECK(g_std.norm() == 0.0);
+}
+
+TEST_CASE("Adam follows its bias-corrected formula; clipping bounds the gradient norm; soft updates average") {
+  AdamOptions o;
+  o.learning_rate = 0.1;
+  AdamState<double> state;
+  state.reset(2);
+  VectorD theta(2), g(2);
+  theta << 1.0, -2.0;
+  g << 0.5, -3.0;
+  VectorD expected = theta;
+  VectorD m = VectorD::Zero(2), v = VectorD::Zero(2);
+  for (int t = 1; t <= 3; ++t) {
+    VectorD gt = g * t;
+    m = 0.9 * m + 0.1 * gt;
+    v = 0.999 * v + 0.001 * gt.cwiseAbs2();
+    const VectorD m_hat = m / (1 - std::pow(0.9, t)), v_hat = v / (1 - std::pow(0.999, t));
+    expected.array() -= 0.1 * m_hat.array() / (v_hat.array().sqrt() + 1e-8);
+    adam_step(o, state, theta, gt);
+  }
+  CHECK((theta - expected).norm() < 1e-12);
+  o.max_gradient_norm = 1.0;
+  VectorD big(2);
+  big << 30.0, 40.0;
+  CHECK(adam_step(o, state, theta, big) == doctest::Approx(50.0));
+  CHECK(big.norm() == doctest::Approx(1.0));
+  VectorD target(2), online(2);
+  target << 1.0, 1.0;
+  online << 3.0, -1.0;
+  soft_update(target, online, 0.25);
+  CHECK(target(0) == doctest::Approx(1.5));
+  CHECK(target(1) == doctest::Approx(0.5));
+}
+
+TEST_CASE("initialisation follows PyTorch's nn.Linear: uniform in +-1/sqrt(fan_in), seeded") {
+  std::mt19937_64 a(42), b(42);
+  Mlp<float> one(MlpShape{16, {64}, 1}, 1), two(MlpShape{16, {64}, 1}, 1);
+  one.initialize(a);
+  two.initialize(b);
+  CHECK(one.parameters() == two.parameters());
+  CHECK(one.weight(0).cwiseAbs().maxCoeff() <= 0.25f);
+  CHECK(one.weight(0).cwiseAbs().maxCoeff() > 0.24f);
+  CHECK(one.weight(1).cwiseAbs().maxCoeff() <= 0.125f);
+}
+
+TEST_CASE("a small network learns a 1-D regression (sin on [-2, 2]) to mean squared error below 1e-3") {
+  std::mt19937_64 rng(9);
+  Mlp<float> net(MlpShape{1, {32, 32}, 1, Activation::tanh}, 64);
+  net.initialize(rng);
+  Matrix<float> x(1, 64);
+  for (int i = 0; i < 64; ++i) x(0, i) = -2.0f + 4.0f * float(i) / 63.0f;
+  const Eigen::ArrayXf y = x.row(0).array().sin().transpose();
+  AdamOptions o;
+  o.learning_rate = 3e-3;
+  AdamState<float> state;
+  state.reset(net.parameters().size());
+  Vector<float> gradient(net.parameters().size());
+  double mse = 1;
+  for (int step = 0; step < 3000; ++step) {
+    const Eigen::ArrayXf u = y - net.forward(x).row(0).transpose().array();
+    mse = double(u.square().mean());
+    gradient.setZero();
+    net.backward((u * (-2.0f / 64)).matrix().transpose(), gradient);
+    adam_step(o, state, net.parameters(), gradient);
+  }
+  CHECK(mse < 1e-3);
+}
