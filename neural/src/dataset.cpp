@@ -98,7 +98,7 @@ void check_finite(const M& m, const std::string& path, const char* name) {
 }
 
 void write_matrix(H5::H5File& file, const char* name, const FloatMatrix& m, bool as_vector) {
-  hsize_t dims[2] = {hsize_t(m.cols()), hsize_t(m.rows())};
+  hsize_t dims[2] = {as_vector ? hsize_t(m.size()) : hsize_t(m.cols()), hsize_t(m.rows())};
   const H5::DataSpace space(as_vector ? 1 : 2, dims);
   H5::DataSet ds = file.createDataSet(name, H5::PredType::IEEE_F32LE, space);
   if (m.size() > 0) ds.write(m.data(), H5::PredType::NATIVE_FLOAT);
@@ -114,12 +114,12 @@ void write_flags(H5::H5File& file, const char* name, const std::vector<std::uint
 }  // namespace
 
 void validate(const Dataset& d) {
-  const std::size_t n = d.size();
+  const std::size_t n = std::size_t(d.observations.cols());
   const auto length = [&](const char* name, std::size_t got) {
-    if (got != n) throw InputError(d.source, name, fmt::format("has {} transitions, rewards has {}", got, n));
+    if (got != n) throw InputError(d.source, name, fmt::format("has {} transitions, observations has {}", got, n));
   };
-  length("observations", std::size_t(d.observations.cols()));
   length("next_observations", std::size_t(d.next_observations.cols()));
+  length("rewards", std::size_t(d.rewards.size()));
   length("actions", std::size_t(d.actions.cols()));
   length("costs", std::size_t(d.costs.size()));
   length("terminals", d.terminals.size());
@@ -127,7 +127,7 @@ void validate(const Dataset& d) {
   if (d.next_observations.rows() != d.observations.rows())
     throw InputError(d.source, "next_observations",
                      fmt::format("has {} features, observations {}", d.next_observations.rows(), d.observations.rows()));
-  if (n == 0) throw InputError(d.source, "rewards", "the dataset has no transitions");
+  if (n == 0) throw InputError(d.source, "observations", "the dataset has no transitions");
   if (d.observations.rows() == 0) throw InputError(d.source, "observations", "has no features");
   if (d.actions.rows() == 0) throw InputError(d.source, "actions", "has no dimensions");
   check_finite(d.observations, d.source, "observations");

@@ -37,7 +37,34 @@ std::size_t MlpShape::multiply_adds() const {
   return n;
 }
 
+// One persistent packing workspace per product of each layer: forward W A, weight gradient delta A^T,
+// input gradient W^T delta. Built for the largest batch; smaller batches use the same blocks.
+template <class S>
+struct GemmWorkspace {
+  using Blocking = Eigen::internal::gemm_blocking_space<Eigen::ColMajor, S, S, Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic, 1, false>;
+  std::vector<std::unique_ptr<Blocking>> forward, weight, input;
+
+  GemmWorkspace(const MlpShape& shape, int batch) {
+    for (std::size_t l = 0; l < shape.num_layers(); ++l) {
+      const Eigen::Index w = shape.width(l), f = shape.fan_in(l);
+      forward.push_back(std::make_unique<Blocking>(w, batch, f, 1, true));
+      weight.push_back(std::make_unique<Blocking>(w, f, batch, 1, true));
+      input.push_back(std::make_unique<Blocking>(f, batch, w, 1, true));
+      for (auto* b : {forward.back().get(), weight.back().get(), input.back().get()}) b->allocateAll();
+    }
+  }
+};
+
 namespace {
+
+// C (m x n, column-major, leading dimension ldc) += op(A) op(B), op given by the storage orders: a
+// column-major matrix read as row-major is its transpose.
+template <int LhsOrder, int RhsOrder, class S, class Blocking>
+void multiply_add(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda, const S* b, Eigen::Index ldb,
+                  S* c, Eigen::Index ldc, Blocking& blocking) {
+  Eigen::internal::general_matrix_matrix_product<Eigen::Index, S, LhsOrder, false, S, RhsOrder, false, Eigen::ColMajor, 1>::run(
+      m, n, k, a, lda, b, ldb, c, 1, ldc, S(1), blocking, nullptr);
+}
 
 template <class S, class Z, class A>
 void activate(Activation f, const Z& z, A&& a) {
@@ -61,6 +88,25 @@ void multiply_derivative(Activation f, D&& delta, const Z& z, const A& a) {
 }  // namespace
 
 template <class S>
+Mlp<S>::Mlp() = default;
+template <class S>
+Mlp<S>::~Mlp() = default;
+template <class S>
+Mlp<S>::Mlp(Mlp&& other) noexcept = default;
+template <class S>
+Mlp<S>& Mlp<S>::operator=(Mlp&& other) noexcept = default;
+template <class S>
+Mlp<S>::Mlp(const Mlp& other)
+    : shape_(other.shape_), max_batch_(other.max_batch_), parameters_(other.parameters_), offset_(other.offset_),
+      z_(other.z_), a_(other.a_), delta_(other.delta_), input_(other.input_), batch_(other.batch_),
+      gemm_(other.gemm_ ? std::make_unique<GemmWorkspace<S>>(other.shape_, other.max_batch_) : nullptr) {}
+template <class S>
+Mlp<S>& Mlp<S>::operator=(const Mlp& other) {
+  if (this != &other) *this = Mlp(other);
+  return *this;
+}
+
+template <class S>
 Mlp<S>::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(max_batch) {
   if (shape.inputs < 1 || shape.outputs < 1 || max_batch < 1) throw std::invalid_argument("empty network");
   for (int w : shape.hidden)
@@ -75,6 +121,7 @@ Mlp<S>::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(ma
     delta_.emplace_back(shape.width(l), max_batch);
   }
   input_.resize(shape.inputs, max_batch);
+  gemm_ = std::make_unique<GemmWorkspace<S>>(shape, max_batch);
 }
 
 template <class S>
@@ -115,9 +162,10 @@ Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(co
   input_.leftCols(n) = x;
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
     auto z = z_[l].leftCols(n);
-    if (l == 0) z.noalias() = weight(l) * input_.leftCols(n);
-    else z.noalias() = weight(l) * a_[l - 1].leftCols(n);
-    z.colwise() += bias(l);
+    z.colwise() = bias(l);
+    const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
+    multiply_add<Eigen::ColMajor, Eigen::ColMajor>(shape_.width(l), n, shape_.fan_in(l), weight(l).data(), shape_.width(l),
+                                                   in.data(), in.rows(), z_[l].data(), z_[l].rows(), *gemm_->forward[l]);
     const bool last = l + 1 == shape_.num_layers();
     activate<S>(last ? shape_.output_activation : shape_.hidden_activation, z, a_[l].leftCols(n));
   }
@@ -136,14 +184,19 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     const bool last = l + 1 == layers;
     multiply_derivative<S>(last ? shape_.output_activation : shape_.hidden_activation, delta, z_[l].leftCols(n),
                            a_[l].leftCols(n));
-    Eigen::Map<Matrix<S>> grad_w(gradient.data() + offset_[l], shape_.width(l), shape_.fan_in(l));
-    Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(shape_.width(l)) * shape_.fan_in(l),
-                                 shape_.width(l));
-    if (l == 0) grad_w.noalias() += delta * input_.leftCols(n).transpose();
-    else grad_w.noalias() += delta * a_[l - 1].leftCols(n).transpose();
+    const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
+    Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);
+    const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
+    // dW += delta in^T: `in` (f x n, column-major) read row-major is in^T.
+    multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta_[l].data(), delta_[l].rows(), in.data(), in.rows(),
+                                                   gradient.data() + offset_[l], w, *gemm_->weight[l]);
     grad_b.noalias() += delta.rowwise().sum();
-    if (l > 0) delta_[l - 1].leftCols(n).noalias() = weight(l).transpose() * delta;
-    else if (d_input) d_input->leftCols(n).noalias() = weight(0).transpose() * delta;
+    Matrix<S>* below = l > 0 ? &delta_[l - 1] : d_input;
+    if (!below) continue;
+    // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
+    below->leftCols(n).setZero();
+    multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta_[l].data(), delta_[l].rows(),
+                                                   below->data(), below->rows(), *gemm_->input[l]);
   }
 }
 

@@ -8,6 +8,7 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <memory>
 #include <random>
 #include <string>
 #include <string_view>
@@ -39,11 +40,21 @@ struct MlpShape {
   std::size_t multiply_adds() const;
 };
 
+// Eigen's matrix-product kernel with packing buffers kept from one product to the next (Eigen's own
+// operator* allocates them on every call); defined in mlp.cpp.
+template <class S>
+struct GemmWorkspace;
+
 template <class S>
 class Mlp {
  public:
-  Mlp() = default;
+  Mlp();
   Mlp(const MlpShape& shape, int max_batch);
+  Mlp(const Mlp& other);
+  Mlp(Mlp&& other) noexcept;
+  Mlp& operator=(const Mlp& other);
+  Mlp& operator=(Mlp&& other) noexcept;
+  ~Mlp();
 
   // PyTorch's default for nn.Linear: weights and biases uniform in +-1/sqrt(fan_in).
   void initialize(std::mt19937_64& rng);
@@ -75,6 +86,7 @@ class Mlp {
   std::vector<Matrix<S>> delta_;     // per layer: dL/dz
   Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
   int batch_ = 0;
+  std::unique_ptr<GemmWorkspace<S>> gemm_;
 };
 
 extern template class Mlp<float>;

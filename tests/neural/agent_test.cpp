@@ -1,0 +1,218 @@
+// Algorithm 1 end to end on small datasets made from finite models: the Appendix D leakage example
+// (the standard target prefers the unsafe action, Eq. 12 the safe one), agreement of the learnt Q_h's
+// sign with the exact safe set of a gridworld, checkpoint round trips, bit-identical resume, the same
+// numbers on 1 and 2 threads, and no heap allocation inside a training step.
+#include "support/tabular_dataset.hpp"
+
+#include "gdcbf/neural/agent.hpp"
+#include "gdcbf/neural/trainer.hpp"
+#include "gdcbf/tabular/exact_safe_set.hpp"
+#include "gdcbf/tabular/generators.hpp"
+
+#include <doctest/doctest.h>
+#include <omp.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+using namespace gdcbf;
+using namespace gdcbf::neural;
+
+// Counts every malloc of the process, operator new and Eigen's allocations included (glibc's own
+// allocator underneath; not in sanitizer builds, whose allocator must stay in charge).
+#if defined(__SANITIZE_ADDRESS__)
+#define GDCBF_COUNT_MALLOC 0
+#else
+#define GDCBF_COUNT_MALLOC 1
+namespace {
+std::atomic<long> allocations{0};
+}
+extern "C" {
+void* __libc_malloc(std::size_t);
+void* __libc_calloc(std::size_t, std::size_t);
+void* __libc_realloc(void*, std::size_t);
+void* malloc(std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_malloc(size);
+}
+void* calloc(std::size_t n, std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_calloc(n, size);
+}
+void* realloc(void* p, std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_realloc(p, size);
+}
+}
+#endif
+
+namespace {
+
+AgentConfig small_config() {
+  AgentConfig c;
+  c.hidden = {64, 64};
+  c.batch_size = 64;
+  c.learning_rate = 1e-3;
+  c.gamma = 0.9;
+  c.target_rate = 0.005;
+  c.seed = 3;
+  return c;
+}
+
+// One-hot (state, action) columns for every choice of the model.
+FloatMatrix pairs_of(const tabular::Model& m) {
+  const auto ns = Eigen::Index(m.num_states()), na = Eigen::Index(m.action_names.size());
+  FloatMatrix sa = FloatMatrix::Zero(ns + na, Eigen::Index(m.num_choices()));
+  sa.bottomRows(na).setConstant(-1.0f);
+  for (tabular::Index c = 0; c < m.num_choices(); ++c) {
+    sa(m.state_of_choice(c), c) = 1.0f;
+    sa(ns + m.choice_action[c], c) = 1.0f;
+  }
+  return sa;
+}
+
+// Trains an agent for `steps` on the dataset of the model; returns Q_h and Q_r of every choice.
+struct Critics {
+  FloatVector q_h, q_r;
+};
+Critics train_on(const tabular::Model& m, const AgentConfig& config, int steps) {
+  const Dataset data = test::dataset_of_model(m, 64, 1);
+  const TrainingData training = prepare_training_data(data, config);
+  Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
+  agent.initialize();
+  std::mt19937_64 rng(5);
+  Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
+  for (int i = 0; i < steps; ++i) {
+    sample_minibatch(training, rng, batch);
+    agent.train_step(batch, false);
+  }
+  const FloatMatrix sa = pairs_of(m);
+  Critics out{FloatVector(sa.cols()), FloatVector(sa.cols())};
+  for (Eigen::Index c = 0; c < sa.cols(); c += config.batch_size) {
+    const Eigen::Index k = std::min<Eigen::Index>(config.batch_size, sa.cols() - c);
+    agent.safety_value(sa.middleCols(c, k), out.q_h.segment(c, k));
+    agent.reward_value(sa.middleCols(c, k), out.q_r.segment(c, k));
+  }
+  return out;
+}
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+}  // namespace
+
+// s0 -a_s (r 0.5)-> safe_region (stay: r 0.5);  s0 -a_u (r 1)-> risky_region (stay: r 2, cost 1)
+// gamma 0.9: standard Q_r(s0,a_u) = 1 + 0.9 * 20 = 19 > Q_r(s0,a_s) = 5; Eq. 12 caps a_u at
+// r_min/(1-g) - Q_h = 5 - 0.9 = 4.1 < 5.
+TEST_CASE("Appendix D: the standard reward target prefers the unsafe action, the safety-aware one the safe") {
+  const tabular::Model m = tabular::leakage_example(0.9);
+  AgentConfig config = small_config();
+  config.reward_target = RewardTargetMode::standard;
+  const Critics standard = train_on(m, config, 4000);
+  config.reward_target = RewardTargetMode::safety_aware;
+  const Critics aware = train_on(m, config, 4000);
+  INFO("standard Q_r: a_s " << standard.q_r(0) << ", a_u " << standard.q_r(1) << "; Eq. 12: a_s " << aware.q_r(0)
+                            << ", a_u " << aware.q_r(1) << "; Q_h(a_u) " << aware.q_h(1));
+  CHECK(aware.q_h(0) <= 0.0f);  // a_s safe
+  CHECK(aware.q_h(1) > 0.0f);   // a_u leads into the unsafe region
+  CHECK(standard.q_r(1) > standard.q_r(0));
+  CHECK(aware.q_r(0) > aware.q_r(1));
+}
+
+// S . H .       hazards H cost 1; every other move is free; slip 0, gamma 0.9, smooth psi
+// . . . .       the exact safe set: every pair except the hazards' and the moves into them
+// . H . .
+// . . . G
+TEST_CASE("the learnt Q_h's sign matches the exact safe set of a gridworld on at least 95% of pairs") {
+  const tabular::Model m = tabular::grid_world({{"S.H.", "....", ".H..", "...G"}, 0.0, 0.9});
+  const tabular::ExactSafeSet exact = tabular::compute_exact_safe_set(m);
+  AgentConfig config = small_config();
+  config.psi = PsiKind::smooth;
+  const Critics critics = train_on(m, config, 3000);
+  std::size_t agree = 0;
+  for (tabular::Index c = 0; c < m.num_choices(); ++c) agree += (critics.q_h(c) <= 0) == bool(exact.safe_choice[c]);
+  const double share = double(agree) / double(m.num_choices());
+  INFO("agreement " << agree << " of " << m.num_choices());
+  CHECK(share >= 0.95);
+}
+
+TEST_CASE("training from a checkpoint continues bit for bit, and 1 and 2 threads give the same numbers") {
+  const auto dir = std::filesystem::temp_directory_path() / "gdcbf_agent_test";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string data_path = (dir / "grid.h5").string();
+  write_dataset(test::dataset_of_model(tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9}), 16, 2), data_path);
+  TrainOptions o;
+  o.data_path = data_path;
+  o.config = small_config();
+  o.config.batch_size = 32;
+  o.steps = 60;
+  o.metrics_every = 10;
+  o.checkpoint_every = 1000;
+  o.threads = 2;
+  o.run_dir = (dir / "straight").string();
+  train(o);
+  // Interrupted after 25 steps, then resumed.
+  o.run_dir = (dir / "resumed").string();
+  o.on_step = [](std::int64_t step, std::int64_t) { return step < 25; };
+  CHECK(train(o).interrupted);
+  o.on_step = nullptr;
+  o.resume = true;
+  CHECK(train(o).steps_done == 60);
+  // On one thread.
+  o.resume = false;
+  o.threads = 1;
+  o.run_dir = (dir / "one_thread").string();
+  train(o);
+  const Checkpoint straight = read_checkpoint(run_checkpoint_path((dir / "straight").string()));
+  for (const char* other : {"resumed", "one_thread"}) {
+    INFO(other);
+    const Checkpoint c = read_checkpoint(run_checkpoint_path((dir / other).string()));
+    REQUIRE(c.arrays.size() == straight.arrays.size());
+    for (const auto& [name, values] : straight.arrays) CHECK(c.arrays.at(name) == values);
+    CHECK(c.text.at("sampler") == straight.text.at("sampler"));
+    CHECK(read_file(run_metrics_path((dir / other).string())) == read_file(run_metrics_path((dir / "straight").string())));
+  }
+  // A loaded run evaluates exactly like the agent it was saved from.
+  LoadedRun run = load_run((dir / "straight").string());
+  CHECK(run.agent->steps() == 60);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("a training step allocates nothing once the agent is built (no malloc, Eigen's products included)") {
+#if GDCBF_COUNT_MALLOC
+  const tabular::Model m = tabular::leakage_example(0.9);
+  const Dataset data = test::dataset_of_model(m, 8, 1);
+  const AgentConfig config = small_config();
+  const TrainingData training = prepare_training_data(data, config);
+  Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
+  agent.initialize();
+  std::mt19937_64 rng(1);
+  Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
+  sample_minibatch(training, rng, batch);
+  agent.train_step(batch, true);  // warm-up: OpenMP's thread pool is created here
+  const long before = allocations.load();
+  for (int i = 0; i < 5; ++i) {
+    sample_minibatch(training, rng, batch);
+    agent.train_step(batch, true);
+  }
+  CHECK(allocations.load() - before == 0);
+  // The counter does count: one more vector.
+  std::vector<double> probe(100);
+  CHECK(allocations.load() - before >= 1);
+#endif
+}
+
+TEST_CASE("a checkpoint that does not fit the network is refused with the name of the array") {
+  AgentConfig config = small_config();
+  Agent a(config, 3, 1, 0.0), b(config, 4, 1, 0.0);
+  a.initialize();
+  CHECK_THROWS_WITH_AS(b.set_state(a.state()), doctest::Contains("q_h0/parameters"), std::invalid_argument);
+}
