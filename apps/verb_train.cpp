@@ -23,11 +23,38 @@ struct TrainArgs {
   std::string psi = "maximum", qh_loss = "l1", reward_target = "safety-aware", action_rule = "argmin-qh";
   std::string activation = "relu";
   std::vector<int> hidden{256, 256};
+  std::string config_file;
   // Options given on the command line or in the config file override the preset.
   CLI::App* verb = nullptr;
 };
 
+// Applies a TOML or INI file's keys (top level or a [train] section) to the options not given on the
+// command line, which therefore wins. (CLI11's own set_config would only read it before the verb.)
+void apply_config_file(CLI::App& verb, const std::string& path) {
+  std::vector<CLI::ConfigItem> items;
+  try {
+    items = path.ends_with(".ini") ? CLI::ConfigINI().from_file(path) : CLI::ConfigTOML().from_file(path);
+  } catch (const CLI::Error& e) {
+    throw InputError(path, "", e.what());
+  }
+  for (const CLI::ConfigItem& item : items) {
+    if (item.name == "++" || item.name == "--") continue;  // section markers
+    if (!(item.parents.empty() || (item.parents.size() == 1 && item.parents[0] == "train")))
+      throw InputError(path, item.fullname(), "only top-level keys or a [train] section");
+    CLI::Option* option = verb.get_option_no_throw("--" + item.name);
+    if (!option || item.name == "config") throw InputError(path, item.name, "not an option of gdcbf train");
+    if (option->count() > 0) continue;
+    option->add_result(item.inputs);
+    try {
+      option->run_callback();
+    } catch (const CLI::Error& e) {
+      throw InputError(path, item.name, e.what());
+    }
+  }
+}
+
 int run_train(TrainArgs& args) {
+  if (!args.config_file.empty()) apply_config_file(*args.verb, args.config_file);
   neural::AgentConfig c = args.preset == "code" ? neural::AgentConfig::public_code() : neural::AgentConfig::paper();
   const neural::AgentConfig& given = args.options.config;
   const auto set = [&](const char* option, auto& field, const auto& value) {
@@ -63,7 +90,7 @@ int run_train(TrainArgs& args) {
   set("--seed", c.seed, given.seed);
   neural::TrainOptions options = args.options;
   options.config = c;
-  if (!options.resume && options.data_path.empty()) throw CLI::RequiredError("--data");
+  if (!options.resume && options.data_path.empty()) throw CLI::RequiredError("--data (unless --resume)");
 
   const bool terminal = isatty(STDERR_FILENO);
   const auto began = std::chrono::steady_clock::now();
@@ -91,7 +118,8 @@ int run_train(TrainArgs& args) {
   if (terminal) fmt::print(stderr, "\n");
   fmt::print("{} {} at step {} in {:.1f} s; checkpoint {}\n", options.run_dir, r.interrupted ? "interrupted" : "trained",
              r.steps_done, r.seconds, neural::run_checkpoint_path(options.run_dir));
-  fmt::print("last metrics: loss Q_h {:.4g}, V_h {:.4g}, Q_r {:.4g}, V_r {:.4g}, actor {:.4g}; mean Q_h {:.4g}, "
+  if (r.steps_done >= options.metrics_every)
+    fmt::print("last metrics: loss Q_h {:.4g}, V_h {:.4g}, Q_r {:.4g}, V_r {:.4g}, actor {:.4g}; mean Q_h {:.4g}, "
              "Q_h > 0 on {:.1f}% of pairs; Q_r safe {:.4g}, unsafe {:.4g}\n",
              r.last.loss_qh, r.last.loss_vh, r.last.loss_qr, r.last.loss_vr, r.last.loss_actor, r.last.mean_qh,
              100 * r.last.share_qh_positive, r.last.mean_qr_safe, r.last.mean_qr_unsafe);
@@ -109,7 +137,8 @@ Runner register_train(CLI::App& verb) {
               "         gdcbf train -o runs/first --resume --steps 40000      # continue bit for bit\n"
               "A run directory holds config.json, metrics.csv and checkpoint.h5. --config reads any option from\n"
               "a TOML or INI file (`psi = \"smooth\"`, `steps = 20000`).");
-  verb.set_config("--config", "", "TOML or INI file with any of these options");
+  verb.add_option("--config", args->config_file, "TOML or INI file with any of these options (the command line wins)")
+      ->check(CLI::ExistingFile);
   verb.add_option("--data", o.data_path, "Dataset in the DSRL HDF5 layout")->check(CLI::ExistingFile);
   verb.add_option("-o,--out", o.run_dir, "Run directory")->required();
   verb.add_flag("--resume", o.resume, "Continue the run in --out from its checkpoint");

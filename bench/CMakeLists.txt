@@ -6,3 +6,5 @@ target_link_libraries(bench_tabular PRIVATE gdcbf::tabular benchmark::benchmark 
 if(GDCBF_HUGE_PAGE_NEW)
   target_link_libraries(bench_tabular PRIVATE gdcbf_huge_page_new)
 endif()
+add_executable(bench_neural neural_bench.cpp)
+target_link_libraries(bench_neural PRIVATE gdcbf::neural benchmark::benchmark OpenMP::OpenMP_CXX)

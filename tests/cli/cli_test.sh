@@ -144,6 +144,42 @@ printf 'slip = 2\nS.G\n' >"$work/bad.map"
 expect 1 "map setting out of range" -- "$gdcbf" verify "$work/bad.map"
 expect_stderr "bad.map: line 1: unknown setting 'slip' or value out of range" "map setting error names file and line"
 
+# The neural trainer: a dataset from a gridworld, a short run, resume, Ctrl-C, critics, bad options.
+expect 0 "convert a model to an offline dataset" -- "$gdcbf" convert gen:grid:4x4:hazards=0.2:seed=3 -o "$work/grid.h5" --copies 8
+expect_stdout "one-hot" "dataset summary"
+train_small=(--hidden 16,16 --batch-size 32 --metrics-every 50 --checkpoint-every 100)
+expect 0 "train a short run" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run" --steps 200 "${train_small[@]}"
+[[ -f "$work/run/checkpoint.h5" && -f "$work/run/metrics.csv" && -f "$work/run/config.json" ]] || { echo "FAIL: run files"; failures=$((failures + 1)); }
+[[ $(wc -l <"$work/run/metrics.csv") -eq 5 ]] || { echo "FAIL: 4 metric rows expected"; failures=$((failures + 1)); }
+expect 0 "resume to 300 steps" -- "$gdcbf" train -o "$work/run" --resume --steps 300
+expect_stdout "trained at step 300" "resume continues"
+printf 'steps = 150\npsi = "smooth"\nhidden = [16, 16]\nbatch-size = 32\n' >"$work/run.toml"
+expect 0 "train from a config file" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-config" --config "$work/run.toml"
+grep -q '"psi": "smooth"' "$work/run-config/config.json" || { echo "FAIL: --config did not set psi"; failures=$((failures + 1)); }
+expect 0 "critics of a run" -- "$gdcbf" critics "$work/run" --pairs 200
+[[ -f "$work/run/critics.png" && $(wc -l <"$work/run/critics.csv") -eq 201 ]] || { echo "FAIL: critics files"; failures=$((failures + 1)); }
+expect 2 "train without --data" -- "$gdcbf" train -o "$work/none"
+expect 2 "train with an unknown loss" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --qh-loss l3
+expect 1 "resume without a checkpoint" -- "$gdcbf" train -o "$work/empty-run" --resume
+expect_stderr "checkpoint.h5: no checkpoint here" "resume error names the file"
+printf 'not hdf5' >"$work/bad.h5"
+expect 1 "train on a file that is not HDF5" -- "$gdcbf" train --data "$work/bad.h5" -o "$work/none"
+expect_stderr "bad.h5: not a readable HDF5 file" "dataset error names the file"
+# Ctrl-C: a checkpoint and exit 0.
+"$gdcbf" train --data "$work/grid.h5" -o "$work/run-int" --steps 100000000 "${train_small[@]}" >"$work/int.out" 2>&1 &
+pid=$!
+for _ in $(seq 50); do [[ -s "$work/run-int/metrics.csv" ]] && break; sleep 0.1; done
+sleep 0.5
+kill -INT $pid
+wait $pid
+code=$?
+if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$work/int.out" || [[ ! -f "$work/run-int/checkpoint.h5" ]]; then
+  echo "FAIL: Ctrl-C during train: exit $code; $(cat "$work/int.out")"
+  failures=$((failures + 1))
+else
+  echo "ok: Ctrl-C during train writes a checkpoint and exits 0"
+fi
+
 if ((failures)); then
   echo "$failures failure(s)"
   exit 1

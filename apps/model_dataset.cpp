@@ -1,16 +1,11 @@
-// Offline datasets made from finite models, for tests that compare the neural trainer with the exact
-// engine: one-hot observations of the state, one-hot actions of the action label, every transition of
-// the model repeated, no terminals.
-#pragma once
-
-#include "gdcbf/neural/dataset.hpp"
-#include "gdcbf/tabular/model.hpp"
+#include "model_dataset.hpp"
 
 #include <random>
+#include <string>
 
-namespace gdcbf::test {
+namespace gdcbf::app {
 
-inline neural::Dataset dataset_of_model(const tabular::Model& m, std::size_t copies, std::uint64_t seed) {
+neural::Dataset dataset_of_model(const tabular::Model& m, std::size_t copies, std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const auto n_states = Eigen::Index(m.num_states()), n_actions = Eigen::Index(m.action_names.size());
@@ -41,7 +36,11 @@ inline neural::Dataset dataset_of_model(const tabular::Model& m, std::size_t cop
       d.costs(i) = float(m.cost[c]);
     }
   }
+  d.attributes["source"] = "finite model " + m.name;
+  d.attributes["copies"] = std::to_string(copies);
+  d.attributes["seed"] = std::to_string(seed);
   return d;
 }
 
-}  // namespace gdcbf::test
+
+}  // namespace gdcbf::app
