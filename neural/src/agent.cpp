@@ -271,71 +271,70 @@ void Agent::reward_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<Flo
   }
 }
 
+template <class Self, class F>
+void Agent::visit_state(Self& self, F&& f) {
+  for (std::size_t k = 0; k < self.qh_.size(); ++k) {
+    f(fmt::format("q_h{}/parameters", k), self.qh_[k].net.parameters());
+    f(fmt::format("q_h{}", k), self.qh_[k].adam);
+    f(fmt::format("q_h{}/target", k), self.qh_target_[k].parameters());
+    f(fmt::format("q_r{}/parameters", k), self.qr_[k].net.parameters());
+    f(fmt::format("q_r{}", k), self.qr_[k].adam);
+    f(fmt::format("q_r{}/target", k), self.qr_target_[k].parameters());
+  }
+  f(std::string("v_h/parameters"), self.vh_.net.parameters());
+  f(std::string("v_h"), self.vh_.adam);
+  f(std::string("v_r/parameters"), self.vr_.net.parameters());
+  f(std::string("v_r"), self.vr_.adam);
+  f(std::string("actor/parameters"), self.actor_.network().parameters());
+  f(std::string("actor"), self.actor_adam_);
+  f(std::string("actor/log_std"), self.actor_.log_std_parameter());
+  f(std::string("actor/log_std"), self.log_std_adam_);
+}
+
 namespace {
-void put(std::map<std::string, Eigen::VectorXd>& s, const std::string& name, const FloatVector& v) { s[name] = v.cast<double>(); }
-void put(std::map<std::string, Eigen::VectorXd>& s, const std::string& name, const AdamState<float>& a) {
-  put(s, name + "/adam_m", a.m);
-  put(s, name + "/adam_v", a.v);
-  s[name + "/adam_steps"] = Eigen::VectorXd::Constant(1, double(a.steps));
-}
-void take(const std::map<std::string, Eigen::VectorXd>& s, const std::string& name, FloatVector& v) {
-  const auto it = s.find(name);
-  if (it == s.end()) throw std::invalid_argument("checkpoint lacks " + name);
-  if (it->second.size() != v.size())
-    throw std::invalid_argument(fmt::format("checkpoint's {} has {} values, the network {}", name, it->second.size(), v.size()));
-  v = it->second.cast<float>();
-}
-void take(const std::map<std::string, Eigen::VectorXd>& s, const std::string& name, AdamState<float>& a) {
-  take(s, name + "/adam_m", a.m);
-  take(s, name + "/adam_v", a.v);
-  const auto it = s.find(name + "/adam_steps");
-  if (it == s.end() || it->second.size() != 1) throw std::invalid_argument("checkpoint lacks " + name + "/adam_steps");
-  a.steps = std::int64_t(it->second(0));
-}
+
+using State = std::map<std::string, Eigen::VectorXd>;
+
+struct Writer {
+  State& s;
+  void operator()(const std::string& name, const FloatVector& v) const { s[name] = v.cast<double>(); }
+  void operator()(const std::string& name, const AdamState<float>& a) const {
+    (*this)(name + "/adam_m", a.m);
+    (*this)(name + "/adam_v", a.v);
+    s[name + "/adam_steps"] = Eigen::VectorXd::Constant(1, double(a.steps));
+  }
+};
+
+struct Reader {
+  const State& s;
+  const Eigen::VectorXd& find(const std::string& name, Eigen::Index size) const {
+    const auto it = s.find(name);
+    if (it == s.end()) throw std::invalid_argument("checkpoint lacks " + name);
+    if (it->second.size() != size)
+      throw std::invalid_argument(fmt::format("checkpoint's {} has {} values, the network {}", name, it->second.size(), size));
+    return it->second;
+  }
+  void operator()(const std::string& name, FloatVector& v) const { v = find(name, v.size()).cast<float>(); }
+  void operator()(const std::string& name, AdamState<float>& a) const {
+    (*this)(name + "/adam_m", a.m);
+    (*this)(name + "/adam_v", a.v);
+    a.steps = std::int64_t(find(name + "/adam_steps", 1)(0));
+  }
+};
+
 }  // namespace
 
 std::map<std::string, Eigen::VectorXd> Agent::state() const {
-  std::map<std::string, Eigen::VectorXd> s;
-  for (std::size_t k = 0; k < qh_.size(); ++k) {
-    put(s, fmt::format("q_h{}/parameters", k), qh_[k].net.parameters());
-    put(s, fmt::format("q_h{}", k), qh_[k].adam);
-    put(s, fmt::format("q_h{}/target", k), qh_target_[k].parameters());
-    put(s, fmt::format("q_r{}/parameters", k), qr_[k].net.parameters());
-    put(s, fmt::format("q_r{}", k), qr_[k].adam);
-    put(s, fmt::format("q_r{}/target", k), qr_target_[k].parameters());
-  }
-  put(s, "v_h/parameters", vh_.net.parameters());
-  put(s, "v_h", vh_.adam);
-  put(s, "v_r/parameters", vr_.net.parameters());
-  put(s, "v_r", vr_.adam);
-  put(s, "actor/parameters", actor_.network().parameters());
-  put(s, "actor", actor_adam_);
-  put(s, "actor/log_std", actor_.log_std_parameter());
-  put(s, "actor/log_std", log_std_adam_);
+  State s;
+  visit_state(*this, Writer{s});
   s["steps"] = Eigen::VectorXd::Constant(1, double(steps_));
   return s;
 }
 
 void Agent::set_state(const std::map<std::string, Eigen::VectorXd>& s) {
-  for (std::size_t k = 0; k < qh_.size(); ++k) {
-    take(s, fmt::format("q_h{}/parameters", k), qh_[k].net.parameters());
-    take(s, fmt::format("q_h{}", k), qh_[k].adam);
-    take(s, fmt::format("q_h{}/target", k), qh_target_[k].parameters());
-    take(s, fmt::format("q_r{}/parameters", k), qr_[k].net.parameters());
-    take(s, fmt::format("q_r{}", k), qr_[k].adam);
-    take(s, fmt::format("q_r{}/target", k), qr_target_[k].parameters());
-  }
-  take(s, "v_h/parameters", vh_.net.parameters());
-  take(s, "v_h", vh_.adam);
-  take(s, "v_r/parameters", vr_.net.parameters());
-  take(s, "v_r", vr_.adam);
-  take(s, "actor/parameters", actor_.network().parameters());
-  take(s, "actor", actor_adam_);
-  take(s, "actor/log_std", actor_.log_std_parameter());
-  take(s, "actor/log_std", log_std_adam_);
-  const auto it = s.find("steps");
-  if (it == s.end()) throw std::invalid_argument("checkpoint lacks steps");
-  steps_ = std::int64_t(it->second(0));
+  const Reader reader{s};
+  visit_state(*this, reader);
+  steps_ = std::int64_t(reader.find("steps", 1)(0));
 }
 
 double Agent::flops_per_step() const {

@@ -1,5 +1,7 @@
 // The DSRL HDF5 layout: a round trip, h5py's boolean flags, episodes and statistics, normalisation,
 // and one test per kind of malformed file, each checking the one-line message names file and dataset.
+#include "support/input_error_of.hpp"
+
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/dataset.hpp"
 
@@ -67,12 +69,7 @@ void put_valid(H5::H5File& f, const std::vector<std::string>& skip = {}) {
 }
 
 std::string error_of(const std::string& path) {
-  try {
-    read_dataset(path);
-  } catch (const InputError& e) {
-    return e.what();
-  }
-  return "no error";
+  return test::input_error_of([&] { read_dataset(path); });
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 // and the message of the InputError an action throws.
 #pragma once
 
+#include "support/input_error_of.hpp"
+
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model.hpp"
 
@@ -23,16 +25,6 @@ inline void check_same_model(const tabular::Model& a, const tabular::Model& b, b
   CHECK(a.successor == b.successor);
   CHECK(a.probability == b.probability);
   for (tabular::Index c = 0; c < a.num_choices() && c < b.num_choices(); ++c) CHECK(a.action_name(c) == b.action_name(c));
-}
-
-// "no error" when the action does not throw.
-inline std::string input_error_of(const std::function<void()>& action) {
-  try {
-    action();
-  } catch (const tabular::InputError& e) {
-    return e.what();
-  }
-  return "no error";
 }
 
 }  // namespace gdcbf::test

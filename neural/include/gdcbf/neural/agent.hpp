@@ -113,6 +113,9 @@ class Agent {
   FloatArray actor_weight_;
   double actor_loss_ = 0, actor_norm_ = 0;
 
+  // Calls f(name, vector) and f(name, adam_state) for every part of the state, in a fixed order.
+  template <class Self, class F>
+  static void visit_state(Self& self, F&& f);
   void evaluate_task(int task, const Minibatch& batch);
   void update_task(int task, const Minibatch& batch);
 };
