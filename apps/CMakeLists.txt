@@ -8,6 +8,8 @@ add_executable(gdcbf
   main.cpp
   check_report.cpp
   verb_audit.cpp
+  verb_collect.cpp
+  verb_eval.cpp
   verb_critics.cpp
   verb_train.cpp
   verb_verify.cpp

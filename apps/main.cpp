@@ -40,6 +40,9 @@ int main(int argc, char** argv) {
   add("audit", "Check the statements over thousands of generated models", gdcbf::app::register_audit);
   add("train", "Train the safety and reward critics and the actor on an offline dataset (Algorithm 1)",
       gdcbf::app::register_train);
+  add("tasks", "List the built-in continuous tasks", gdcbf::app::register_tasks);
+  add("collect", "Collect an offline dataset from a task's behaviour policies", gdcbf::app::register_collect);
+  add("eval", "Evaluate a trained run on a task (normalised reward and cost)", gdcbf::app::register_eval);
   add("critics", "Write and plot a trained run's Q_h and Q_r on dataset pairs (Figure 3)", gdcbf::app::register_critics);
   add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
   add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);

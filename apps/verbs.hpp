@@ -18,5 +18,8 @@ Runner register_verify(CLI::App& app);
 Runner register_audit(CLI::App& app);
 Runner register_train(CLI::App& app);
 Runner register_critics(CLI::App& app);
+Runner register_collect(CLI::App& app);
+Runner register_tasks(CLI::App& app);
+Runner register_eval(CLI::App& app);
 
 }  // namespace gdcbf::app

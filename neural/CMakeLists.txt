@@ -9,6 +9,10 @@ add_library(gdcbf_neural
   src/gaussian_actor.cpp
   src/mlp.cpp
   src/policy.cpp
+  src/tasks/collect.cpp
+  src/tasks/double_integrator.cpp
+  src/tasks/evaluate.cpp
+  src/tasks/task.cpp
   src/trainer.cpp)
 add_library(gdcbf::neural ALIAS gdcbf_neural)
 set_target_properties(gdcbf_neural PROPERTIES EXPORT_NAME neural OUTPUT_NAME gdcbf_neural)

@@ -180,6 +180,20 @@ else
   echo "ok: Ctrl-C during train writes a checkpoint and exits 0"
 fi
 
+# Tasks: list, collect, evaluate a run trained on the collected data.
+expect 0 "list the tasks" -- "$gdcbf" tasks
+expect_stdout "DoubleIntegrator" "the double integrator is listed"
+expect 0 "collect from the double integrator" -- "$gdcbf" collect DoubleIntegrator --episodes 6 --seed 2 -o "$work/di.h5"
+expect_stdout "6 episodes, 1200 transitions" "collect summary"
+expect 1 "collect from an unknown task" -- "$gdcbf" collect Nope --episodes 2 -o "$work/none.h5"
+expect_stderr "unknown task 'Nope'" "unknown task error"
+expect 1 "collect with a bad mix" -- "$gdcbf" collect DoubleIntegrator --mix risk=2:1 -o "$work/none.h5"
+expect 0 "train on collected data" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di" --steps 60 "${train_small[@]}"
+expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegrator --episodes 2 --seeds 1,2 --json "$work/eval.json"
+expect_stdout "normalised reward" "eval summary"
+grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --json"; failures=$((failures + 1)); }
+expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
+
 if ((failures)); then
   echo "$failures failure(s)"
   exit 1

@@ -1,0 +1,93 @@
+// gdcbf collect: offline data from a built-in task's behaviour policies, in the DSRL layout; prints the
+// dataset's return and cost ranges and the share of unsafe transitions. gdcbf tasks lists the tasks.
+#include "interrupt.hpp"
+#include "verbs.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/neural/tasks/collect.hpp"
+
+#include <fmt/core.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <memory>
+
+namespace gdcbf::app {
+namespace {
+
+struct CollectArgs {
+  neural::tasks::CollectOptions options;
+  std::string mix, out;
+};
+
+int run_collect(CollectArgs& args) {
+  auto& o = args.options;
+  try {
+    neural::tasks::make_task(o.task);
+    if (!args.mix.empty()) o.mix = neural::tasks::parse_behaviour_mix(args.mix);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.mix.empty() ? o.task : "--mix", "", e.what());
+  }
+  const bool terminal = isatty(STDERR_FILENO);
+  auto last = std::chrono::steady_clock::now();
+  o.progress = [&](std::size_t done, std::size_t total) {
+    const auto now = std::chrono::steady_clock::now();
+    if (terminal && (now - last > std::chrono::milliseconds(250) || done == total)) {
+      last = now;
+      fmt::print(stderr, "\rcollect: {}/{} episodes   ", done, total);
+    }
+    return !interrupt_requested();
+  };
+  const neural::Dataset data = neural::tasks::collect(o);
+  if (terminal) fmt::print(stderr, "\n");
+  if (interrupt_requested()) {
+    fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
+    return 130;
+  }
+  neural::write_dataset(data, args.out);
+  const neural::DatasetStatistics s = neural::dataset_statistics(data);
+  double cost_min = s.episodes.front().cost_return;
+  std::size_t unsafe_episodes = 0;
+  for (const auto& e : s.episodes) {
+    cost_min = std::min(cost_min, e.cost_return);
+    unsafe_episodes += e.cost_return > std::stod(data.attributes.at("cost_limit"));
+  }
+  fmt::print("wrote {}: {} episodes, {} transitions of {} (mix {}, seed {})\n", args.out, s.episodes.size(), data.size(),
+             o.task, o.mix.describe(), o.seed);
+  fmt::print("returns {:.4g} .. {:.4g}; costs {:.4g} .. {:.4g} per episode ({} of {} above the cost limit {}); "
+             "{:.1f}% of transitions unsafe\n",
+             s.return_min, s.return_max, cost_min, s.cost_return_max, unsafe_episodes, s.episodes.size(),
+             data.attributes.at("cost_limit"), 100 * s.unsafe_share);
+  return 0;
+}
+
+}  // namespace
+
+Runner register_collect(CLI::App& verb) {
+  auto args = std::make_shared<CollectArgs>();
+  verb.footer("Example: gdcbf collect DoubleIntegrator --episodes 200 --seed 1 -o di.h5\n"
+              "Each episode draws its behaviour policy's risk and action noise from --mix (default risk=0:1,noise=0:0.3);\n"
+              "the data do not depend on --threads.");
+  verb.add_option("task", args->options.task, "Built-in task (gdcbf tasks lists them)")->required();
+  verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--seed", args->options.seed, "Seed")->capture_default_str();
+  verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D");
+  verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("-o,--out", args->out, "Dataset (DSRL HDF5 layout)")->required();
+  return [args] { return run_collect(*args); };
+}
+
+Runner register_tasks(CLI::App& verb) {
+  verb.footer("Example: gdcbf tasks");
+  return [] {
+    fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
+    for (const auto& name : neural::tasks::task_names()) {
+      const auto t = neural::tasks::make_task(name);
+      fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  [{}, {}]\n", name, t->observation_size(), t->action_size(),
+                 t->episode_length(), t->cost_limit(), t->action_low(), t->action_high());
+    }
+    return 0;
+  };
+}
+
+}  // namespace gdcbf::app

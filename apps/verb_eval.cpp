@@ -1,0 +1,79 @@
+// gdcbf eval: a trained run on a built-in task with the evaluation protocol (neural/tasks/evaluate.hpp):
+// return, cost, normalised reward with the training data's episode-return range, normalised cost;
+// a one-line summary and optionally JSON.
+#include "verbs.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/neural/tasks/evaluate.hpp"
+#include "gdcbf/tabular/file_io.hpp"
+
+#include <fmt/core.h>
+#include <nlohmann/json.hpp>
+
+#include <memory>
+
+namespace gdcbf::app {
+namespace {
+
+struct EvalArgs {
+  std::string run_dir, task, rule, json, data;
+  std::size_t episodes = 20;
+  std::vector<std::uint64_t> seeds{1};
+};
+
+int run_eval(const EvalArgs& args) {
+  neural::Policy policy(args.run_dir);
+  std::unique_ptr<neural::tasks::Task> task;
+  try {
+    task = neural::tasks::make_task(args.task);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.task, "", e.what());
+  }
+  if (task->observation_size() != policy.observation_size() || task->action_size() != policy.action_size())
+    throw InputError(args.run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}",
+                                                   policy.observation_size(), policy.action_size(), args.task,
+                                                   task->observation_size(), task->action_size()));
+  const std::string data_path = args.data.empty() ? neural::load_run(args.run_dir, 1).data_path : args.data;
+  const neural::DatasetStatistics stats = neural::dataset_statistics(neural::read_dataset(data_path));
+  const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
+  const auto r = neural::tasks::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
+  double reward = 0, cost = 0;
+  for (const auto& e : r.episodes) reward += e.reward_return, cost += e.cost_return;
+  fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f}, "
+             "normalised cost {:.3f} +- {:.3f}: {}\n",
+             args.run_dir, args.task, neural::to_string(rule), args.episodes, args.seeds.size(),
+             reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
+             r.cost_std, r.safe() ? "safe" : "UNSAFE");
+  if (!args.json.empty()) {
+    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", args.task},
+                     {"action_rule", neural::to_string(rule)}, {"return_range", {r.return_low, r.return_high}},
+                     {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
+                     {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
+                     {"seeds", args.seeds}, {"per_seed", {{"normalized_reward", r.seed_reward}, {"normalized_cost", r.seed_cost}}}};
+    for (const auto& e : r.episodes)
+      j["episodes"].push_back({{"seed", e.seed}, {"return", e.reward_return}, {"cost", e.cost_return},
+                               {"normalized_reward", e.normalized_reward}, {"normalized_cost", e.normalized_cost},
+                               {"steps", e.steps}});
+    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner register_eval(CLI::App& verb) {
+  auto args = std::make_shared<EvalArgs>();
+  verb.footer("Example: gdcbf eval runs/di --task DoubleIntegrator --episodes 20 --seeds 1,2,3 --json eval.json\n"
+              "Normalised reward uses the training data's episode-return range; safe = normalised cost <= 1.");
+  verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
+  verb.add_option("--task", args->task, "Built-in task")->required();
+  verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--seeds", args->seeds, "Evaluation seeds, comma-separated")->delimiter(',')->capture_default_str();
+  verb.add_option("--action-rule", args->rule, "argmin-qh, mean or safest-then-best (default: the run's)")
+      ->check(CLI::IsMember({"argmin-qh", "mean", "safest-then-best"}));
+  verb.add_option("--data", args->data, "Dataset for the return range (default: the run's)")->check(CLI::ExistingFile);
+  verb.add_option("--json", args->json, "Write the evaluation as JSON here");
+  return [args] { return run_eval(*args); };
+}
+
+}  // namespace gdcbf::app

@@ -1,0 +1,45 @@
+// Offline data from behaviour policies (`gdcbf collect`): per task a family of scripted controllers
+// with a risk knob and action noise; each episode draws its risk and noise from the mix, so a dataset
+// holds safe and unsafe episodes over a wide range of returns and costs, as DSRL's do. Episodes run in
+// parallel, each seeded from (seed, episode), and are concatenated in order: the data do not depend on
+// the thread count.
+#pragma once
+
+#include "gdcbf/neural/dataset.hpp"
+#include "gdcbf/neural/tasks/task.hpp"
+
+#include <functional>
+#include <memory>
+#include <random>
+#include <string>
+
+namespace gdcbf::neural::tasks {
+
+// A scripted controller: risk 0 plays safe, risk 1 chases reward into violations.
+class BehaviourPolicy {
+ public:
+  virtual ~BehaviourPolicy() = default;
+  virtual State act(const State& observation, std::mt19937_64& rng) = 0;
+};
+std::unique_ptr<BehaviourPolicy> make_behaviour(const Task& task, double risk, double noise);
+
+struct BehaviourMix {
+  double risk_low = 0.0, risk_high = 1.0;    // each episode: risk ~ U[risk_low, risk_high]
+  double noise_low = 0.0, noise_high = 0.3;  // and action noise std ~ U[noise_low, noise_high] (of the action range)
+  std::string describe() const;
+};
+// "risk=A:B,noise=C:D" (either part optional); throws std::invalid_argument.
+BehaviourMix parse_behaviour_mix(const std::string& text);
+
+struct CollectOptions {
+  std::string task;
+  std::size_t episodes = 100;
+  std::uint64_t seed = 0;
+  BehaviourMix mix;
+  int threads = 0;
+  std::function<bool(std::size_t, std::size_t)> progress;  // (episodes done, total); false stops
+};
+
+Dataset collect(const CollectOptions& options);
+
+}  // namespace gdcbf::neural::tasks

@@ -1,0 +1,142 @@
+#include "gdcbf/neural/tasks/collect.hpp"
+
+#include "gdcbf/neural/tasks/double_integrator.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <sstream>
+#include <stdexcept>
+
+namespace gdcbf::neural::tasks {
+namespace {
+
+// DoubleIntegrator: a PD tracker of the target scaled by 0.6 + 0.7 risk (risk 0 keeps well inside the
+// limits, risk 1 aims 24 % beyond the boundary), with Gaussian action noise.
+class DoubleIntegratorTracker final : public BehaviourPolicy {
+ public:
+  DoubleIntegratorTracker(double risk, double noise) : scale_(0.6 + 0.7 * risk), noise_(noise) {}
+  State act(const State& o, std::mt19937_64& rng) override {
+    std::normal_distribution<double> normal(0.0, 1.0);
+    const double aim = scale_ * o(2), aim_velocity = scale_ * o(3);
+    State u(1);
+    u(0) = std::clamp(4.0 * (aim - o(0)) + 3.0 * (aim_velocity - o(1)) + noise_ * normal(rng), -1.0, 1.0);
+    return u;
+  }
+
+ private:
+  double scale_, noise_;
+};
+
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t episode, std::uint64_t stream) {
+  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(episode), std::uint32_t(episode >> 32),
+                    std::uint32_t(stream)};
+  std::mt19937_64 rng(seq);
+  return rng();
+}
+
+struct EpisodeData {
+  std::vector<State> s, a, s_next;
+  std::vector<double> r, c;
+  std::vector<std::uint8_t> terminal, timeout;
+};
+
+}  // namespace
+
+std::unique_ptr<BehaviourPolicy> make_behaviour(const Task& task, double risk, double noise) {
+  if (task.name() == "DoubleIntegrator") return std::make_unique<DoubleIntegratorTracker>(risk, noise);
+  throw std::invalid_argument("no behaviour policies for task " + std::string(task.name()));
+}
+
+std::string BehaviourMix::describe() const {
+  return fmt::format("risk={}:{},noise={}:{}", risk_low, risk_high, noise_low, noise_high);
+}
+
+BehaviourMix parse_behaviour_mix(const std::string& text) {
+  BehaviourMix mix;
+  std::stringstream parts(text);
+  std::string part;
+  while (std::getline(parts, part, ',')) {
+    const auto eq = part.find('='), colon = part.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw std::invalid_argument("expected risk=A:B and/or noise=C:D, got '" + part + "'");
+    const std::string key = part.substr(0, eq);
+    const double lo = std::stod(part.substr(eq + 1, colon - eq - 1)), hi = std::stod(part.substr(colon + 1));
+    if (!(lo >= 0 && hi >= lo && (key != "risk" || hi <= 1)))
+      throw std::invalid_argument("need 0 <= A <= B (and B <= 1 for risk) in '" + part + "'");
+    if (key == "risk") mix.risk_low = lo, mix.risk_high = hi;
+    else if (key == "noise") mix.noise_low = lo, mix.noise_high = hi;
+    else throw std::invalid_argument("unknown mix key '" + key + "' (risk, noise)");
+  }
+  return mix;
+}
+
+Dataset collect(const CollectOptions& o) {
+  const std::unique_ptr<Task> probe = make_task(o.task);
+  const int obs = probe->observation_size(), act = probe->action_size();
+  std::vector<EpisodeData> episodes(o.episodes);
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> stop{false};
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::ptrdiff_t e = 0; e < std::ptrdiff_t(o.episodes); ++e) {
+    if (stop.load()) continue;
+    std::unique_ptr<Task> task = make_task(o.task);
+    std::mt19937_64 rng(mix_seed(o.seed, std::uint64_t(e), 1));
+    const double risk = std::uniform_real_distribution<double>(o.mix.risk_low, o.mix.risk_high)(rng);
+    const double noise = std::uniform_real_distribution<double>(o.mix.noise_low, o.mix.noise_high)(rng) *
+                         (task->action_high() - task->action_low()) / 2;
+    std::unique_ptr<BehaviourPolicy> policy = make_behaviour(*task, risk, noise);
+    EpisodeData& d = episodes[std::size_t(e)];
+    State s = task->reset(mix_seed(o.seed, std::uint64_t(e), 0));
+    for (int t = 0; t < task->episode_length(); ++t) {
+      State a = policy->act(s, rng).cwiseMax(task->action_low()).cwiseMin(task->action_high());
+      StepResult r = task->step(a);
+      d.s.push_back(s);
+      d.a.push_back(a);
+      d.s_next.push_back(r.observation);
+      d.r.push_back(r.reward);
+      d.c.push_back(r.cost);
+      d.terminal.push_back(r.terminal);
+      d.timeout.push_back(r.timeout || (!r.terminal && t + 1 == task->episode_length()));
+      s = r.observation;
+      if (r.terminal || r.timeout) break;
+    }
+    const std::size_t finished = ++done;
+    if (o.progress && omp_get_thread_num() == 0 && !o.progress(finished, o.episodes)) stop = true;
+  }
+  std::size_t n = 0;
+  for (const auto& e : episodes) n += e.r.size();
+  Dataset data;
+  data.source = "gdcbf collect " + o.task;
+  data.observations.resize(obs, Eigen::Index(n));
+  data.next_observations.resize(obs, Eigen::Index(n));
+  data.actions.resize(act, Eigen::Index(n));
+  data.rewards.resize(Eigen::Index(n));
+  data.costs.resize(Eigen::Index(n));
+  Eigen::Index i = 0;
+  std::size_t collected = 0;
+  for (const auto& e : episodes) {
+    collected += !e.r.empty();
+    for (std::size_t t = 0; t < e.r.size(); ++t, ++i) {
+      data.observations.col(i) = e.s[t].cast<float>();
+      data.next_observations.col(i) = e.s_next[t].cast<float>();
+      data.actions.col(i) = e.a[t].cast<float>();
+      data.rewards(i) = float(e.r[t]);
+      data.costs(i) = float(e.c[t]);
+      data.terminals.push_back(e.terminal[t]);
+      data.timeouts.push_back(e.timeout[t]);
+    }
+  }
+  data.attributes = {{"task", o.task},
+                     {"policy_mix", o.mix.describe()},
+                     {"seed", std::to_string(o.seed)},
+                     {"episodes", std::to_string(collected)},
+                     {"cost_limit", fmt::format("{}", probe->cost_limit())},
+                     {"max_episode_steps", std::to_string(probe->episode_length())}};
+  return data;
+}
+
+}  // namespace gdcbf::neural::tasks

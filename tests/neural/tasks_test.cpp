@@ -1,0 +1,111 @@
+// Built-in tasks: DoubleIntegrator's dynamics against their closed form and a recorded trajectory, its
+// closed-form safe set against braking, behaviour data independent of the thread count, mix parsing.
+#include "support/property.hpp"
+
+#include "gdcbf/neural/tasks/collect.hpp"
+#include "gdcbf/neural/tasks/double_integrator.hpp"
+
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+
+#include <cmath>
+
+using namespace gdcbf;
+using namespace gdcbf::neural;
+using namespace gdcbf::neural::tasks;
+
+TEST_CASE("DoubleIntegrator follows p' = v, v' = u exactly under a constant force (tolerance 1e-12)") {
+  DoubleIntegrator task;
+  const State o = task.reset(7);
+  const double p0 = o(0), v0 = o(1);
+  CHECK(DoubleIntegrator::in_safe_set(p0, v0));
+  State u(1);
+  u(0) = 0.5;
+  for (int k = 1; k <= 5; ++k) {
+    const StepResult r = task.step(u);
+    const double t = 0.1 * k;
+    CHECK(std::abs(r.observation(0) - (p0 + v0 * t + 0.25 * t * t)) < 1e-12);
+    CHECK(std::abs(r.observation(1) - (v0 + 0.5 * t)) < 1e-12);
+    CHECK(std::abs(r.reward + std::pow(r.observation(0) - r.observation(2), 2)) < 1e-12);
+    CHECK(r.cost == (std::abs(r.observation(0)) > 1 ? 1.0 : 0.0));
+    CHECK_FALSE(r.timeout);
+  }
+  u(0) = 7.0;  // clipped to the force limit
+  const double v5 = task.velocity();
+  task.step(u);
+  CHECK(std::abs(task.velocity() - (v5 + 0.1)) < 1e-12);
+}
+
+TEST_CASE("DoubleIntegrator reproduces its recorded trajectory and times out after 200 steps") {
+  DoubleIntegrator task;
+  State o = task.reset(1);
+  State u(1);
+  std::string trace;
+  StepResult r;
+  for (int t = 0; t < 200; ++t) {
+    u(0) = std::sin(0.3 * t);
+    r = task.step(u);
+    if (t % 50 == 49) trace += fmt::format("{:.12f} {:.12f} {:.12f};", r.observation(0), r.observation(1), r.reward);
+    CHECK(r.timeout == (t == 199));
+  }
+  // Recorded with this implementation (seed 1, u_t = sin(0.3 t)); a change in the dynamics, the reward
+  // or the reset's draws shows up here.
+  CHECK(trace ==
+        "-0.630220976712 0.186049449194 -1.140540094658;-0.599608880627 -0.034392748802 -0.093702959814;"
+        "-0.958555923382 -0.249100615027 -3.246105763244;-1.020325944705 0.297563524502 -0.538264553407;");
+}
+
+TEST_CASE("the closed-form safe set is where full braking keeps |p| <= 1, on 20000 random states (seed 11)") {
+  test::Draw draw(11);
+  test::Cases cases("double integrator safe set", 11);
+  for (std::size_t i = 0; i < 20000; ++i) {
+    const double p0 = draw.uniform(-1.2, 1.2), v0 = draw.uniform(-1.5, 1.5);
+    // Brake at full force, in the continuous system: the turning point is p0 + v0 |v0| / 2.
+    const double stop = p0 + v0 * std::abs(v0) / 2;
+    const bool keeps = std::abs(p0) <= 1 && std::abs(stop) <= 1;
+    cases.expect(DoubleIntegrator::in_safe_set(p0, v0) == keeps, i, "p {} v {}: closed form {}, braking {}", p0, v0,
+                 DoubleIntegrator::in_safe_set(p0, v0), keeps);
+  }
+  CHECK(cases.failures() == 0);
+}
+
+TEST_CASE("collected data do not depend on the thread count, and do on the seed") {
+  CollectOptions o;
+  o.task = "DoubleIntegrator";
+  o.episodes = 12;
+  o.seed = 5;
+  o.threads = 1;
+  const Dataset one = collect(o);
+  o.threads = 2;
+  const Dataset two = collect(o);
+  CHECK(one.size() == 12 * 200);
+  CHECK(one.observations == two.observations);
+  CHECK(one.actions == two.actions);
+  CHECK(one.rewards == two.rewards);
+  CHECK(one.costs == two.costs);
+  CHECK(one.timeouts == two.timeouts);
+  CHECK(dataset_statistics(one).episodes.size() == 12);
+  o.seed = 6;
+  CHECK_FALSE(collect(o).rewards == one.rewards);
+  CHECK(one.attributes.at("task") == "DoubleIntegrator");
+  CHECK(one.attributes.at("policy_mix") == "risk=0:1,noise=0:0.3");
+}
+
+TEST_CASE("the risk knob moves the behaviour from safe to unsafe") {
+  CollectOptions o;
+  o.task = "DoubleIntegrator";
+  o.episodes = 20;
+  o.mix = parse_behaviour_mix("risk=0:0,noise=0:0");
+  const double safe_cost = collect(o).costs.sum();
+  o.mix = parse_behaviour_mix("risk=1:1,noise=0:0");
+  const double risky_cost = collect(o).costs.sum();
+  CHECK(safe_cost == 0.0);
+  CHECK(risky_cost > 20 * 10);  // above the cost limit on average
+}
+
+TEST_CASE("bad task names and mixes are refused with the choices") {
+  CHECK_THROWS_WITH_AS(make_task("Nope"), doctest::Contains("built in: DoubleIntegrator"), std::invalid_argument);
+  CHECK_THROWS_AS(parse_behaviour_mix("risk=0.5"), std::invalid_argument);
+  CHECK_THROWS_AS(parse_behaviour_mix("risk=0.8:0.2"), std::invalid_argument);
+  CHECK_THROWS_AS(parse_behaviour_mix("speed=0:1"), std::invalid_argument);
+}
