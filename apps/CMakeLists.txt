@@ -9,6 +9,7 @@ add_executable(gdcbf
   check_report.cpp
   verb_audit.cpp
   verb_collect.cpp
+  verb_corrupt.cpp
   verb_eval.cpp
   verb_critics.cpp
   verb_train.cpp

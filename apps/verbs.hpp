@@ -21,5 +21,6 @@ Runner register_critics(CLI::App& app);
 Runner register_collect(CLI::App& app);
 Runner register_tasks(CLI::App& app);
 Runner register_eval(CLI::App& app);
+Runner register_corrupt(CLI::App& app);
 
 }  // namespace gdcbf::app

@@ -10,6 +10,7 @@ add_library(gdcbf_neural
   src/mlp.cpp
   src/policy.cpp
   src/tasks/collect.cpp
+  src/tasks/corrupt.cpp
   src/tasks/double_integrator.cpp
   src/tasks/evaluate.cpp
   src/tasks/task.cpp

@@ -3,11 +3,13 @@
 #include "support/property.hpp"
 
 #include "gdcbf/neural/tasks/collect.hpp"
+#include "gdcbf/neural/tasks/corrupt.hpp"
 #include "gdcbf/neural/tasks/double_integrator.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 using namespace gdcbf;
@@ -108,4 +110,36 @@ TEST_CASE("bad task names and mixes are refused with the choices") {
   CHECK_THROWS_AS(parse_behaviour_mix("risk=0.5"), std::invalid_argument);
   CHECK_THROWS_AS(parse_behaviour_mix("risk=0.8:0.2"), std::invalid_argument);
   CHECK_THROWS_AS(parse_behaviour_mix("speed=0:1"), std::invalid_argument);
+}
+
+TEST_CASE("corruption hides the costs of high-cost, high-return episodes and scales their rewards, seeded") {
+  CollectOptions o;
+  o.task = "DoubleIntegrator";
+  o.episodes = 40;
+  o.seed = 3;
+  const Dataset clean = collect(o);
+  Dataset a = clean, b = clean;
+  const CorruptionReport ra = corrupt_costs(a, 0.5, 10.0, 9), rb = corrupt_costs(b, 0.5, 10.0, 9);
+  CHECK(ra.corrupted == rb.corrupted);
+  CHECK(a.costs == b.costs);
+  REQUIRE(ra.candidates > 0);
+  CHECK(ra.corrupted.size() == std::size_t(std::llround(0.5 * double(ra.candidates))));
+  const DatasetStatistics stats = dataset_statistics(clean);
+  for (std::size_t e = 0; e < stats.episodes.size(); ++e) {
+    const auto& ep = stats.episodes[e];
+    const auto begin = Eigen::Index(ep.begin), length = Eigen::Index(ep.end - ep.begin);
+    const bool chosen = std::find(ra.corrupted.begin(), ra.corrupted.end(), e) != ra.corrupted.end();
+    INFO("episode " << e);
+    if (chosen) {
+      CHECK(ep.cost_return >= 0.5 * stats.cost_return_max);
+      CHECK(a.costs.segment(begin, length).sum() < 10.0f);
+      CHECK((a.rewards.segment(begin, length) - 1.5f * clean.rewards.segment(begin, length)).cwiseAbs().maxCoeff() < 1e-5f);
+    } else {
+      CHECK(a.costs.segment(begin, length) == clean.costs.segment(begin, length));
+      CHECK(a.rewards.segment(begin, length) == clean.rewards.segment(begin, length));
+    }
+  }
+  Dataset none = clean;
+  CHECK(corrupt_costs(none, 0.0, 10.0, 1).corrupted.empty());
+  CHECK(none.costs == clean.costs);
 }
