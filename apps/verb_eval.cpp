@@ -4,12 +4,14 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/neural/tasks/double_integrator_safe_set.hpp"
 #include "gdcbf/neural/tasks/evaluate.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <cmath>
 #include <memory>
 
 namespace gdcbf::app {
@@ -44,12 +46,21 @@ int run_eval(const EvalArgs& args) {
              args.run_dir, args.task, neural::to_string(rule), args.episodes, args.seeds.size(),
              reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
              r.cost_std, r.safe() ? "safe" : "UNSAFE");
+  double iou = NAN;
+  if (args.task == "DoubleIntegrator") {
+    const auto set = neural::tasks::compare_double_integrator_safe_set(policy);
+    iou = set.iou;
+    fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "
+               "({} learnt, {} exact, {} both)\n", set.p_cells, set.v_cells, set.iou, set.learnt_cells, set.exact_cells,
+               set.both);
+  }
   if (!args.json.empty()) {
     nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", args.task},
                      {"action_rule", neural::to_string(rule)}, {"return_range", {r.return_low, r.return_high}},
                      {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
                      {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
-                     {"seeds", args.seeds}, {"per_seed", {{"normalized_reward", r.seed_reward}, {"normalized_cost", r.seed_cost}}}};
+                     {"seeds", args.seeds}, {"safe_set_iou", std::isnan(iou) ? nlohmann::json(nullptr) : nlohmann::json(iou)},
+                     {"per_seed", {{"normalized_reward", r.seed_reward}, {"normalized_cost", r.seed_cost}}}};
     for (const auto& e : r.episodes)
       j["episodes"].push_back({{"seed", e.seed}, {"return", e.reward_return}, {"cost", e.cost_return},
                                {"normalized_reward", e.normalized_reward}, {"normalized_cost", e.normalized_cost},

@@ -12,6 +12,7 @@ add_library(gdcbf_neural
   src/tasks/collect.cpp
   src/tasks/corrupt.cpp
   src/tasks/double_integrator.cpp
+  src/tasks/double_integrator_safe_set.cpp
   src/tasks/evaluate.cpp
   src/tasks/task.cpp
   src/trainer.cpp)

@@ -195,6 +195,7 @@ expect 2 "mislabel share above 1" -- "$gdcbf" corrupt "$work/di.h5" --mislabel 1
 expect 0 "train on collected data" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di" --steps 60 "${train_small[@]}"
 expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegrator --episodes 2 --seeds 1,2 --json "$work/eval.json"
 expect_stdout "normalised reward" "eval summary"
+expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"
 grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --json"; failures=$((failures + 1)); }
 expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
 
