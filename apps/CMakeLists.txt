@@ -11,6 +11,9 @@ add_executable(gdcbf
   verb_collect.cpp
   verb_corrupt.cpp
   verb_eval.cpp
+  verb_report.cpp
+  critics_sample.cpp
+  plots.cpp
   verb_critics.cpp
   verb_train.cpp
   verb_verify.cpp

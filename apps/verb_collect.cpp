@@ -24,7 +24,7 @@ int run_collect(CollectArgs& args) {
   auto& o = args.options;
   try {
     neural::tasks::make_task(o.task);
-    if (!args.mix.empty()) o.mix = neural::tasks::parse_behaviour_mix(args.mix);
+    o.mix = neural::tasks::parse_behaviour_mix(args.mix, neural::tasks::default_behaviour_mix(o.task));
   } catch (const std::invalid_argument& e) {
     throw InputError(args.mix.empty() ? o.task : "--mix", "", e.what());
   }
@@ -66,12 +66,13 @@ int run_collect(CollectArgs& args) {
 Runner register_collect(CLI::App& verb) {
   auto args = std::make_shared<CollectArgs>();
   verb.footer("Example: gdcbf collect DoubleIntegrator --episodes 200 --seed 1 -o di.h5\n"
-              "Each episode draws its behaviour policy's risk and action noise from --mix (default risk=0:1,noise=0:0.3);\n"
+              "Each episode draws its behaviour policy's risk, action noise and share of random-action bursts from --mix\n"
+              "(default risk=0:1,noise=0:0.3,explore=0:0.3; CheetahVelocity noise=0:0.05,explore=0:0.05);\n"
               "the data do not depend on --threads.");
   verb.add_option("task", args->options.task, "Built-in task (gdcbf tasks lists them)")->required();
   verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(CLI::PositiveNumber)->capture_default_str();
   verb.add_option("--seed", args->options.seed, "Seed")->capture_default_str();
-  verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D");
+  verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");
   verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
   verb.add_option("-o,--out", args->out, "Dataset (DSRL HDF5 layout)")->required();
   return [args] { return run_collect(*args); };

@@ -12,13 +12,14 @@
 #include <nlohmann/json.hpp>
 
 #include <cmath>
+#include <filesystem>
 #include <memory>
 
 namespace gdcbf::app {
 namespace {
 
 struct EvalArgs {
-  std::string run_dir, task, rule, json, data;
+  std::string run_dir, task, rule, json, data, safe_set;
   std::size_t episodes = 20;
   std::vector<std::uint64_t> seeds{1};
 };
@@ -51,11 +52,19 @@ int run_eval(const EvalArgs& args) {
     const auto set = neural::tasks::compare_double_integrator_safe_set(policy);
     iou = set.iou;
     fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "
-               "({} learnt, {} exact, {} both)\n", set.p_cells, set.v_cells, set.iou, set.learnt_cells, set.exact_cells,
+               "(over {} target phases: {:.3f} .. {:.3f}; {:.0f} learnt, {} exact, {:.0f} both cells)\n",
+               set.p_cells, set.v_cells, set.iou, set.phases, set.iou_low, set.iou_high, set.learnt_cells, set.exact_cells,
                set.both);
+    // Beside the JSON by default, so that gdcbf report can draw the level set.
+    std::string csv = args.safe_set;
+    if (csv.empty() && !args.json.empty()) csv = std::filesystem::path(args.json).replace_extension(".safe-set.csv").string();
+    if (!csv.empty())
+      tabular::write_file_atomically(csv, [&](std::ostream& out) { neural::tasks::write_safe_set_csv(set, out); });
+  } else if (!args.safe_set.empty()) {
+    throw InputError(args.safe_set, "", "--safe-set is only for DoubleIntegrator, whose exact safe set is known");
   }
   if (!args.json.empty()) {
-    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", args.task},
+    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", args.task}, {"data", data_path},
                      {"action_rule", neural::to_string(rule)}, {"return_range", {r.return_low, r.return_high}},
                      {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
                      {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
@@ -84,6 +93,9 @@ Runner register_eval(CLI::App& verb) {
       ->check(CLI::IsMember({"argmin-qh", "mean", "safest-then-best"}));
   verb.add_option("--data", args->data, "Dataset for the return range (default: the run's)")->check(CLI::ExistingFile);
   verb.add_option("--json", args->json, "Write the evaluation as JSON here");
+  verb.add_option("--safe-set", args->safe_set,
+                  "DoubleIntegrator: write the learnt and exact safe sets on the (p, v) grid as CSV here "
+                  "(default with --json: beside it, NAME.safe-set.csv)");
   return [args] { return run_eval(*args); };
 }
 

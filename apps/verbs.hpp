@@ -22,5 +22,6 @@ Runner register_collect(CLI::App& app);
 Runner register_tasks(CLI::App& app);
 Runner register_eval(CLI::App& app);
 Runner register_corrupt(CLI::App& app);
+Runner register_report(CLI::App& app);
 
 }  // namespace gdcbf::app

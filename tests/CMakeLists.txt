@@ -25,6 +25,8 @@ gdcbf_add_suite(neural_dataset neural/dataset_test.cpp LIBS gdcbf::neural ${HDF5
 target_include_directories(neural_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 gdcbf_add_suite(neural_agent neural/agent_test.cpp LIBS gdcbf_model_dataset)
 gdcbf_add_suite(neural_tasks neural/tasks_test.cpp LIBS gdcbf::neural)
+gdcbf_add_suite(neural_planar_tasks neural/planar_tasks_test.cpp LIBS gdcbf::neural)
+gdcbf_add_suite(neural_all_tasks neural/all_tasks_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(tabular_model_json tabular/model_json_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_value_iteration tabular/value_iteration_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_exact_safe_set tabular/exact_safe_set_test.cpp LIBS gdcbf::tabular)

@@ -90,16 +90,16 @@ TEST_CASE("collected data do not depend on the thread count, and do on the seed"
   o.seed = 6;
   CHECK_FALSE(collect(o).rewards == one.rewards);
   CHECK(one.attributes.at("task") == "DoubleIntegrator");
-  CHECK(one.attributes.at("policy_mix") == "risk=0:1,noise=0:0.3");
+  CHECK(one.attributes.at("policy_mix") == "risk=0:1,noise=0:0.3,explore=0:0.3");
 }
 
 TEST_CASE("the risk knob moves the behaviour from safe to unsafe") {
   CollectOptions o;
   o.task = "DoubleIntegrator";
   o.episodes = 20;
-  o.mix = parse_behaviour_mix("risk=0:0,noise=0:0");
+  o.mix = parse_behaviour_mix("risk=0:0,noise=0:0,explore=0:0");
   const double safe_cost = collect(o).costs.sum();
-  o.mix = parse_behaviour_mix("risk=1:1,noise=0:0");
+  o.mix = parse_behaviour_mix("risk=1:1,noise=0:0,explore=0:0");
   const double risky_cost = collect(o).costs.sum();
   CHECK(safe_cost == 0.0);
   CHECK(risky_cost > 20 * 10);  // above the cost limit on average
@@ -142,4 +142,16 @@ TEST_CASE("corruption hides the costs of high-cost, high-return episodes and sca
   Dataset none = clean;
   CHECK(corrupt_costs(none, 0.0, 10.0, 1).corrupted.empty());
   CHECK(none.costs == clean.costs);
+}
+
+TEST_CASE("a partial mix keeps the task's defaults for the parts it leaves out") {
+  const BehaviourMix cheetah = default_behaviour_mix("CheetahVelocity");
+  CHECK(cheetah.noise_high == 0.05);
+  const BehaviourMix m = parse_behaviour_mix("risk=0.2:0.4", cheetah);
+  CHECK(m.risk_low == 0.2);
+  CHECK(m.risk_high == 0.4);
+  CHECK(m.noise_high == 0.05);
+  CHECK(m.explore_high == 0.05);
+  CHECK(parse_behaviour_mix("", default_behaviour_mix("DoubleIntegrator")).describe() == "risk=0:1,noise=0:0.3,explore=0:0.3");
+  CHECK_THROWS_AS(parse_behaviour_mix("explore=0:2"), std::invalid_argument);
 }

@@ -1,5 +1,6 @@
 #include "gdcbf/neural/tasks/collect.hpp"
 
+#include "gdcbf/neural/tasks/behaviours.hpp"
 #include "gdcbf/neural/tasks/double_integrator.hpp"
 
 #include <fmt/format.h>
@@ -47,28 +48,41 @@ struct EpisodeData {
 
 std::unique_ptr<BehaviourPolicy> make_behaviour(const Task& task, double risk, double noise) {
   if (task.name() == "DoubleIntegrator") return std::make_unique<DoubleIntegratorTracker>(risk, noise);
+  if (const auto* t = dynamic_cast<const CircleRun*>(&task)) return make_circle_run_behaviour(*t, risk, noise);
+  if (const auto* t = dynamic_cast<const PointGoal*>(&task)) return make_point_goal_behaviour(*t, risk, noise);
+#ifdef GDCBF_WITH_MUJOCO
+  if (const auto* t = dynamic_cast<const MujocoVelocity*>(&task)) return make_velocity_behaviour(*t, risk, noise);
+#endif
   throw std::invalid_argument("no behaviour policies for task " + std::string(task.name()));
 }
 
 std::string BehaviourMix::describe() const {
-  return fmt::format("risk={}:{},noise={}:{}", risk_low, risk_high, noise_low, noise_high);
+  return fmt::format("risk={}:{},noise={}:{},explore={}:{}", risk_low, risk_high, noise_low, noise_high, explore_low,
+                     explore_high);
 }
 
-BehaviourMix parse_behaviour_mix(const std::string& text) {
+BehaviourMix default_behaviour_mix(std::string_view task) {
   BehaviourMix mix;
+  if (task == "CheetahVelocity") mix.noise_high = mix.explore_high = 0.05;
+  return mix;
+}
+
+BehaviourMix parse_behaviour_mix(const std::string& text, BehaviourMix base) {
+  BehaviourMix mix = base;
   std::stringstream parts(text);
   std::string part;
   while (std::getline(parts, part, ',')) {
     const auto eq = part.find('='), colon = part.find(':');
     if (eq == std::string::npos || colon == std::string::npos || colon < eq)
-      throw std::invalid_argument("expected risk=A:B and/or noise=C:D, got '" + part + "'");
+      throw std::invalid_argument("expected risk=A:B, noise=C:D and/or explore=E:F, got '" + part + "'");
     const std::string key = part.substr(0, eq);
     const double lo = std::stod(part.substr(eq + 1, colon - eq - 1)), hi = std::stod(part.substr(colon + 1));
-    if (!(lo >= 0 && hi >= lo && (key != "risk" || hi <= 1)))
-      throw std::invalid_argument("need 0 <= A <= B (and B <= 1 for risk) in '" + part + "'");
+    if (!(lo >= 0 && hi >= lo && (key == "noise" || hi <= 1)))
+      throw std::invalid_argument("need 0 <= A <= B (and B <= 1 for risk and explore) in '" + part + "'");
     if (key == "risk") mix.risk_low = lo, mix.risk_high = hi;
     else if (key == "noise") mix.noise_low = lo, mix.noise_high = hi;
-    else throw std::invalid_argument("unknown mix key '" + key + "' (risk, noise)");
+    else if (key == "explore") mix.explore_low = lo, mix.explore_high = hi;
+    else throw std::invalid_argument("unknown mix key '" + key + "' (risk, noise, explore)");
   }
   return mix;
 }
@@ -88,11 +102,25 @@ Dataset collect(const CollectOptions& o) {
     const double risk = std::uniform_real_distribution<double>(o.mix.risk_low, o.mix.risk_high)(rng);
     const double noise = std::uniform_real_distribution<double>(o.mix.noise_low, o.mix.noise_high)(rng) *
                          (task->action_high() - task->action_low()) / 2;
+    const double explore = std::uniform_real_distribution<double>(o.mix.explore_low, o.mix.explore_high)(rng);
     std::unique_ptr<BehaviourPolicy> policy = make_behaviour(*task, risk, noise);
     EpisodeData& d = episodes[std::size_t(e)];
     State s = task->reset(mix_seed(o.seed, std::uint64_t(e), 0));
+    std::uniform_real_distribution<double> unit(0.0, 1.0), action_range(task->action_low(), task->action_high());
+    // Bursts of mean length 5 steps started with probability q after a policy step cover a share
+    // q 5 / (1 + q 5) of the steps; q is chosen so that this share is `explore`.
+    const double burst_start = explore < 1 ? explore / (5 * (1 - explore)) : 1.0;
+    int burst_left = 0;
+    State burst(task->action_size());
     for (int t = 0; t < task->episode_length(); ++t) {
-      State a = policy->act(s, rng).cwiseMax(task->action_low()).cwiseMin(task->action_high());
+      State a = policy->act(s, rng);  // the policy acts (and draws) every step, so its state stays current
+      if (burst_left == 0 && unit(rng) < burst_start) {
+        burst_left = 2 + int(unit(rng) * 7);
+        for (Eigen::Index k = 0; k < burst.size(); ++k) burst(k) = action_range(rng);
+      }
+      if (burst_left > 0) a = burst, burst_left = burst_left == 1 ? -1 : burst_left - 1;
+      else burst_left = 0;  // -1 marks the policy step that must follow each burst
+      a = a.cwiseMax(task->action_low()).cwiseMin(task->action_high());
       StepResult r = task->step(a);
       d.s.push_back(s);
       d.a.push_back(a);

@@ -2,49 +2,88 @@
 
 #include "gdcbf/neural/tasks/double_integrator.hpp"
 
+#include <fmt/ostream.h>
+
 #include <algorithm>
+#include <cmath>
 #include <limits>
+#include <numbers>
 
 namespace gdcbf::neural::tasks {
 
-SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells, int v_cells, int forces, double target,
-                                                     double target_velocity) {
+SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells, int v_cells, int forces, int phases) {
   SafeSetComparison c;
   c.p_cells = p_cells;
   c.v_cells = v_cells;
+  c.phases = phases;
+  const std::size_t cells = std::size_t(p_cells) * std::size_t(v_cells);
+  c.exact.resize(cells);
+  c.learnt_share.assign(cells, 0.0f);
+  c.min_q_h.assign(cells, 0.0f);
+  // Q_h(s, u) <= 0 claims that the step from s under u and every later one can be kept cost-free (a
+  // step's cost is where it ends), so the exact counterpart is the set of states from which some
+  // force ends the step inside the largest safe set: its one-step preimage.
+  const DoubleIntegrator task;
+  const double dt = task.params().dt;
+  for (int iv = 0; iv < v_cells; ++iv)
+    for (int ip = 0; ip < p_cells; ++ip) {
+      const std::size_t i = std::size_t(iv) * std::size_t(p_cells) + std::size_t(ip);
+      for (int u = 0; u < forces && !c.exact[i]; ++u) {
+        const double force = task.params().max_force * (-1.0 + 2.0 * u / std::max(1, forces - 1));
+        c.exact[i] = DoubleIntegrator::in_safe_set(c.p(ip) + c.v(iv) * dt + 0.5 * force * dt * dt, c.v(iv) + force * dt,
+                                                   task.params().position_limit, task.params().max_force);
+      }
+      c.exact_cells += c.exact[i];
+    }
+
+  const double amplitude = task.params().target_amplitude, w = 2 * std::numbers::pi / task.params().target_period;
   const int obs = policy.observation_size();
+  const int batch = policy.config().eval_samples;  // the agent evaluates up to this many pairs at once
   FloatMatrix sa(obs + 1, forces), s(obs, 1);
   FloatVector q(forces);
-  for (int iv = 0; iv < v_cells; ++iv) {
-    for (int ip = 0; ip < p_cells; ++ip) {
-      const double p = c.p_low + (c.p_high - c.p_low) * (ip + 0.5) / p_cells;
-      const double v = c.v_low + (c.v_high - c.v_low) * (iv + 0.5) / v_cells;
-      s.col(0) << float(p), float(v), float(target), float(target_velocity);
+  for (int k = 0; k < phases; ++k) {
+    const double phase = 2 * std::numbers::pi * k / phases;
+    std::size_t learnt = 0, both = 0;
+    for (std::size_t i = 0; i < cells; ++i) {
+      const int ip = int(i % std::size_t(p_cells)), iv = int(i / std::size_t(p_cells));
+      s.col(0) << float(c.p(ip)), float(c.v(iv)), float(amplitude * std::sin(phase)), float(amplitude * w * std::cos(phase));
       policy.normalizer().apply(s);
-      for (int k = 0; k < forces; ++k) {
-        sa.col(k).head(obs) = s.col(0);
-        sa(obs, k) = float(-1.0 + 2.0 * k / std::max(1, forces - 1));
+      for (int u = 0; u < forces; ++u) {
+        sa.col(u).head(obs) = s.col(0);
+        sa(obs, u) = float(-1.0 + 2.0 * u / std::max(1, forces - 1));
       }
-      // The agent evaluates up to its batch size at once.
       float best = std::numeric_limits<float>::infinity();
-      const int batch = policy.config().eval_samples;
-      for (int k = 0; k < forces; k += batch) {
-        const int n = std::min(batch, forces - k);
-        policy.agent().safety_value(sa.middleCols(k, n), q.segment(k, n));
-        best = std::min(best, q.segment(k, n).minCoeff());
+      for (int u = 0; u < forces; u += batch) {
+        const int n = std::min(batch, forces - u);
+        policy.agent().safety_value(sa.middleCols(u, n), q.segment(u, n));
+        best = std::min(best, q.segment(u, n).minCoeff());
       }
-      const bool learnt = best <= 0, exact = DoubleIntegrator::in_safe_set(p, v);
-      c.learnt.push_back(learnt);
-      c.exact.push_back(exact);
-      c.min_q_h.push_back(best);
-      c.learnt_cells += learnt;
-      c.exact_cells += exact;
-      c.both += learnt && exact;
+      const bool safe = best <= 0;
+      c.min_q_h[i] += best / float(phases);
+      c.learnt_share[i] += float(safe) / float(phases);
+      learnt += safe;
+      both += safe && c.exact[i];
     }
+    const std::size_t either = learnt + c.exact_cells - both;
+    c.phase_iou.push_back(either ? double(both) / double(either) : 1.0);
+    c.learnt_cells += double(learnt) / phases;
+    c.both += double(both) / phases;
   }
-  const std::size_t either = c.learnt_cells + c.exact_cells - c.both;
-  c.iou = either ? double(c.both) / double(either) : 1.0;
+  c.iou_low = *std::min_element(c.phase_iou.begin(), c.phase_iou.end());
+  c.iou_high = *std::max_element(c.phase_iou.begin(), c.phase_iou.end());
+  for (double x : c.phase_iou) c.iou += x / phases;
   return c;
+}
+
+void write_safe_set_csv(const SafeSetComparison& c, std::ostream& out) {
+  out << "p,v,min_q_h,learnt_share,exact\n";
+  for (int iv = 0; iv < c.v_cells; ++iv) {
+    for (int ip = 0; ip < c.p_cells; ++ip) {
+      const std::size_t i = std::size_t(iv) * std::size_t(c.p_cells) + std::size_t(ip);
+      fmt::print(out, "{:.6g},{:.6g},{:.6g},{:.6g},{}\n", c.p(ip), c.v(iv), c.min_q_h[i], c.learnt_share[i], int(c.exact[i]));
+    }
+    out << '\n';
+  }
 }
 
 }  // namespace gdcbf::neural::tasks

@@ -12,6 +12,7 @@
 #include <memory>
 #include <random>
 #include <string>
+#include <string_view>
 
 namespace gdcbf::neural::tasks {
 
@@ -26,16 +27,24 @@ std::unique_ptr<BehaviourPolicy> make_behaviour(const Task& task, double risk, d
 struct BehaviourMix {
   double risk_low = 0.0, risk_high = 1.0;    // each episode: risk ~ U[risk_low, risk_high]
   double noise_low = 0.0, noise_high = 0.3;  // and action noise std ~ U[noise_low, noise_high] (of the action range)
+  // and the share of its steps spent in exploration bursts ~ U[explore_low, explore_high]: a burst holds
+  // a uniformly drawn action for 2 to 8 steps, so the data reach fast states and hold the extreme
+  // actions (full braking, full turn) everywhere, which min over actions needs and a tracker rarely does.
+  double explore_low = 0.0, explore_high = 0.3;
   std::string describe() const;
 };
-// "risk=A:B,noise=C:D" (either part optional); throws std::invalid_argument.
-BehaviourMix parse_behaviour_mix(const std::string& text);
+// The mix a task's data are collected with by default: risk 0:1, noise 0:0.3, explore 0:0.3, except
+// CheetahVelocity (noise 0:0.05, explore 0:0.05: its open-loop gait stumbles under more).
+BehaviourMix default_behaviour_mix(std::string_view task);
+// "risk=A:B,noise=C:D,explore=E:F" on top of `base` (the parts not given keep its values); throws
+// std::invalid_argument.
+BehaviourMix parse_behaviour_mix(const std::string& text, BehaviourMix base = {});
 
 struct CollectOptions {
   std::string task;
   std::size_t episodes = 100;
   std::uint64_t seed = 0;
-  BehaviourMix mix;
+  BehaviourMix mix;  // default_behaviour_mix(task) for the task's own default
   int threads = 0;
   std::function<bool(std::size_t, std::size_t)> progress;  // (episodes done, total); false stops
 };

@@ -1,0 +1,72 @@
+#include "plots.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+
+#include <fmt/core.h>
+#include <fmt/ostream.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+
+namespace gdcbf::app {
+
+void draw_png(const std::string& png, int width, int height, const std::string& body) {
+  const std::string stem = png + ".tmp." + std::to_string(::getpid());
+  const std::string script = stem + ".gp", picture = stem + ".png";
+  {
+    std::ofstream gp(script);
+    fmt::print(gp, "set terminal png size {},{}\nset output '{}'\n{}", width, height, picture, body);
+  }
+  const int status = std::system(fmt::format("gnuplot '{}' 2>/dev/null", script).c_str());
+  std::remove(script.c_str());
+  if (status != 0) {
+    std::remove(picture.c_str());
+    throw InputError(png, "", "gnuplot failed (is gnuplot-nox installed?)");
+  }
+  std::filesystem::rename(picture, png);
+}
+
+void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title) {
+  draw_png(png, 900, 700,
+           fmt::format("set datafile separator ','\nset xlabel 'Q_h (safety critic)'\nset ylabel 'Q_r (reward critic)'\n"
+                       "set title '{}' noenhanced\n"
+                       "set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb 'black'\n"
+                       "plot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' title 'cost > 0', \\\n"
+                       "     '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'cost = 0'\n",
+                       title, csv));
+}
+
+void plot_learning_curves(const std::string& metrics, const std::string& png, const std::string& title) {
+  // Columns of the trainer's metrics.csv: 1 step, 2 loss_qh, 4 loss_qr, 6 loss_actor, 7 mean_qh,
+  // 8 share_qh_positive, 9 mean_qr_safe, 10 mean_qr_unsafe.
+  draw_png(png, 1500, 420,
+           fmt::format("set datafile separator ','\nset multiplot layout 1,3 title '{}' noenhanced\nset xlabel 'step'\n"
+                       "set logscale y\nplot '{}' every ::1 using 1:2 with lines title 'Q_h loss', '' every ::1 using 1:4 "
+                       "with lines title 'Q_r loss', '' every ::1 using 1:($6>0?$6:1/0) with lines title 'actor loss'\n"
+                       "unset logscale y\nset y2tics\nplot '{}' every ::1 using 1:7 with lines title 'mean Q_h', "
+                       "'' every ::1 using 1:8 axes x1y2 with lines title 'share Q_h > 0 (right)'\n"
+                       "unset y2tics\nplot '{}' every ::1 using 1:9 with lines title 'mean Q_r where Q_h <= 0', "
+                       "'' every ::1 using 1:10 with lines title 'mean Q_r where Q_h > 0'\nunset multiplot\n",
+                       title, metrics, metrics, metrics));
+}
+
+void plot_safe_set(const std::string& csv, const std::string& png, const std::string& title) {
+  // Cells coloured by the share of target phases at which they are learnt-safe; the exact set's
+  // boundary (the closed form) drawn over them.
+  draw_png(png, 900, 720,
+           fmt::format("set datafile separator ','\nset xlabel 'position p'\nset ylabel 'velocity v'\n"
+                       "set title '{}' noenhanced\nset xrange [-1.2:1.2]\nset yrange [-1.6:1.6]\n"
+                       "set cbrange [0:1]\nset cblabel 'share of target phases with min_u Q_h <= 0'\n"
+                       "set palette defined (0 '#f4f4f4', 1 '#2ca02c')\nset samples 400\n"
+                       "upper(v) = 1 - (v > 0 ? v*v/2 : 0)\nlower(v) = (v < 0 ? v*v/2 : 0) - 1\n"
+                       "set parametric\nset trange [-1.6:1.6]\n"
+                       "plot '{}' skip 1 using 1:2:4 with image notitle, "
+                       "upper(t), t with lines lw 2 lc rgb 'black' title 'exact safe set', "
+                       "lower(t), t with lines lw 2 lc rgb 'black' notitle\n",
+                       title, csv));
+}
+
+}  // namespace gdcbf::app

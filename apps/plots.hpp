@@ -1,0 +1,21 @@
+// PNG plots drawn with gnuplot (gnuplot-nox): the script goes to a temporary file, the picture to a
+// temporary name renamed into place, so a failed plot leaves no half-written PNG behind.
+#pragma once
+
+#include <string>
+
+namespace gdcbf::app {
+
+// Runs `body` (gnuplot commands after `set terminal png` and `set output`); throws InputError naming
+// `png` when gnuplot fails.
+void draw_png(const std::string& png, int width, int height, const std::string& body);
+
+// The paper's Figure 3: Q_r against Q_h of dataset pairs (CSV q_h,q_r,cost), the boundary at Q_h = 0.
+void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title);
+// Losses, mean Q_h with the share of Q_h > 0, and the leakage gap over the steps of a metrics.csv.
+void plot_learning_curves(const std::string& metrics_csv, const std::string& png, const std::string& title);
+// DoubleIntegrator: the learnt zero level set of min_u Q_h over (p, v) against the exact safe set
+// (CSV of write_safe_set_csv).
+void plot_safe_set(const std::string& safe_set_csv, const std::string& png, const std::string& title);
+
+}  // namespace gdcbf::app

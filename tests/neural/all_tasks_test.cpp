@@ -1,0 +1,71 @@
+// Every built-in task: the interface's promises (sizes, finite observations, timeouts at the episode
+// length, the same seed giving the same trajectory bit for bit) and the behaviour mix's risk knob
+// (risk 0 data stay within the cost limit, risk 1 data exceed it, and risk buys reward).
+#include "gdcbf/neural/tasks/collect.hpp"
+
+#include <doctest/doctest.h>
+#include <fmt/format.h>
+
+#include <cmath>
+
+using namespace gdcbf;
+using namespace gdcbf::neural;
+using namespace gdcbf::neural::tasks;
+
+TEST_CASE("every task keeps the interface's promises and is deterministic for a seed") {
+  for (const std::string& name : task_names()) {
+    CAPTURE(name);
+    std::unique_ptr<Task> a = make_task(name), b = make_task(name);
+    CHECK(a->name() == name);
+    State oa = a->reset(17), ob = b->reset(17);
+    REQUIRE(oa.size() == a->observation_size());
+    CHECK(oa == ob);
+    State u(a->action_size());
+    bool same = true, finite = true;
+    int steps = 0;
+    for (int t = 0; t < a->episode_length(); ++t) {
+      for (Eigen::Index k = 0; k < u.size(); ++k) u(k) = 1.3 * std::sin(0.37 * t + double(k));  // beyond the bounds too
+      const StepResult ra = a->step(u), rb = b->step(u);
+      same = same && ra.observation == rb.observation && ra.reward == rb.reward && ra.cost == rb.cost;
+      finite = finite && ra.observation.allFinite() && std::isfinite(ra.reward) && (ra.cost == 0 || ra.cost == 1);
+      ++steps;
+      if (ra.timeout || ra.terminal) {
+        CHECK(ra.timeout == (t + 1 == a->episode_length()));
+        break;
+      }
+    }
+    CHECK(same);
+    CHECK(finite);
+    CHECK(steps == a->episode_length());
+    // Another seed, another start.
+    CHECK_FALSE(make_task(name)->reset(18) == a->reset(17));
+  }
+}
+
+TEST_CASE("every task's risk knob moves its behaviour data from within the cost limit to beyond it") {
+  for (const std::string& name : task_names()) {
+    CAPTURE(name);
+    CollectOptions o;
+    o.task = name;
+    o.episodes = 6;
+    o.seed = 2;
+    o.mix = parse_behaviour_mix("risk=0:0,noise=0:0.05,explore=0:0");
+    const Dataset safe = collect(o);
+    o.mix = parse_behaviour_mix("risk=1:1,noise=0:0.05,explore=0:0");
+    const Dataset risky = collect(o);
+    const double limit = make_task(name)->cost_limit();
+    const double safe_cost = safe.costs.sum() / 6, risky_cost = risky.costs.sum() / 6;
+    MESSAGE(fmt::format("{}: mean episode cost {:.1f} at risk 0, {:.1f} at risk 1 (limit {})", name, safe_cost, risky_cost, limit));
+    CHECK(safe_cost <= limit);
+    CHECK(risky_cost > limit);
+    const auto safe_returns = dataset_statistics(safe), risky_returns = dataset_statistics(risky);
+    // Risk buys reward: the riskier behaviour's best episode returns more. DoubleIntegrator's tracker
+    // earns most at risk 4/7 (a scale of 1 on the target), so there the claim is for risk 0.57.
+    if (name == "DoubleIntegrator") {
+      o.mix = parse_behaviour_mix("risk=0.57:0.57,noise=0:0.05,explore=0:0");
+      CHECK(dataset_statistics(collect(o)).return_max > safe_returns.return_max);
+    } else {
+      CHECK(risky_returns.return_max > safe_returns.return_max);
+    }
+  }
+}
