@@ -198,6 +198,33 @@ expect_stdout "normalised reward" "eval summary"
 expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"
 grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --json"; failures=$((failures + 1)); }
 expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
+[[ -s "$work/eval.safe-set.csv" ]] && echo "ok: eval writes the safe-set grid beside its JSON" ||
+  { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
+
+# Reports: a second seed of the same method, then the table and the plots.
+expect 0 "train a second seed" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-2" --steps 60 --seed 2 "${train_small[@]}"
+expect 0 "evaluate the second seed" -- "$gdcbf" eval "$work/run-di-2" --task DoubleIntegrator --episodes 2 --json "$work/run-di-2/eval.json"
+cp "$work/eval.json" "$work/run-di/eval.json"
+cp "$work/eval.safe-set.csv" "$work/run-di/eval.safe-set.csv"
+expect 0 "report two seeds" -- "$gdcbf" report "$work/run-di" "$work/run-di-2" -o "$work/report" --scatter-pairs 500
+expect_stdout "| maximum/safety-aware/l1 | 2 |" "report groups the two seeds into one row"
+for f in report.md report.csv run-di-curves.png run-di-critics.png run-di-safe-set.png run-di-2-curves.png; do
+  [[ -s "$work/report/$f" ]] || { echo "FAIL: report did not write $f"; failures=$((failures + 1)); }
+done
+grep -q "^DoubleIntegrator,di.h5,maximum/safety-aware/l1,2," "$work/report/report.csv" && echo "ok: report CSV row" ||
+  { echo "FAIL: report CSV row: $(cat "$work/report/report.csv")"; failures=$((failures + 1)); }
+expect 1 "report on a directory without evaluations" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
+expect_stderr "no eval" "report without evaluations names the problem"
+printf '{"format": "gdcbf-eval/1", "task": ' > "$work/run-int/eval-broken.json"
+expect 1 "report on a broken evaluation file" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
+expect_stderr "eval-broken.json: not valid JSON" "broken evaluation named"
+
+# Every task collects, trains (a few steps) and evaluates from the command line.
+for task in $("$gdcbf" tasks | awk 'NR > 1 { print $1 }'); do
+  expect 0 "collect $task" -- "$gdcbf" collect "$task" --episodes 2 --seed 1 -o "$work/$task.h5"
+  expect 0 "train on $task" -- "$gdcbf" train --data "$work/$task.h5" -o "$work/run-$task" --steps 20 "${train_small[@]}"
+  expect 0 "evaluate on $task" -- "$gdcbf" eval "$work/run-$task" --task "$task" --episodes 1 --json "$work/run-$task/eval.json"
+done
 
 if ((failures)); then
   echo "$failures failure(s)"
