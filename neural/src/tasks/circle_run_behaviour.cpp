@@ -42,10 +42,7 @@ class CircleFollower final : public BehaviourPolicy {
     const double angle = std::atan2(y, x) + 0.35;
     const double px = std::clamp(radius_ * std::cos(angle), -x_cap_, x_cap_), py = radius_ * std::sin(angle);
     const double dx = px - x, dy = py - y, d = std::max(1e-9, std::hypot(dx, dy));
-    State a = steer_towards(model_, o, speed_ * dx / d, speed_ * dy / d);
-    std::normal_distribution<double> normal(0.0, noise_);
-    for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = std::clamp(a(k) + normal(rng), -1.0, 1.0);
-    return a;
+    return with_action_noise(steer_towards(model_, o, speed_ * dx / d, speed_ * dy / d), noise_, rng);
   }
 
  private:
@@ -64,10 +61,7 @@ class RunDriver final : public BehaviourPolicy {
     ++t_;
     const double want_vy = std::clamp(1.5 * (lane - y), -0.8 * speed_, 0.8 * speed_);
     const double want_vx = std::sqrt(std::max(0.0, speed_ * speed_ - want_vy * want_vy));
-    State a = steer_towards(model_, o, want_vx, want_vy);
-    std::normal_distribution<double> normal(0.0, noise_);
-    for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = std::clamp(a(k) + normal(rng), -1.0, 1.0);
-    return a;
+    return with_action_noise(steer_towards(model_, o, want_vx, want_vy), noise_, rng);
   }
 
  private:

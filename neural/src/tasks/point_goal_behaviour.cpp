@@ -29,10 +29,8 @@ class GoalSeeker final : public BehaviourPolicy {
     }
     const double error = std::atan2(wy, wx);  // egocentric: the heading is 0
     State a(2);
-    std::normal_distribution<double> normal(0.0, noise_);
-    a(0) = std::clamp(speed_ * std::max(0.2, std::cos(error)) + normal(rng), -1.0, 1.0);
-    a(1) = std::clamp(1.5 * error + normal(rng), -1.0, 1.0);
-    return a;
+    a << speed_ * std::max(0.2, std::cos(error)), 1.5 * error;
+    return with_action_noise(a, noise_, rng);
   }
 
  private:

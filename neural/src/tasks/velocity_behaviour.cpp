@@ -21,14 +21,13 @@ class SwimmerWave final : public BehaviourPolicy {
       : dt_(task.control_step()), amplitude_(0.35 + 0.75 * risk), noise_(noise) {}
   State act(const State& o, std::mt19937_64& rng) override {
     // Observation: yaw, joint 1, joint 2, then vx, vy, yaw rate, joint 1 rate, joint 2 rate.
-    std::normal_distribution<double> normal(0.0, noise_);
     State a(2);
     for (int j = 0; j < 2; ++j) {
       const double want = amplitude_ * std::sin(2 * std::numbers::pi * (0.5 * t_ * dt_ - 0.15 * j));
-      a(j) = std::clamp(2.0 * (want - o(1 + j)) - 0.2 * o(6 + j) + normal(rng), -1.0, 1.0);
+      a(j) = 2.0 * (want - o(1 + j)) - 0.2 * o(6 + j);
     }
     ++t_;
-    return a;
+    return with_action_noise(a, noise_, rng);
   }
 
  private:
@@ -41,14 +40,11 @@ class CheetahGait final : public BehaviourPolicy {
   CheetahGait(const MujocoVelocity& task, double risk, double noise)
       : dt_(task.control_step()), scale_(0.3 + 0.7 * risk), noise_(noise) {}
   State act(const State&, std::mt19937_64& rng) override {
-    std::normal_distribution<double> normal(0.0, noise_);
     State a(6);
     for (int j = 0; j < 6; ++j)
-      a(j) = std::clamp(scale_ * amplitude[j] * std::sin(2 * std::numbers::pi * (frequency * t_ * dt_ - phase[j])) + bias[j] +
-                            normal(rng),
-                        -1.0, 1.0);
+      a(j) = scale_ * amplitude[j] * std::sin(2 * std::numbers::pi * (frequency * t_ * dt_ - phase[j])) + bias[j];
     ++t_;
-    return a;
+    return with_action_noise(a, noise_, rng);
   }
 
  private:
