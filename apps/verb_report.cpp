@@ -15,6 +15,7 @@
 #include <fmt/core.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -69,28 +70,40 @@ int run_report(const ReportArgs& args) {
   std::vector<std::string> pictures;
   fs::create_directories(args.out);
   for (const auto& dir : args.runs) {
-    const fs::path run(dir);
+    fs::path run = fs::path(dir).lexically_normal();
+    if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
     if (!fs::exists(run / "config.json")) throw InputError(dir, "", "not a run directory (no config.json)");
     const std::string method = method_of(read_json(run / "config.json"));
+    // In name order, so that the table does not depend on the directory's listing order.
+    std::vector<fs::path> evaluations_of_run;
     for (const auto& entry : fs::directory_iterator(run)) {
       const std::string name = entry.path().filename().string();
-      if (!(name.rfind("eval", 0) == 0 && entry.path().extension() == ".json")) continue;
-      const nlohmann::json e = read_json(entry.path());
-      if (e.value("format", "") != "gdcbf-eval/1") throw InputError(entry.path().string(), "format", "expected gdcbf-eval/1");
-      // Runs on different datasets of one task (clean and corrupted data, say) are different rows.
-      std::string task = e.at("task").get<std::string>();
-      if (e.contains("data")) task += " (data " + fs::path(e["data"].get<std::string>()).filename().string() + ")";
-      Cell& cell = table[task][method];
-      cell.reward.push_back(e.at("normalized_reward").at("mean").get<double>());
-      cell.cost.push_back(e.at("normalized_cost").at("mean").get<double>());
-      cell.seed_reward_std.push_back(e.at("normalized_reward").at("std").get<double>());
-      cell.seed_cost_std.push_back(e.at("normalized_cost").at("std").get<double>());
-      if (e.contains("safe_set_iou") && e["safe_set_iou"].is_number()) cell.iou.push_back(e["safe_set_iou"].get<double>());
+      if (name.rfind("eval", 0) == 0 && entry.path().extension() == ".json") evaluations_of_run.push_back(entry.path());
+    }
+    std::sort(evaluations_of_run.begin(), evaluations_of_run.end());
+    for (const fs::path& file : evaluations_of_run) {
+      const nlohmann::json e = read_json(file);
+      if (e.value("format", "") != "gdcbf-eval/1") throw InputError(file.string(), "format", "expected gdcbf-eval/1");
+      std::string task;
+      try {
+        // Runs on different datasets of one task (clean and corrupted data, say) are different rows.
+        task = e.at("task").get<std::string>();
+        if (e.contains("data")) task += " (data " + fs::path(e["data"].get<std::string>()).filename().string() + ")";
+        Cell& cell = table[task][method];
+        cell.reward.push_back(e.at("normalized_reward").at("mean").get<double>());
+        cell.cost.push_back(e.at("normalized_cost").at("mean").get<double>());
+        cell.seed_reward_std.push_back(e.at("normalized_reward").at("std").get<double>());
+        cell.seed_cost_std.push_back(e.at("normalized_cost").at("std").get<double>());
+        if (e.contains("safe_set_iou") && e["safe_set_iou"].is_number()) cell.iou.push_back(e["safe_set_iou"].get<double>());
+      } catch (const nlohmann::json::exception& error) {
+        throw InputError(file.string(), "", fmt::format("not a complete gdcbf-eval/1 file ({})", error.what()));
+      }
       ++evaluations;
-      fs::path safe_set = entry.path();
+      fs::path safe_set = file;
       safe_set.replace_extension(".safe-set.csv");
       if (args.plots && fs::exists(safe_set)) {
-        const fs::path png = fs::path(args.out) / (run.filename().string() + "-safe-set.png");
+        const std::string stem = file.stem().string();
+        const fs::path png = fs::path(args.out) / (run.filename().string() + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
         plot_safe_set(safe_set.string(), png.string(),
                       fmt::format("{}: learnt safe set (green) against the exact one (black), IoU {:.3f}",
                                   run.filename().string(), e.value("safe_set_iou", NAN)));
