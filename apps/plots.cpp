@@ -43,7 +43,7 @@ void plot_learning_curves(const std::string& metrics, const std::string& png, co
   // Columns of the trainer's metrics.csv: 1 step, 2 loss_qh, 4 loss_qr, 6 loss_actor, 7 mean_qh,
   // 8 share_qh_positive, 9 mean_qr_safe, 10 mean_qr_unsafe.
   draw_png(png, 1500, 420,
-           fmt::format("set datafile separator ','\nset multiplot layout 1,3 title '{}' noenhanced\nset xlabel 'step'\n"
+           fmt::format("set datafile separator ','\nset multiplot layout 1,3 title '{}' noenhanced\nset xlabel 'step'\nset format x \"%.0s%c\"\n"
                        "set logscale y\nplot '{}' every ::1 using 1:2 with lines title 'Q_h loss', '' every ::1 using 1:4 "
                        "with lines title 'Q_r loss', '' every ::1 using 1:($6>0?$6:1/0) with lines title 'actor loss'\n"
                        "unset logscale y\nset y2tics\nplot '{}' every ::1 using 1:7 with lines title 'mean Q_h', "
