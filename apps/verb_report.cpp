@@ -57,6 +57,13 @@ struct Cell {
   std::vector<double> iou;  // DoubleIntegrator: learnt against exact safe set, one per run
 };
 
+std::size_t metric_rows(const fs::path& metrics) {
+  std::ifstream in(metrics);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty();
+  return lines > 0 ? lines - 1 : 0;  // without the header
+}
+
 std::pair<double, double> mean_std(const std::vector<double>& x) {
   double mean = 0, var = 0;
   for (double v : x) mean += v / double(x.size());
@@ -112,7 +119,7 @@ int run_report(const ReportArgs& args) {
     }
     if (!args.plots) continue;
     const std::string name = run.filename().string();
-    if (fs::exists(run / "metrics.csv")) {
+    if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
       const fs::path png = fs::path(args.out) / (name + "-curves.png");
       plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + method + ")");
       pictures.push_back(png.string());

@@ -192,7 +192,7 @@ expect 0 "mislabel costs" -- "$gdcbf" corrupt "$work/di.h5" --mislabel 0.5 --see
 expect_stdout "mislabelled" "corrupt summary"
 expect 1 "corrupt onto its own input" -- "$gdcbf" corrupt "$work/di.h5" -o "$work/di.h5"
 expect 2 "mislabel share above 1" -- "$gdcbf" corrupt "$work/di.h5" --mislabel 1.5 -o "$work/x.h5"
-expect 0 "train on collected data" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di" --steps 60 "${train_small[@]}"
+expect 0 "train on collected data" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di" --steps 60 --hidden 16,16 --batch-size 32 --metrics-every 20
 expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegrator --episodes 2 --seeds 1,2 --json "$work/eval.json"
 expect_stdout "normalised reward" "eval summary"
 expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"
@@ -202,7 +202,7 @@ expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" -
   { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
 
 # Reports: a second seed of the same method, then the table and the plots.
-expect 0 "train a second seed" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-2" --steps 60 --seed 2 "${train_small[@]}"
+expect 0 "train a second seed" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-2" --steps 60 --seed 2 --hidden 16,16 --batch-size 32 --metrics-every 20
 expect 0 "evaluate the second seed" -- "$gdcbf" eval "$work/run-di-2" --task DoubleIntegrator --episodes 2 --json "$work/run-di-2/eval.json"
 cp "$work/eval.json" "$work/run-di/eval.json"
 cp "$work/eval.safe-set.csv" "$work/run-di/eval.safe-set.csv"
@@ -219,11 +219,18 @@ printf '{"format": "gdcbf-eval/1", "task": ' > "$work/run-int/eval-broken.json"
 expect 1 "report on a broken evaluation file" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
 expect_stderr "eval-broken.json: not valid JSON" "broken evaluation named"
 
-# Every task collects, trains (a few steps) and evaluates from the command line.
+# Every task collects, trains (a few steps), evaluates and reports from the command line.
+task_runs=()
 for task in $("$gdcbf" tasks | awk 'NR > 1 { print $1 }'); do
   expect 0 "collect $task" -- "$gdcbf" collect "$task" --episodes 2 --seed 1 -o "$work/$task.h5"
   expect 0 "train on $task" -- "$gdcbf" train --data "$work/$task.h5" -o "$work/run-$task" --steps 20 "${train_small[@]}"
   expect 0 "evaluate on $task" -- "$gdcbf" eval "$work/run-$task" --task "$task" --episodes 1 --json "$work/run-$task/eval.json"
+  task_runs+=("$work/run-$task")
+done
+expect 0 "report over every task" -- "$gdcbf" report "${task_runs[@]}" -o "$work/report-tasks" --scatter-pairs 200
+for task in $("$gdcbf" tasks | awk 'NR > 1 { print $1 }'); do
+  grep -q "^### $task (data $task.h5)" "$work/report-tasks/report.md" ||
+    { echo "FAIL: report lacks $task"; failures=$((failures + 1)); }
 done
 
 if ((failures)); then
