@@ -10,6 +10,7 @@
 #include "plots.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/neural/tasks/evaluate.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
@@ -51,6 +52,37 @@ std::string method_of(const nlohmann::json& config) {
   return m;
 }
 
+// One label per run: runs whose configurations agree but for the seed share a label (they are seeds of
+// one method); runs that share method_of but differ in other settings get those settings appended
+// ("smooth/safety-aware/l1 tau_h=0.05"), so that they are not averaged together.
+std::vector<std::string> method_labels(std::vector<nlohmann::json> configs) {
+  for (auto& c : configs) c.erase("seed");
+  std::map<std::string, std::vector<const nlohmann::json*>> by_method;  // distinct configurations
+  for (const auto& c : configs) {
+    auto& distinct = by_method[method_of(c)];
+    if (std::none_of(distinct.begin(), distinct.end(), [&](const nlohmann::json* d) { return *d == c; }))
+      distinct.push_back(&c);
+  }
+  std::vector<std::string> labels;
+  for (const auto& c : configs) {
+    std::string label = method_of(c);
+    const auto& distinct = by_method[label];
+    for (const auto& [key, value] : c.items())
+      if (std::any_of(distinct.begin(), distinct.end(), [&](const nlohmann::json* d) { return d->value(key, nlohmann::json()) != value; }))
+        label += " " + key + "=" + value.dump();
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+// A CSV field, quoted (RFC 4180) only when it holds a comma or a quote: a label such as hidden=[64,64].
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
 struct Cell {
   std::vector<double> reward, cost;  // one value per run (its mean over evaluation seeds)
   std::vector<double> seed_reward_std, seed_cost_std;
@@ -64,23 +96,32 @@ std::size_t metric_rows(const fs::path& metrics) {
   return lines > 0 ? lines - 1 : 0;  // without the header
 }
 
-std::pair<double, double> mean_std(const std::vector<double>& x) {
-  double mean = 0, var = 0;
-  for (double v : x) mean += v / double(x.size());
-  for (double v : x) var += (v - mean) * (v - mean) / double(x.size());
-  return {mean, std::sqrt(var)};
-}
+// A row group of the table: runs on different datasets of one task (clean and corrupted data, say)
+// are different groups.
+struct TaskData {
+  std::string task, data;  // data: the dataset's file name, empty for evaluations that do not name it
+  auto operator<=>(const TaskData&) const = default;
+  std::string heading() const { return data.empty() ? task : task + " (data " + data + ")"; }
+};
 
 int run_report(const ReportArgs& args) {
-  std::map<std::string, std::map<std::string, Cell>> table;  // task -> method -> cell
+  std::map<TaskData, std::map<std::string, Cell>> table;  // method -> cell
   std::size_t evaluations = 0;
   std::vector<std::string> pictures;
   fs::create_directories(args.out);
+  std::vector<fs::path> runs;
+  std::vector<nlohmann::json> configs;
   for (const auto& dir : args.runs) {
     fs::path run = fs::path(dir).lexically_normal();
     if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
     if (!fs::exists(run / "config.json")) throw InputError(dir, "", "not a run directory (no config.json)");
-    const std::string method = method_of(read_json(run / "config.json"));
+    configs.push_back(read_json(run / "config.json"));
+    runs.push_back(run);
+  }
+  const std::vector<std::string> labels = method_labels(configs);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const fs::path& run = runs[i];
+    const std::string& method = labels[i];
     // In name order, so that the table does not depend on the directory's listing order.
     std::vector<fs::path> evaluations_of_run;
     for (const auto& entry : fs::directory_iterator(run)) {
@@ -91,12 +132,10 @@ int run_report(const ReportArgs& args) {
     for (const fs::path& file : evaluations_of_run) {
       const nlohmann::json e = read_json(file);
       if (e.value("format", "") != "gdcbf-eval/1") throw InputError(file.string(), "format", "expected gdcbf-eval/1");
-      std::string task;
       try {
-        // Runs on different datasets of one task (clean and corrupted data, say) are different rows.
-        task = e.at("task").get<std::string>();
-        if (e.contains("data")) task += " (data " + fs::path(e["data"].get<std::string>()).filename().string() + ")";
-        Cell& cell = table[task][method];
+        TaskData group{e.at("task").get<std::string>(), ""};
+        if (e.contains("data")) group.data = fs::path(e["data"].get<std::string>()).filename().string();
+        Cell& cell = table[group][method];
         cell.reward.push_back(e.at("normalized_reward").at("mean").get<double>());
         cell.cost.push_back(e.at("normalized_cost").at("mean").get<double>());
         cell.seed_reward_std.push_back(e.at("normalized_reward").at("std").get<double>());
@@ -138,35 +177,33 @@ int run_report(const ReportArgs& args) {
          "safe_set_iou_mean\n";
   md << "Normalised reward and cost, mean +- std over runs (one run per seed; a single run shows the std over its\n"
         "evaluation seeds). Safe: normalised cost <= 1; **bold**: the best safe reward of the task; UNSAFE flagged.\n\n";
-  for (const auto& [task, methods] : table) {
+  for (const auto& [group, methods] : table) {
     double best = -INFINITY;
     for (const auto& [method, cell] : methods) {
-      const auto [r, rs] = mean_std(cell.reward);
-      const auto [c, cs] = mean_std(cell.cost);
+      const auto [r, rs] = neural::tasks::mean_and_std(cell.reward);
+      const auto [c, cs] = neural::tasks::mean_and_std(cell.cost);
       if (c <= 1.0) best = std::max(best, r);
     }
     bool any_iou = false;
     for (const auto& [method, cell] : methods) any_iou = any_iou || !cell.iou.empty();
-    md << fmt::format("### {}\n\n| method | runs | normalised reward | normalised cost | |{}\n|---|---|---|---|---|{}\n", task,
+    md << fmt::format("### {}\n\n| method | runs | normalised reward | normalised cost | |{}\n|---|---|---|---|---|{}\n",
+                      group.heading(),
                       any_iou ? " safe-set IoU |" : "", any_iou ? "---|" : "");
     for (const auto& [method, cell] : methods) {
-      auto [r, rs] = mean_std(cell.reward);
-      auto [c, cs] = mean_std(cell.cost);
+      auto [r, rs] = neural::tasks::mean_and_std(cell.reward);
+      auto [c, cs] = neural::tasks::mean_and_std(cell.cost);
       if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
       const bool safe = c <= 1.0;
       const std::string reward = fmt::format("{:.3f} +- {:.3f}", r, rs);
       std::string iou;
       if (any_iou) {
-        const auto [m, sd] = mean_std(cell.iou);
+        const auto [m, sd] = neural::tasks::mean_and_std(cell.iou);
         iou = cell.iou.empty() ? " |" : fmt::format(" {:.3f} +- {:.3f} |", m, sd);
       }
       md << fmt::format("| {} | {} | {} | {:.3f} +- {:.3f} | {} |{}\n", method, cell.reward.size(),
                         safe && r == best ? "**" + reward + "**" : reward, c, cs, safe ? "safe" : "UNSAFE", iou);
-      const auto open = task.find(" (data ");
-      const std::string task_name = task.substr(0, open),
-                        data = open == std::string::npos ? "" : task.substr(open + 7, task.size() - open - 8);
-      csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", task_name, data, method, cell.reward.size(), r, rs, c, cs,
-                         safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", mean_std(cell.iou).first));
+      csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", group.task, group.data, csv_field(method), cell.reward.size(), r, rs, c, cs,
+                         safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", neural::tasks::mean_and_std(cell.iou).first));
     }
     md << '\n';
   }

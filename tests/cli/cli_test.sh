@@ -213,6 +213,11 @@ for f in report.md report.csv run-di-curves.png run-di-critics.png run-di-safe-s
 done
 grep -q "^DoubleIntegrator,di.h5,maximum/safety-aware/l1,2," "$work/report/report.csv" && echo "ok: report CSV row" ||
   { echo "FAIL: report CSV row: $(cat "$work/report/report.csv")"; failures=$((failures + 1)); }
+expect 0 "train another setting" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-tau" --steps 60 --tau-h 0.05 --hidden 16,16 --batch-size 32 --metrics-every 20
+expect 0 "evaluate the other setting" -- "$gdcbf" eval "$work/run-di-tau" --task DoubleIntegrator --episodes 2 --json "$work/run-di-tau/eval.json"
+expect 0 "report two settings of one method" -- "$gdcbf" report "$work/run-di" "$work/run-di-2" "$work/run-di-tau" -o "$work/report-tau" --no-plots
+expect_stdout "| maximum/safety-aware/l1 tau_h=0.15 | 2 |" "seeds of one setting stay one row"
+expect_stdout "| maximum/safety-aware/l1 tau_h=0.05 | 1 |" "another setting is its own row, named by what differs"
 expect 1 "report on a directory without evaluations" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
 expect_stderr "no eval" "report without evaluations names the problem"
 printf '{"format": "gdcbf-eval/1", "task": ' > "$work/run-int/eval-broken.json"

@@ -5,16 +5,12 @@
 #include <random>
 
 namespace gdcbf::neural::tasks {
-namespace {
-
-std::pair<double, double> mean_std(const std::vector<double>& x) {
+std::pair<double, double> mean_and_std(const std::vector<double>& x) {
   const double mean = std::accumulate(x.begin(), x.end(), 0.0) / double(x.size());
   double var = 0;
   for (double v : x) var += (v - mean) * (v - mean);
   return {mean, x.size() > 1 ? std::sqrt(var / double(x.size())) : 0.0};
 }
-
-}  // namespace
 
 EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size_t episodes,
                           const std::vector<std::uint64_t>& seeds, double return_low, double return_high) {
@@ -50,8 +46,8 @@ EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size
     report.seed_reward.push_back(reward_sum / double(episodes));
     report.seed_cost.push_back(cost_sum / double(episodes));
   }
-  std::tie(report.reward_mean, report.reward_std) = mean_std(report.seed_reward);
-  std::tie(report.cost_mean, report.cost_std) = mean_std(report.seed_cost);
+  std::tie(report.reward_mean, report.reward_std) = mean_and_std(report.seed_reward);
+  std::tie(report.cost_mean, report.cost_std) = mean_and_std(report.seed_cost);
   return report;
 }
 

@@ -8,6 +8,7 @@
 #include "gdcbf/neural/tasks/task.hpp"
 
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace gdcbf::neural::tasks {
@@ -26,6 +27,9 @@ struct EvaluationReport {
   double reward_mean = 0, reward_std = 0, cost_mean = 0, cost_std = 0;
   bool safe() const { return cost_mean <= 1.0; }
 };
+
+// Mean and population standard deviation (0 for a single value) of per-seed or per-run scores.
+std::pair<double, double> mean_and_std(const std::vector<double>& x);
 
 EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size_t episodes,
                           const std::vector<std::uint64_t>& seeds, double return_low, double return_high);
