@@ -25,11 +25,13 @@ SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells
   // force ends the step inside the largest safe set: its one-step preimage.
   const DoubleIntegrator task;
   const double dt = task.params().dt;
+  // The grid of forces, as actions in [-1, 1] (the task scales them by max_force).
+  auto action_of = [&](int u) { return -1.0 + 2.0 * u / std::max(1, forces - 1); };
   for (int iv = 0; iv < v_cells; ++iv)
     for (int ip = 0; ip < p_cells; ++ip) {
       const std::size_t i = std::size_t(iv) * std::size_t(p_cells) + std::size_t(ip);
       for (int u = 0; u < forces && !c.exact[i]; ++u) {
-        const double force = task.params().max_force * (-1.0 + 2.0 * u / std::max(1, forces - 1));
+        const double force = task.params().max_force * action_of(u);
         c.exact[i] = DoubleIntegrator::in_safe_set(c.p(ip) + c.v(iv) * dt + 0.5 * force * dt * dt, c.v(iv) + force * dt,
                                                    task.params().position_limit, task.params().max_force);
       }
@@ -41,6 +43,7 @@ SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells
   const int batch = policy.config().eval_samples;  // the agent evaluates up to this many pairs at once
   FloatMatrix sa(obs + 1, forces), s(obs, 1);
   FloatVector q(forces);
+  for (int u = 0; u < forces; ++u) sa(obs, u) = float(action_of(u));  // only the state part changes below
   for (int k = 0; k < phases; ++k) {
     const double phase = 2 * std::numbers::pi * k / phases;
     std::size_t learnt = 0, both = 0;
@@ -48,10 +51,7 @@ SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells
       const int ip = int(i % std::size_t(p_cells)), iv = int(i / std::size_t(p_cells));
       s.col(0) << float(c.p(ip)), float(c.v(iv)), float(amplitude * std::sin(phase)), float(amplitude * w * std::cos(phase));
       policy.normalizer().apply(s);
-      for (int u = 0; u < forces; ++u) {
-        sa.col(u).head(obs) = s.col(0);
-        sa(obs, u) = float(-1.0 + 2.0 * u / std::max(1, forces - 1));
-      }
+      for (int u = 0; u < forces; ++u) sa.col(u).head(obs) = s.col(0);
       float best = std::numeric_limits<float>::infinity();
       for (int u = 0; u < forces; u += batch) {
         const int n = std::min(batch, forces - u);
