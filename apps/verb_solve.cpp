@@ -112,11 +112,20 @@ int run_solve(const SolveArgs& args) {
              model.num_states(), model.num_choices(), model.num_transitions());
   fmt::print("psi {} gamma {} aggregation {}{}\n", to_string(kind), gamma, tabular::to_string(options.aggregation.kind),
              options.aggregation.kind == tabular::Aggregation::Kind::max ? "" : fmt::format(" tau {}", args.tau));
-  fmt::print("{} after {} sweeps ({:.3f} s): residual {:.3e}, error bound {:.3e}\n",
-             solution.converged ? "converged" : (solution.interrupted ? "INTERRUPTED" : "NOT converged"),
-             solution.iterations, seconds, solution.residual, solution.error_bound);
+  if (solution.iterations == 0)
+    fmt::print("no sweep (--max-iter 0): Q = Q0, error bound infinite, every numeric verdict uncertain\n");
+  else
+    fmt::print("{} after {} sweeps ({:.3f} s): residual {:.3e}, error bound {:.3e}\n",
+               solution.converged ? "converged" : (solution.interrupted ? "INTERRUPTED" : "NOT converged"),
+               solution.iterations, seconds, solution.residual, solution.error_bound);
   fmt::print("persistently safe states {} of {}; safe pairs {} of {}; uncertain verdicts {}\n", safe_states,
              model.num_states(), safe_pairs, model.num_choices(), uncertain);
+  std::optional<tabular::ExactSafeSet> exact;
+  if (args.exact_set) {
+    exact = tabular::compute_exact_safe_set(model);
+    fmt::print("graph-exact safe states {} of {} (exact, whatever the sweeps)\n", exact->num_safe_states,
+               model.num_states());
+  }
   const std::size_t shown = std::min<std::size_t>(args.show, model.num_states());
   for (tabular::Index s = 0; s < shown; ++s) {
     fmt::print("  {:<16} V {:>13.6g} {}\n", model.state_names[s], solution.v[s],
@@ -129,8 +138,6 @@ int run_solve(const SolveArgs& args) {
   if (shown < model.num_states()) fmt::print("  ... {} more states (--show N, or --out FILE)\n", model.num_states() - shown);
 
   if (!args.out.empty()) {
-    std::optional<tabular::ExactSafeSet> exact;
-    if (args.exact_set) exact = tabular::compute_exact_safe_set(model);
     const tabular::SolutionHeader header{to_string(kind), gamma, options.aggregation, exact ? &*exact : nullptr,
                                          restricted ? &restricted->seen : nullptr};
     tabular::write_file_atomically(args.out, [&](std::ostream& out) {
@@ -142,7 +149,7 @@ int run_solve(const SolveArgs& args) {
     fmt::print(stderr, "gdcbf: solve interrupted after {} sweeps (residual {:.3e})\n", solution.iterations, solution.residual);
     return 130;
   }
-  if (!solution.converged) {
+  if (!solution.converged && args.max_iter > 0) {
     fmt::print(stderr, "gdcbf: solve did not converge within {} sweeps (residual {:.3e} > tol {:.3e})\n",
                solution.iterations, solution.residual, args.tol);
     return 1;
@@ -156,7 +163,8 @@ Runner register_solve(CLI::App& verb) {
   auto args = std::make_shared<SolveArgs>();
   verb.footer("Example: gdcbf solve gen:leakage --psi maximum --out leakage.json\n"
               "MODEL is a gdcbf-mdp/1 .json file or a gen: spec. Exit 1 when the iteration does not converge\n"
-              "within --max-iter; Ctrl-C writes the partial solution (converged: false) and exits 130.");
+              "within --max-iter; Ctrl-C writes the partial solution (converged: false) and exits 130.\n"
+              "--max-iter 0 sweeps nothing: every numeric verdict is uncertain, --exact-set's are exact.");
   add_model_argument(verb, args->model);
   verb.add_option("--psi", args->psi, "Mixing function")->check(CLI::IsMember({"maximum", "smooth", "additive"}))
       ->capture_default_str();

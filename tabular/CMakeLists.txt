@@ -23,6 +23,7 @@ add_library(gdcbf_tabular
   src/prism_explicit.cpp
   src/state_labels.cpp
   src/solution_json.cpp
+  src/value_iteration.cpp
   src/verify_model.cpp)
 add_library(gdcbf::tabular ALIAS gdcbf_tabular)
 set_target_properties(gdcbf_tabular PROPERTIES EXPORT_NAME tabular OUTPUT_NAME gdcbf_tabular)

@@ -1,6 +1,7 @@
 #include "gdcbf/neural/batch_targets.hpp"
 
 #include "gdcbf/core/indicator.hpp"
+#include "gdcbf/core/terminal.hpp"
 
 #include <cassert>
 #include <variant>
@@ -13,19 +14,18 @@ void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost,
   y_h.resize(cost.size());
   // y_h first holds h, then the target; Eigen evaluates coefficient-wise, so the aliasing is safe.
   y_h = SafetyIndicator{cost_scale}(cost);
-  std::visit(
-      [&](const auto& p) { y_h = p(y_h, not_done * v_h_next + (1.0f - not_done) * y_h); },
-      psi);
+  std::visit([&](const auto& p) { y_h = safety_target(p, y_h, v_h_next, not_done > 0.5f); }, psi);
 }
 
 void reward_targets(RewardTargetKind kind, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
                     const Batch& not_done, const Batch& q_h, Batch& y_r) {
   assert(reward.size() == v_r_next.size() && reward.size() == q_h.size() && reward.size() == not_done.size());
   y_r.resize(reward.size());
+  const auto next = continuation_value(v_r_next, not_done > 0.5f);
   if (kind == RewardTargetKind::standard)
-    y_r = targets.standard(reward, not_done * v_r_next);
+    y_r = targets.standard(reward, next);
   else
-    y_r = targets.safety_aware(reward, not_done * v_r_next, q_h);
+    y_r = targets.safety_aware(reward, next, q_h);
 }
 
 }  // namespace gdcbf::neural

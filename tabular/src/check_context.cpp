@@ -1,5 +1,7 @@
 #include "check_context.hpp"
 
+#include "gdcbf/core/error_bound.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -25,14 +27,17 @@ CheckContext::CheckContext(const Model& m, const BuiltinPsi& p, const VerifyOpti
     if (h > 0) h_unsafe = std::min(h_unsafe, h);
   }
   scale = h_max / (1.0 - std::min(gamma, 1.0 - 1e-9));
-  rounding = 64.0 * std::numeric_limits<double>::epsilon() * scale;
+  std::size_t successors = 1;
+  for (Index c = 0; c < model.num_choices(); ++c)
+    successors = std::max<std::size_t>(successors, model.end_transition(c) - model.first_transition(c));
+  rounding = application_rounding(h_max, scale, successors);
   exact = compute_exact_safe_set(model);
   doomed_horizon = 0;
   for (auto steps : exact.choice_steps)
     if (steps != ExactSafeSet::never) doomed_horizon = std::max(doomed_horizon, steps);
   // A doomed pair k steps from violation can turn positive only in sweep k + 1: never stop before.
   star = iterate(model.h, Aggregation::max(), std::size_t(doomed_horizon) + 2);
-  band = star.error_bound + rounding;
+  band = star.error_bound;
   rises_from_below = star.most_negative_step >= 0;
 }
 
@@ -83,9 +88,7 @@ Iteration CheckContext::iterate(std::vector<double> q0, const Aggregation& aggre
     }
   }
   // A contraction's distance to its fixed point; for a modulus of 1 only an exact repeat says anything.
-  it.error_bound = it.residual == 0 ? 0.0
-                   : modulus < 1.0  ? modulus / (1.0 - modulus) * it.residual
-                                    : std::numeric_limits<double>::infinity();
+  it.error_bound = iteration_limit_error_bound(modulus, it.residual, it.iterations, rounding);
   it.v.resize(model.num_states());
   state_values(model, it.q, it.v);
   return it;

@@ -39,10 +39,10 @@ class CheckContext {
   double gamma;     // the discount of Psi
   double modulus;   // its Lipschitz modulus in v (1 for the public code's maximum)
   double scale;     // max(1, max|h|) / (1 - gamma): bounds |Q| of every fixed point and iterate we start
-  double rounding;  // a few ulps of `scale`: what floating point may move a value by
+  double rounding;  // what one application of B may be off by in floating point (core/error_bound.hpp)
   ExactSafeSet exact;
   Iteration star;   // Q* = lim B^n h
-  double band;      // |Q - Q*| <= band for the computed Q*: its error bound plus rounding
+  double band;      // |Q - Q*| <= band for the computed Q*: its error bound, rounding included
   double h_low;     // min(0, min h): the most a safe step can lower a value
   double h_unsafe;  // the smallest positive h (+inf if none)
   std::uint32_t doomed_horizon;  // the most steps to violation of a doomed pair (0 if none)

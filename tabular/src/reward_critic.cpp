@@ -1,6 +1,10 @@
 #include "gdcbf/tabular/reward_critic.hpp"
 
+#include "gdcbf/core/error_bound.hpp"
 #include "gdcbf/core/targets.hpp"
+#include "gdcbf/tabular/input_error.hpp"
+
+#include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
@@ -12,8 +16,10 @@ namespace {
 constexpr double minus_infinity = -std::numeric_limits<double>::infinity();
 
 // Jacobi value iteration of Q(c) = target(c, E_{s'} V(s')), V(s) = max over the allowed choices of s.
+// `term_scale` bounds the size of what a target adds to g E V_r(s') (for the error bound's rounding).
 template <class Target, class Allowed>
-RewardSolution iterate(const Model& m, double gamma, const RewardOptions& options, Target&& target, Allowed&& allowed) {
+RewardSolution iterate(const Model& m, double gamma, double term_scale, const RewardOptions& options, Target&& target,
+                       Allowed&& allowed) {
   RewardSolution r;
   r.q.assign(m.num_choices(), 0.0);
   r.v.assign(m.num_states(), 0.0);
@@ -44,7 +50,15 @@ RewardSolution iterate(const Model& m, double gamma, const RewardOptions& option
       break;
     }
   }
-  r.error_bound = gamma / (1 - gamma) * r.residual;
+  // One application combines a reward (or Eq. 12's floor r_min/(1-g) - Q_h, at most |r_min|/(1-g) +
+  // |Q_h| in size) with an expectation over a choice's successors.
+  double q_max = 0;
+  std::size_t terms = 1;
+  for (double q : r.q)
+    if (std::isfinite(q)) q_max = std::max(q_max, std::abs(q));
+  for (Index c = 0; c < m.num_choices(); ++c) terms = std::max<std::size_t>(terms, m.end_transition(c) - m.first_transition(c));
+  r.error_bound = fixed_point_error_bound(gamma, r.residual, r.iterations,
+                                          application_rounding(term_scale, q_max + r.residual, terms));
   return r;
 }
 
@@ -52,20 +66,35 @@ RewardSolution iterate(const Model& m, double gamma, const RewardOptions& option
 
 double minimum_reward(const Model& m) { return *std::min_element(m.reward.begin(), m.reward.end()); }
 
+namespace {
+
+double max_abs(std::span<const double> values) {
+  double m = 0;
+  for (double x : values) m = std::max(m, std::abs(x));
+  return m;
+}
+
+}  // namespace
+
 RewardSolution solve_reward_critic(const Model& m, RewardTarget kind, std::span<const double> q_h,
                                    const RewardOptions& options) {
   const RewardTargets targets{m.gamma, minimum_reward(m)};
   const auto all = [](Index) { return true; };
+  const double r_scale = max_abs(m.reward);
   if (kind == RewardTarget::standard)
-    return iterate(m, m.gamma, options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); }, all);
+    return iterate(m, m.gamma, r_scale, options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); }, all);
+  if (q_h.size() != m.num_choices())
+    throw InputError("reward critic", "q_h",
+                     fmt::format("has {} values, the model {} choices (one value per choice)", q_h.size(), m.num_choices()));
   // Eq. 12: once Q_h(s,a) > 0 the target no longer depends on V_r, so no reward flows through it.
-  return iterate(m, m.gamma, options,
+  return iterate(m, m.gamma, r_scale + std::abs(targets.value_floor()) + max_abs(q_h), options,
                  [&](Index c, double ev) { return targets.safety_aware(m.reward[c], ev, q_h[c]); }, all);
 }
 
 RewardSolution solve_safe_reward(const Model& m, const ExactSafeSet& safe, const RewardOptions& options) {
+  const RewardTargets targets{m.gamma, minimum_reward(m)};
   return iterate(
-      m, m.gamma, options, [&](Index c, double ev) { return m.reward[c] + m.gamma * ev; },
+      m, m.gamma, max_abs(m.reward), options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); },
       [&](Index c) { return safe.safe_choice[c] != 0; });
 }
 

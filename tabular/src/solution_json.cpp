@@ -32,7 +32,9 @@ void write_solution_json(const Model& m, const Solution& solution, const Solutio
   root["aggregation"] = aggregation;
   root["iterations"] = solution.iterations;
   root["residual"] = solution.residual;
-  root["error_bound"] = solution.error_bound;
+  // JSON has no infinity: null says that nothing bounds the distance (no sweep, or no contraction).
+  if (std::isfinite(solution.error_bound)) root["error_bound"] = solution.error_bound;
+  else root["error_bound"] = nullptr;
   root["converged"] = solution.converged;
   ordered_json states = ordered_json::array();
   for (Index s = 0; s < m.num_states(); ++s) {

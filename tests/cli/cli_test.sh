@@ -70,6 +70,13 @@ expect 1 "missing file" -- "$gdcbf" solve "$work/none.json"
 expect 1 "unknown format" -- "$gdcbf" solve "$work/model.xyz"
 expect 1 "unknown generator" -- "$gdcbf" solve gen:nothing
 expect 1 "not converged within max-iter" -- "$gdcbf" solve gen:leakage --psi maximum --max-iter 3
+# No sweep proves nothing numerically: every verdict uncertain, the bound null; the graph verdicts stay exact.
+expect 0 "solve with no sweep" -- "$gdcbf" solve gen:corridor:5 --max-iter 0 --exact-set --out "$work/nosweep.json"
+expect_stdout "uncertain verdicts 9" "no sweep: all 9 verdicts uncertain"
+expect_stdout "graph-exact safe states" "no sweep: the graph-exact count is printed"
+grep -q '"error_bound": null' "$work/nosweep.json" || { echo "FAIL: no sweep writes a null bound"; failures=$((failures + 1)); }
+grep -q '"certain": true' "$work/nosweep.json" && { echo "FAIL: a certain verdict without a sweep"; failures=$((failures + 1)); }
+grep -q '"exact_safe": true' "$work/nosweep.json" || { echo "FAIL: no sweep keeps the exact verdicts"; failures=$((failures + 1)); }
 
 expect 0 "leakage on the built-in example" -- "$gdcbf" leakage
 expect_stdout "standard critic prefers a_u (UNSAFE); safety-aware critic prefers a_s (safe)" "leakage preferences"

@@ -4,11 +4,13 @@
 //   smooth   (1-g)h + g max:   V(risky) = 1, V(safe) = -1, Q(s0,a_u) = -(1-g) + g, Q(s0,a_s) = -1
 //   additive h + g v:          V(risky) = 1/(1-g), V(safe) = -1/(1-g), Q(s0,a_u) = -1 + g/(1-g)
 #include "gdcbf/tabular/generators.hpp"
+#include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 
 #include <doctest/doctest.h>
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -47,7 +49,9 @@ TEST_CASE("the error bound g/(1-g) residual contains the distance to the fixed p
   loose.tol = 1e-3;
   const Solution s = solve(m, Additive{g}, loose);
   REQUIRE(s.converged);
-  CHECK(s.error_bound == doctest::Approx(g / (1 - g) * s.residual));
+  // (g r + rounding) / (1 - g): the rounding term is some ulps of |Q| <= 10, far below g r here.
+  CHECK(s.error_bound > g / (1 - g) * s.residual);
+  CHECK(s.error_bound == doctest::Approx(g / (1 - g) * s.residual).epsilon(1e-9));
   // On a self-loop with additive Psi the bound is attained exactly (distance 10 g^k = g/(1-g) g^(k-1)),
   // so allow rounding: 1e-9 relative.
   CHECK(std::abs(s.q[3] - 1 / (1 - g)) <= s.error_bound * (1 + 1e-9));
@@ -110,4 +114,50 @@ TEST_CASE("the aggregated operator with tau-expectile 0.5 is the expectation of 
   CHECK(out[0] == 1.0);
   apply_operator(m, Additive{0.5}, Aggregation::max(), q, out);
   CHECK(out[0] == 1.0);
+}
+
+TEST_CASE("no sweep proves nothing: after --max-iter 0 the bound is infinite and no verdict is certain") {
+  const Model m = leakage_example(0.9);
+  SolveOptions none;
+  none.max_iter = 0;
+  for (const BuiltinPsi& psi : {BuiltinPsi(Maximum{0.9}), BuiltinPsi(Smooth{0.9}), BuiltinPsi(Additive{0.9})}) {
+    const Solution s = solve(m, psi, none);
+    CHECK(s.iterations == 0);
+    CHECK(s.residual == 0.0);
+    CHECK(std::isinf(s.error_bound));
+    for (double q : s.q) CHECK_FALSE(verdict_certain(q, s.error_bound));
+  }
+  // One sweep is already a bound, and the values far from 0 are certain with it.
+  SolveOptions one;
+  one.max_iter = 1;
+  const Solution s = solve(m, Smooth{0.9}, one);
+  CHECK(std::isfinite(s.error_bound));
+  CHECK(verdict_certain(s.q[3], s.error_bound) == (std::abs(s.q[3]) > s.error_bound));
+}
+
+TEST_CASE("without a contraction (the public code's maximum) no bound is claimed") {
+  const Solution s = solve(leakage_example(0.9), make_public_code_psi(PsiKind::maximum, 0.9));
+  CHECK(s.converged);  // max(h, v) repeats exactly after a few sweeps
+  CHECK(std::isinf(s.error_bound));
+}
+
+TEST_CASE("an exactly repeating sweep still carries the rounding of that sweep") {
+  // A self-loop with h = -1 under the smooth mixing function is a fixed point from the start: the
+  // first sweep changes nothing, and the bound is rounding / (1 - g) rather than 0.
+  ModelBuilder b("loop", 0.9);
+  b.add_state("s", true);
+  b.add_choice("stay", 0.0, 0.0);
+  b.add_successor(0, 1.0);
+  const Solution s = solve(b.finish(), Smooth{0.9});
+  CHECK(s.residual == 0.0);
+  CHECK(s.error_bound > 0.0);
+  CHECK(s.error_bound < 1e-12);
+  CHECK(verdict_certain(s.q[0], s.error_bound));
+}
+
+TEST_CASE("a warm start of the wrong size is refused with both sizes") {
+  SolveOptions options;
+  options.q0 = std::vector<double>(3, 0.0);
+  CHECK_THROWS_WITH_AS(solve(leakage_example(0.9), Smooth{0.9}, options),
+                       "solve: q0: has 3 values, the model 4 choices (one value per choice)", InputError);
 }

@@ -13,14 +13,14 @@ namespace gdcbf::neural {
 
 using Batch = Eigen::ArrayXf;
 
-// y_h = Psi(h(cost), not_done * V_h(s') + (1 - not_done) * h(cost)): at a terminal the episode ends in
-// its own state, so the successor's value is replaced by h itself (Psi(h, h) keeps the sign of h).
+// y_h = Psi(h(cost), V_h(s')) where not_done, h(cost) at a terminal (core/terminal.hpp: nothing follows,
+// the rule the exact engine applies to a pair without successors).
 void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost, const Batch& v_h_next,
                     const Batch& not_done, Batch& y_h);
 
 enum class RewardTargetKind { safety_aware, standard };
 
-// y_r per Eq. 12 (safety_aware) or r + g V_r(s') (standard); V_r(s') is masked by not_done.
+// y_r per Eq. 12 (safety_aware) or r + g V_r(s') (standard); V_r(s') counts 0 at a terminal.
 void reward_targets(RewardTargetKind kind, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
                     const Batch& not_done, const Batch& q_h, Batch& y_r);
 

@@ -2,8 +2,9 @@
 //   B_D Q(s,a) = Psi(h(s,a), max_{s' in D(s,a), s' live} V_D(s')),   V_D(s) = min_{a in D(s)} Q(s,a)
 // D(s,a) are the successors seen after (s,a), D(s) the actions seen at s. A state where no action was
 // seen ("data end": an episode stopped there) says nothing about the future and is left out of every
-// max; a pair whose successors are all data ends is terminal, Q = h (the offline trainer's target at
-// terminals). Pairs never seen keep Q = h and never enter a min: they are outside the operator.
+// max; a pair whose successors are all data ends is terminal, Q = h (core/terminal.hpp, the rule the
+// offline trainer applies to a transition flagged terminal). Pairs never seen keep Q = h and never
+// enter a min: they are outside the operator.
 // The aggregated forms weight each successor by how often the dataset saw it.
 //
 // B_D is the exact operator of a derived model M_D, built here, whose states are those of M, whose

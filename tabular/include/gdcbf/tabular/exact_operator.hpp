@@ -7,6 +7,7 @@
 
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/core/statistics.hpp"
+#include "gdcbf/core/terminal.hpp"
 #include "gdcbf/tabular/model.hpp"
 
 #include <algorithm>
@@ -52,7 +53,7 @@ double apply_to_choice(const Model& m, const P& psi, const Aggregation& aggregat
                        AggregationScratch& scratch) {
   const Index t0 = m.first_transition(c), t1 = m.end_transition(c);
   const double h = m.h[c];
-  if (t0 == t1) return h;  // a terminal pair (dataset-restricted models): nothing follows
+  if (t0 == t1) return terminal_safety_value(h);  // a terminal pair (dataset-restricted models)
   if (aggregation.kind == Aggregation::Kind::max) {
     double worst = -std::numeric_limits<double>::infinity();
     for (Index t = t0; t < t1; ++t) worst = std::max(worst, value_of(m.successor[t]));

@@ -8,6 +8,7 @@
 #include "gdcbf/tabular/model.hpp"
 
 #include <cstddef>
+#include <limits>
 #include <span>
 #include <vector>
 
@@ -19,7 +20,9 @@ struct RewardSolution {
   std::vector<double> q;  // per choice
   std::vector<double> v;  // per state, max_a Q_r(s,a)
   std::size_t iterations = 0;
-  double residual = 0.0, error_bound = 0.0;
+  double residual = 0.0;
+  // |Q_r - Q_r*| <= error_bound, rounding included (core/error_bound.hpp); infinite after no sweep.
+  double error_bound = std::numeric_limits<double>::infinity();
   bool converged = false;
 };
 
@@ -31,7 +34,8 @@ struct RewardOptions {
 // r_min for Eq. 12: the smallest reward of any choice (the dataset's minimum, for a model).
 double minimum_reward(const Model& model);
 
-// `q_h` (per choice) is only read for the safety-aware target.
+// `q_h` (per choice) is only read for the safety-aware target; a size other than the choice count is
+// an InputError.
 RewardSolution solve_reward_critic(const Model& model, RewardTarget target, std::span<const double> q_h,
                                    const RewardOptions& options = {});
 

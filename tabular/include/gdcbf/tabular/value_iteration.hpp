@@ -1,7 +1,8 @@
 // Value iteration of the safety operator B (exact or aggregated) from Q0 = h or a given Q0, with Jacobi
 // or block Gauss-Seidel sweeps on all cores. Stops when the sup-norm change is <= tol and reports the
-// bound g/(1-g) * residual on the distance to the fixed point (B is a g-contraction in the sup norm for
-// the built-in mixing functions; the Gauss-Seidel sweep then is one too).
+// bound (g r + rounding) / (1 - g) on the distance to the fixed point (core/error_bound.hpp; B is a
+// g-contraction in the sup norm for the built-in mixing functions, and so is the Gauss-Seidel sweep).
+// No sweep, or a mixing function that is no contraction, leaves the bound infinite.
 //
 // Determinism: states are cut into fixed blocks of `block_size`, independent of the thread count.
 // A Jacobi sweep reads only the previous values; a Gauss-Seidel sweep reads the new values of its own
@@ -9,6 +10,7 @@
 // threads run the blocks.
 #pragma once
 
+#include "gdcbf/core/error_bound.hpp"
 #include "gdcbf/tabular/exact_operator.hpp"
 
 #include <omp.h>
@@ -41,7 +43,9 @@ struct Solution {
   std::vector<double> v;  // per state, min_a Q(s,a)
   std::size_t iterations = 0;
   double residual = 0.0;     // sup-norm change of the last sweep
-  double error_bound = 0.0;  // g/(1-g) * residual
+  // |Q - Q*| <= error_bound for every choice, rounding included; infinite after no sweep or without a
+  // contraction. A verdict is certain where |Q| exceeds it (verdict_certain).
+  double error_bound = std::numeric_limits<double>::infinity();
   bool converged = false;
   bool interrupted = false;
 };
@@ -62,7 +66,7 @@ double sweep_block_max(const Model& m, const P& psi, Index lo, Index hi, double*
     double best = std::numeric_limits<double>::infinity();
     for (Index c = choice_begin[s]; c < choice_begin[s + 1]; ++c) {
       const Index t0 = transition_begin[c], t1 = transition_begin[c + 1];
-      double updated = h[c];
+      double updated = terminal_safety_value(h[c]);
       if (t0 != t1) {
         double worst = -std::numeric_limits<double>::infinity();
         for (Index t = t0; t < t1; ++t) {
@@ -128,8 +132,16 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
   return residual;
 }
 
+// The rounding of the last sweep of B on this model (core/error_bound.hpp): the largest |h| and |Q|
+// it combined, and for the aggregated operators the most successors a choice has.
+double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual);
+
+// Throws InputError naming both sizes unless a warm start has one value per choice.
+void check_start_values(const Model& m, const std::optional<std::vector<double>>& q0);
+
 template <MixingFunction P>
 Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
+  check_start_values(m, options.q0);
   Solution result;
   result.q = options.q0 ? *options.q0 : m.h;
   result.v.resize(m.num_states());
@@ -148,7 +160,8 @@ Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
       break;
     }
   }
-  result.error_bound = g < 1.0 ? g / (1.0 - g) * result.residual : std::numeric_limits<double>::infinity();
+  result.error_bound = fixed_point_error_bound(g, result.residual, result.iterations,
+                                               sweep_rounding(m, options.aggregation, result.q, result.residual));
   return result;
 }
 
@@ -157,7 +170,6 @@ inline Solution solve(const Model& m, const BuiltinPsi& psi, const SolveOptions&
   return std::visit([&](const auto& p) { return solve(m, p, options); }, psi);
 }
 
-// A verdict is certain where |Q| exceeds the error bound (DESIGN 3.3).
-inline bool verdict_certain(double q, double error_bound) { return std::abs(q) > error_bound; }
+using gdcbf::verdict_certain;
 
 }  // namespace gdcbf::tabular
