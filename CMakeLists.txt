@@ -30,6 +30,7 @@ target_compile_options(gdcbf_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
 
 add_subdirectory(core)
+add_subdirectory(envs)
 add_subdirectory(tabular)
 add_subdirectory(neural)
 add_subdirectory(apps)
@@ -48,7 +49,7 @@ if(GDCBF_BUILD_BENCH)
   endif()
 endif()
 
-# Installed CMake package: find_package(gdcbf) gives gdcbf::core, gdcbf::tabular, gdcbf::neural.
+# Installed CMake package: find_package(gdcbf) gives gdcbf::core, gdcbf::envs, gdcbf::tabular, gdcbf::neural.
 install(EXPORT gdcbfTargets NAMESPACE gdcbf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gdcbf)
 configure_package_config_file(cmake/gdcbfConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/gdcbfConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gdcbf)

@@ -26,30 +26,39 @@ struct EvalArgs {
 
 int run_eval(const EvalArgs& args) {
   neural::Policy policy(args.run_dir);
+  const std::string data_path = args.data.empty() ? neural::load_run(args.run_dir, 1).data_path : args.data;
+  const neural::Dataset data = neural::read_dataset(data_path);
+  // The task the data came from, settings included, unless the user names another.
+  std::string task_spec = args.task;
+  if (task_spec.empty()) {
+    const auto it = data.attributes.find("task");
+    if (it == data.attributes.end())
+      throw InputError(data_path, "task", "the dataset does not say which task it came from: give --task");
+    task_spec = it->second;
+  }
   std::unique_ptr<neural::tasks::Task> task;
   try {
-    task = neural::tasks::make_task(args.task);
+    task = neural::tasks::make_task(task_spec);
   } catch (const std::invalid_argument& e) {
-    throw InputError(args.task, "", e.what());
+    throw InputError(task_spec, "", e.what());
   }
   if (task->observation_size() != policy.observation_size() || task->action_size() != policy.action_size())
     throw InputError(args.run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}",
-                                                   policy.observation_size(), policy.action_size(), args.task,
+                                                   policy.observation_size(), policy.action_size(), task_spec,
                                                    task->observation_size(), task->action_size()));
-  const std::string data_path = args.data.empty() ? neural::load_run(args.run_dir, 1).data_path : args.data;
-  const neural::DatasetStatistics stats = neural::dataset_statistics(neural::read_dataset(data_path));
+  const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
   const auto r = neural::tasks::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
   double reward = 0, cost = 0;
   for (const auto& e : r.episodes) reward += e.reward_return, cost += e.cost_return;
   fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f}, "
              "normalised cost {:.3f} +- {:.3f}: {}\n",
-             args.run_dir, args.task, neural::to_string(rule), args.episodes, args.seeds.size(),
+             args.run_dir, task_spec, neural::to_string(rule), args.episodes, args.seeds.size(),
              reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
              r.cost_std, r.safe() ? "safe" : "UNSAFE");
   double iou = NAN;
-  if (args.task == "DoubleIntegrator") {
-    const auto set = neural::tasks::compare_double_integrator_safe_set(policy);
+  if (const auto* di = dynamic_cast<const neural::tasks::DoubleIntegrator*>(task.get())) {
+    const auto set = neural::tasks::compare_double_integrator_safe_set(policy, di->params());
     iou = set.iou;
     fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "
                "(over {} target phases: {:.3f} .. {:.3f}; {:.0f} learnt, {} exact, {:.0f} both cells)\n",
@@ -64,7 +73,7 @@ int run_eval(const EvalArgs& args) {
     throw InputError(args.safe_set, "", "--safe-set is only for DoubleIntegrator, whose exact safe set is known");
   }
   if (!args.json.empty()) {
-    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", args.task}, {"data", data_path},
+    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", task_spec}, {"data", data_path},
                      {"action_rule", neural::to_string(rule)}, {"return_range", {r.return_low, r.return_high}},
                      {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
                      {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
@@ -83,10 +92,10 @@ int run_eval(const EvalArgs& args) {
 
 Runner register_eval(CLI::App& verb) {
   auto args = std::make_shared<EvalArgs>();
-  verb.footer("Example: gdcbf eval runs/di --task DoubleIntegrator --episodes 20 --seeds 1,2,3 --json eval.json\n"
+  verb.footer("Example: gdcbf eval runs/di --episodes 20 --seeds 1,2,3 --json eval.json\n"
               "Normalised reward uses the training data's episode-return range; safe = normalised cost <= 1.");
   verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
-  verb.add_option("--task", args->task, "Built-in task")->required();
+  verb.add_option("--task", args->task, "Built-in task spec (default: the one the run's dataset came from, settings included)");
   verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(CLI::PositiveNumber)->capture_default_str();
   verb.add_option("--seeds", args->seeds, "Evaluation seeds, comma-separated")->delimiter(',')->capture_default_str();
   verb.add_option("--action-rule", args->rule, "argmin-qh, mean or safest-then-best (default: the run's)")

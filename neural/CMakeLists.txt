@@ -26,7 +26,7 @@ set_target_properties(gdcbf_neural PROPERTIES EXPORT_NAME neural OUTPUT_NAME gdc
 target_include_directories(gdcbf_neural PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(gdcbf_neural PUBLIC gdcbf::core gdcbf::envs OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:gdcbf_warnings>)
 # HDF5's C++ library and the C library under it (HDF5_LIBRARIES holds both for the CXX component).
 target_include_directories(gdcbf_neural SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

@@ -3,14 +3,18 @@
 #include "gdcbf/core/indicator.hpp"
 #include "gdcbf/core/terminal.hpp"
 
-#include <cassert>
+#include <fmt/format.h>
+
+#include <stdexcept>
 #include <variant>
 
 namespace gdcbf::neural {
 
 void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost, const Batch& v_h_next,
                     const Batch& not_done, Batch& y_h) {
-  assert(cost.size() == v_h_next.size() && cost.size() == not_done.size());
+  if (cost.size() != v_h_next.size() || cost.size() != not_done.size())
+    throw std::invalid_argument(fmt::format("safety_targets: cost, V_h(s') and not_done have {}, {} and {} values",
+                                            cost.size(), v_h_next.size(), not_done.size()));
   y_h.resize(cost.size());
   // y_h first holds h, then the target; Eigen evaluates coefficient-wise, so the aliasing is safe.
   y_h = SafetyIndicator{cost_scale}(cost);
@@ -19,7 +23,9 @@ void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost,
 
 void reward_targets(RewardTargetKind kind, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
                     const Batch& not_done, const Batch& q_h, Batch& y_r) {
-  assert(reward.size() == v_r_next.size() && reward.size() == q_h.size() && reward.size() == not_done.size());
+  if (reward.size() != v_r_next.size() || reward.size() != q_h.size() || reward.size() != not_done.size())
+    throw std::invalid_argument(fmt::format("reward_targets: r, V_r(s'), Q_h and not_done have {}, {}, {} and {} values",
+                                            reward.size(), v_r_next.size(), q_h.size(), not_done.size()));
   y_r.resize(reward.size());
   const auto next = continuation_value(v_r_next, not_done > 0.5f);
   if (kind == RewardTargetKind::standard)

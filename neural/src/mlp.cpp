@@ -1,6 +1,7 @@
 #include "gdcbf/neural/mlp.hpp"
 
-#include <cassert>
+#include <fmt/format.h>
+
 #include <cmath>
 #include <stdexcept>
 
@@ -157,7 +158,9 @@ Eigen::Map<const Vector<S>> Mlp<S>::bias(std::size_t l) const {
 template <class S>
 Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(const Eigen::Ref<const Matrix<S>>& x) {
   const Eigen::Index n = x.cols();
-  if (x.rows() != shape_.inputs || n > max_batch_ || n < 1) throw std::invalid_argument("forward: wrong input shape");
+  if (x.rows() != shape_.inputs || n > max_batch_ || n < 1)
+    throw std::invalid_argument(fmt::format("Mlp::forward: the input is {} x {}; the network takes {} rows and 1 to {} columns",
+                                            x.rows(), n, shape_.inputs, max_batch_));
   batch_ = int(n);
   input_.leftCols(n) = x;
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
@@ -175,8 +178,16 @@ Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(co
 template <class S>
 void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradient, Matrix<S>* d_input) {
   const Eigen::Index n = batch_;
-  assert(d_out.rows() == shape_.outputs && d_out.cols() == n);
-  assert(gradient.size() == parameters_.size());
+  if (n < 1) throw std::invalid_argument("Mlp::backward: no forward pass to differentiate");
+  if (d_out.rows() != shape_.outputs || d_out.cols() != n)
+    throw std::invalid_argument(fmt::format("Mlp::backward: d_out is {} x {}; the last forward pass gives {} x {}",
+                                            d_out.rows(), d_out.cols(), shape_.outputs, n));
+  if (gradient.size() != Eigen::Index(parameters_.size()))
+    throw std::invalid_argument(fmt::format("Mlp::backward: the gradient has {} values, the network {} parameters",
+                                            gradient.size(), parameters_.size()));
+  if (d_input && (d_input->rows() != shape_.inputs || d_input->cols() < n))
+    throw std::invalid_argument(fmt::format("Mlp::backward: d_input is {} x {}; it needs {} rows and at least {} columns",
+                                            d_input->rows(), d_input->cols(), shape_.inputs, n));
   const std::size_t layers = shape_.num_layers();
   delta_[layers - 1].leftCols(n) = d_out;
   for (std::size_t l = layers; l-- > 0;) {

@@ -267,47 +267,6 @@ Model chute(std::uint32_t n, double gamma) {
   });
 }
 
-Model double_integrator_grid(const DoubleIntegratorGridSpec& g) {
-  if (g.p_cells < 2 || g.v_cells < 2 || !(g.dt > 0))
-    throw InputError("gen:double-integrator", "", "needs at least 2x2 cells and dt > 0");
-  const double wp = 2 * g.p_range / g.p_cells, wv = 2 * g.v_range / g.v_cells;
-  const Index out = g.p_cells * g.v_cells;
-  const auto cell_of = [&](double p, double v) -> Index {
-    const long ip = long(std::floor((p + g.p_range) / wp)), iv = long(std::floor((v + g.v_range) / wv));
-    if (ip < 0 || iv < 0 || ip >= long(g.p_cells) || iv >= long(g.v_cells)) return out;
-    return Index(iv) * g.p_cells + Index(ip);
-  };
-  ModelBuilder b(fmt::format("double-integrator{}x{}", g.p_cells, g.v_cells), g.gamma);
-  std::vector<Index> next;
-  for (Index iv = 0; iv < g.v_cells; ++iv) {
-    for (Index ip = 0; ip < g.p_cells; ++ip) {
-      const double p0 = -g.p_range + ip * wp, v0 = -g.v_range + iv * wv;
-      b.add_state(fmt::format("{},{}", ip, iv), false);
-      const double cost = std::abs(p0 + wp / 2) > 1.0 ? 1.0 : 0.0;
-      for (const int u : {-1, 0, 1}) {
-        b.add_choice(u < 0 ? "brake" : u == 0 ? "coast" : "push", 0.0, cost);
-        next.clear();
-        // The corners, nudged inside the cell, so that a corner on a border counts for this cell's side.
-        for (const double fp : {1e-9, 1 - 1e-9})
-          for (const double fv : {1e-9, 1 - 1e-9}) {
-            const double p = p0 + fp * wp, v = v0 + fv * wv;
-            const Index c = cell_of(p + v * g.dt + 0.5 * u * g.dt * g.dt, v + u * g.dt);
-            if (std::find(next.begin(), next.end(), c) == next.end()) next.push_back(c);
-          }
-        for (const Index c : next) b.add_successor(c, 1.0 / double(next.size()));
-      }
-    }
-  }
-  b.add_state("out", false);
-  b.add_choice("stay", 0.0, 1.0);
-  b.add_successor(out, 1.0);
-  Model m = b.finish("gen:double-integrator");
-  for (Index iv = 0; iv < g.v_cells; ++iv)
-    for (Index ip = 0; ip < g.p_cells; ++ip) m.position.push_back({float(ip), float(g.v_cells - 1 - iv)});
-  m.position.push_back({float(g.p_cells) + 1, 0.0f});
-  return m;
-}
-
 Model random_mdp(const RandomMdpSpec& spec) {
   if (spec.states == 0 || spec.actions == 0 || spec.branching == 0 || spec.branching > spec.states)
     throw InputError("gen:random", "", "need states >= 1, actions >= 1 and 1 <= branching <= states");
@@ -387,7 +346,7 @@ Model generate(const std::string& text) {
     return chute(n, gamma);
   }
   if (spec.generator == "double-integrator") {
-    spec.expect_positional(1, "double-integrator:PxV[:dt=D][:gamma=G]");
+    spec.expect_positional(1, "double-integrator:PxV[:dt=D][:force=F][:limit=L][:gamma=G]");
     const std::string& size = spec.positional[0];
     const auto x = size.find('x');
     if (x == std::string::npos) throw InputError(text, size, "expected PxV cells, e.g. 81x81");
@@ -395,7 +354,9 @@ Model generate(const std::string& text) {
     g.p_cells = spec.parse_number<std::uint32_t>(size, size.substr(0, x));
     g.v_cells = spec.parse_number<std::uint32_t>(size, size.substr(x + 1));
     if (std::uint64_t(g.p_cells) * g.v_cells > 10'000'000ull) throw InputError(text, size, "at most 1e7 cells");
-    g.dt = spec.take<double>("dt", 0.1);
+    g.dynamics.dt = spec.take<double>("dt", g.dynamics.dt);
+    g.dynamics.max_force = spec.take<double>("force", g.dynamics.max_force);
+    g.dynamics.position_limit = spec.take<double>("limit", g.dynamics.position_limit);
     g.gamma = spec.take_gamma();
     spec.finish();
     return double_integrator_grid(g);

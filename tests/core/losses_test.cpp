@@ -15,10 +15,11 @@ namespace {
 
 // Central difference with step 1e-6 (1 + |u|). Tolerance 1e-6 (1 + |L'(u)|): truncation error is
 // O(step^2 L''') and rounding error O(eps |L| / step), both far below it for |u| <= 50.
+// `report` = false only counts failures, for showing that the check catches a wrong derivative.
 template <class L>
-std::size_t check_derivative(const L& loss, std::uint64_t seed, double kink_gap) {
+std::size_t check_derivative(const L& loss, std::uint64_t seed, double kink_gap, bool report = true) {
   test::Draw draw(seed);
-  test::Cases cases(fmt::format("{} derivative = finite difference", loss.name()), seed);
+  test::Cases cases(fmt::format("{} derivative = finite difference", loss.name()), seed, report);
   for (std::size_t i = 0; i < 20000; ++i) {
     const double u = draw.coin() ? draw.uniform(-50.0, 50.0) : draw.uniform(-2.0, 2.0);
     if (std::abs(u) < kink_gap) continue;
@@ -61,19 +62,18 @@ TEST_CASE("every loss derivative matches a central finite difference") {
   for (double beta : {0.5, 1.0, 2.0}) CHECK(check_derivative(GumbelLoss{beta, 7.0}, 7, 0.0) == 0);
 }
 
+// The same check_derivative as above, on derivatives that are off by 5 % and by a constant: it must
+// flag (nearly) every draw, so a passing run above means something.
 TEST_CASE("the finite-difference check catches a wrong derivative") {
-  struct WrongSquared : SquaredLoss {
+  struct ScaledSquared : SquaredLoss {
     double derivative(double u) const { return 2.1 * u; }
   };
-  test::Draw draw(1);
-  std::size_t wrong = 0;
-  const WrongSquared loss;
-  for (int i = 0; i < 100; ++i) {
-    const double u = draw.uniform(1.0, 5.0), step = 1e-6;
-    const double fd = (loss.value(u + step) - loss.value(u - step)) / (2 * step);
-    wrong += std::abs(fd - loss.derivative(u)) > 1e-6 * (1 + std::abs(loss.derivative(u)));
-  }
-  CHECK(wrong == 100);
+  struct ShiftedExpectile : ExpectileLoss {
+    double derivative(double u) const { return ExpectileLoss::derivative(u) + 1e-4; }
+  };
+  // Of 20000 draws a handful near u = 0, where a 5 % error of a tiny slope is below the tolerance, pass.
+  CHECK(check_derivative(ScaledSquared{}, 1, 1e-3, false) >= 19990);
+  CHECK(check_derivative(ShiftedExpectile{{0.7}}, 4, 0.0, false) == 20000);
 }
 
 TEST_CASE("losses take their textbook values") {

@@ -22,8 +22,16 @@ using namespace gdcbf;
 using namespace gdcbf::neural;
 
 // Counts every malloc of the process, operator new and Eigen's allocations included (glibc's own
-// allocator underneath; not in sanitizer builds, whose allocator must stay in charge).
+// allocator underneath; not in sanitizer builds, whose allocator must stay in charge). GCC says
+// ASan with __SANITIZE_ADDRESS__, Clang with __has_feature.
 #if defined(__SANITIZE_ADDRESS__)
+#define GDCBF_ASAN 1
+#elif defined(__has_feature)
+#if __has_feature(address_sanitizer) || __has_feature(memory_sanitizer) || __has_feature(thread_sanitizer)
+#define GDCBF_ASAN 1
+#endif
+#endif
+#if defined(GDCBF_ASAN)
 #define GDCBF_COUNT_MALLOC 0
 #else
 #define GDCBF_COUNT_MALLOC 1
@@ -186,7 +194,9 @@ TEST_CASE("training from a checkpoint continues bit for bit, and 1 and 2 threads
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("a training step allocates nothing once the agent is built (no malloc, Eigen's products included)") {
+// Skipped (and reported as such) in sanitizer builds, where malloc cannot be replaced.
+TEST_CASE("a training step allocates nothing once the agent is built (no malloc, Eigen's products included)" *
+          doctest::skip(!GDCBF_COUNT_MALLOC)) {
 #if GDCBF_COUNT_MALLOC
   const tabular::Model m = tabular::leakage_example(0.9);
   const Dataset data = app::dataset_of_model(m, 8, 1);

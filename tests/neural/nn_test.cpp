@@ -91,6 +91,30 @@ TEST_CASE("backward adds to the gradient, so ensembles and repeated passes accum
   CHECK((twice - 2 * once).norm() <= 1e-12 * (1 + once.norm()));
 }
 
+// Shape checks are errors, not assertions: they hold in Release builds and name both shapes.
+TEST_CASE("forward and backward refuse inputs of the wrong shape, naming the shapes") {
+  std::mt19937_64 rng(3);
+  Mlp<double> net(MlpShape{3, {4}, 2}, 5);
+  net.initialize(rng);
+  VectorD gradient = VectorD::Zero(net.parameters().size());
+  CHECK_THROWS_WITH_AS(net.backward(MatrixD::Zero(2, 5), gradient), "Mlp::backward: no forward pass to differentiate",
+                       std::invalid_argument);
+  CHECK_THROWS_WITH_AS(net.forward(MatrixD::Zero(4, 5)),
+                       "Mlp::forward: the input is 4 x 5; the network takes 3 rows and 1 to 5 columns", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(net.forward(MatrixD::Zero(3, 6)),
+                       "Mlp::forward: the input is 3 x 6; the network takes 3 rows and 1 to 5 columns", std::invalid_argument);
+  net.forward(MatrixD::Zero(3, 4));
+  CHECK_THROWS_WITH_AS(net.backward(MatrixD::Zero(1, 4), gradient),
+                       "Mlp::backward: d_out is 1 x 4; the last forward pass gives 2 x 4", std::invalid_argument);
+  VectorD short_gradient = VectorD::Zero(3);
+  CHECK_THROWS_WITH_AS(net.backward(MatrixD::Zero(2, 4), short_gradient),
+                       doctest::Contains("the gradient has 3 values, the network 26 parameters"), std::invalid_argument);
+  MatrixD d_input(2, 4);
+  CHECK_THROWS_WITH_AS(net.backward(MatrixD::Zero(2, 4), gradient, &d_input),
+                       "Mlp::backward: d_input is 2 x 4; it needs 3 rows and at least 4 columns", std::invalid_argument);
+  CHECK(gradient.isZero());  // nothing was accumulated by the refused calls
+}
+
 TEST_CASE("every regression loss through a network has the gradient of its mean") {
   std::mt19937_64 rng(11);
   Mlp<double> net(MlpShape{4, {8}, 1}, 12);

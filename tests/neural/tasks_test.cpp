@@ -20,7 +20,7 @@ TEST_CASE("DoubleIntegrator follows p' = v, v' = u exactly under a constant forc
   DoubleIntegrator task;
   const State o = task.reset(7);
   const double p0 = o(0), v0 = o(1);
-  CHECK(DoubleIntegrator::in_safe_set(p0, v0));
+  CHECK(DoubleIntegratorParams{}.dynamics().in_safe_set(p0, v0));
   State u(1);
   u(0) = 0.5;
   for (int k = 1; k <= 5; ++k) {
@@ -65,8 +65,8 @@ TEST_CASE("the closed-form safe set is where full braking keeps |p| <= 1, on 200
     // Brake at full force, in the continuous system: the turning point is p0 + v0 |v0| / 2.
     const double stop = p0 + v0 * std::abs(v0) / 2;
     const bool keeps = std::abs(p0) <= 1 && std::abs(stop) <= 1;
-    cases.expect(DoubleIntegrator::in_safe_set(p0, v0) == keeps, i, "p {} v {}: closed form {}, braking {}", p0, v0,
-                 DoubleIntegrator::in_safe_set(p0, v0), keeps);
+    cases.expect(DoubleIntegratorParams{}.dynamics().in_safe_set(p0, v0) == keeps, i, "p {} v {}: closed form {}, braking {}", p0, v0,
+                 DoubleIntegratorParams{}.dynamics().in_safe_set(p0, v0), keeps);
   }
   CHECK(cases.failures() == 0);
 }

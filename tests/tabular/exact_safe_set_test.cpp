@@ -166,35 +166,3 @@ TEST_CASE("a slippery gridworld keeps only what no slip can push into a hazard")
   const ExactSafeSet calm = compute_exact_safe_set(grid_world(g));
   CHECK(calm.num_safe_states == 8);
 }
-
-// The double integrator's largest safe set in closed form: p <= 1 - max(v,0)^2/2, p >= min(v,0)^2/2 - 1.
-// Its grid discretisation (corners as the environment's choices) gives an exact safe set inside it that
-// approaches it as the grid refines.
-TEST_CASE("the discretised double integrator's exact safe set lies inside the closed form and approaches it") {
-  double previous = 0;
-  for (const std::uint32_t cells : {81u, 161u}) {
-    gdcbf::tabular::DoubleIntegratorGridSpec spec;
-    spec.p_cells = spec.v_cells = cells;
-    const gdcbf::tabular::Model m = gdcbf::tabular::double_integrator_grid(spec);
-    const gdcbf::tabular::ExactSafeSet exact = gdcbf::tabular::compute_exact_safe_set(m);
-    std::size_t both = 0, grid_only = 0, closed_only = 0;
-    const double wp = 2 * spec.p_range / cells, wv = 2 * spec.v_range / cells;
-    for (std::uint32_t iv = 0; iv < cells; ++iv)
-      for (std::uint32_t ip = 0; ip < cells; ++ip) {
-        const double p = -spec.p_range + (ip + 0.5) * wp, v = -spec.v_range + (iv + 0.5) * wv;
-        const double up = std::max(v, 0.0), down = std::min(v, 0.0);
-        const bool closed = p <= 1 - up * up / 2 && p >= down * down / 2 - 1;
-        const bool grid = exact.safe_state[iv * cells + ip];
-        both += closed && grid;
-        grid_only += grid && !closed;
-        closed_only += closed && !grid;
-      }
-    const double iou = double(both) / double(both + grid_only + closed_only);
-    INFO(cells << " x " << cells << ": IoU " << iou << ", grid only " << grid_only << ", closed form only " << closed_only);
-    // Measured: 0.812 on 81 x 81 and 0.961 on 161 x 161, never a grid-safe cell outside the closed form.
-    CHECK(grid_only == 0);
-    CHECK(iou > previous);
-    if (cells == 161) CHECK(iou >= 0.95);
-    previous = iou;
-  }
-}

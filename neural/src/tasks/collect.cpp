@@ -63,7 +63,7 @@ std::string BehaviourMix::describe() const {
 
 BehaviourMix default_behaviour_mix(std::string_view task) {
   BehaviourMix mix;
-  if (task == "CheetahVelocity") mix.noise_high = mix.explore_high = 0.05;
+  if (task_name(task) == "CheetahVelocity") mix.noise_high = mix.explore_high = 0.05;
   return mix;
 }
 
@@ -159,6 +159,7 @@ Dataset collect(const CollectOptions& o) {
     }
   }
   data.attributes = {{"task", o.task},
+                     {"task_parameters", probe->parameters()},
                      {"policy_mix", o.mix.describe()},
                      {"seed", std::to_string(o.seed)},
                      {"episodes", std::to_string(collected)},

@@ -1,5 +1,7 @@
 #include "gdcbf/neural/tasks/double_integrator.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <numbers>
@@ -7,9 +9,24 @@
 
 namespace gdcbf::neural::tasks {
 
-bool DoubleIntegrator::in_safe_set(double p, double v, double limit, double force) {
-  const double up = std::max(v, 0.0), down = std::min(v, 0.0);
-  return p <= limit - up * up / (2 * force) && p >= down * down / (2 * force) - limit;
+const std::vector<DoubleIntegratorField>& double_integrator_fields() {
+#define GDCBF_FIELD(member)                                                     \
+  DoubleIntegratorField {                                                       \
+    #member, [](const DoubleIntegratorParams& p) { return double(p.member); }, \
+        [](DoubleIntegratorParams& p, double x) { p.member = decltype(p.member)(x); } \
+  }
+  static const std::vector<DoubleIntegratorField> fields{
+      GDCBF_FIELD(dt),           GDCBF_FIELD(max_force),      GDCBF_FIELD(position_limit), GDCBF_FIELD(target_amplitude),
+      GDCBF_FIELD(target_period), GDCBF_FIELD(initial_spread), GDCBF_FIELD(episode_length), GDCBF_FIELD(cost_limit)};
+#undef GDCBF_FIELD
+  return fields;
+}
+
+std::string DoubleIntegrator::parameters() const {
+  std::string text;
+  for (const auto& field : double_integrator_fields())
+    text += fmt::format("{}{}={}", text.empty() ? "" : ":", field.name, field.get(params_));
+  return text;
 }
 
 double DoubleIntegrator::target(double t) const {
@@ -36,24 +53,23 @@ State DoubleIntegrator::reset(std::uint64_t seed) {
   do {
     p_ = spread(rng);
     v_ = spread(rng);
-  } while (!in_safe_set(p_, v_, params_.position_limit, params_.max_force));
+  } while (!params_.dynamics().in_safe_set(p_, v_));
   phase_ = angle(rng);
   t_ = 0;
   return observe();
 }
 
 StepResult DoubleIntegrator::step(const State& action) {
-  const double u = std::clamp(action(0), -params_.max_force, params_.max_force);
-  const double dt = params_.dt;
-  // Zero-order hold: exact for a force constant over the step.
-  p_ += v_ * dt + 0.5 * u * dt * dt;
-  v_ += u * dt;
+  const envs::DoubleIntegratorDynamics dynamics = params_.dynamics();
+  const envs::DoubleIntegratorState next = dynamics.step({p_, v_}, action(0));
+  p_ = next.p;
+  v_ = next.v;
   ++t_;
   StepResult r;
   r.observation = observe();
-  const double error = p_ - target(t_ * dt);
+  const double error = p_ - target(t_ * params_.dt);
   r.reward = -error * error;
-  r.cost = std::abs(p_) > params_.position_limit ? 1.0 : 0.0;
+  r.cost = dynamics.violates(p_) ? 1.0 : 0.0;
   r.timeout = t_ >= params_.episode_length;
   return r;
 }

@@ -11,11 +11,16 @@
 
 namespace gdcbf::neural::tasks {
 
-SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells, int v_cells, int forces, int phases) {
+SafeSetComparison compare_double_integrator_safe_set(Policy& policy, const DoubleIntegratorParams& params, int p_cells,
+                                                     int v_cells, int forces, int phases) {
   SafeSetComparison c;
   c.p_cells = p_cells;
   c.v_cells = v_cells;
   c.phases = phases;
+  c.p_high = 1.2 * params.position_limit;
+  c.v_high = 1.6 * std::sqrt(params.max_force * params.position_limit);
+  c.p_low = -c.p_high;
+  c.v_low = -c.v_high;
   const std::size_t cells = std::size_t(p_cells) * std::size_t(v_cells);
   c.exact.resize(cells);
   c.learnt_share.assign(cells, 0.0f);
@@ -23,22 +28,20 @@ SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells
   // Q_h(s, u) <= 0 claims that the step from s under u and every later one can be kept cost-free (a
   // step's cost is where it ends), so the exact counterpart is the set of states from which some
   // force ends the step inside the largest safe set: its one-step preimage.
-  const DoubleIntegrator task;
-  const double dt = task.params().dt;
-  // The grid of forces, as actions in [-1, 1] (the task scales them by max_force).
-  auto action_of = [&](int u) { return -1.0 + 2.0 * u / std::max(1, forces - 1); };
+  const envs::DoubleIntegratorDynamics dynamics = params.dynamics();
+  // The grid of forces in [-max_force, max_force], the task's action bounds and so the data's actions.
+  auto action_of = [&](int u) { return params.max_force * (-1.0 + 2.0 * u / std::max(1, forces - 1)); };
   for (int iv = 0; iv < v_cells; ++iv)
     for (int ip = 0; ip < p_cells; ++ip) {
       const std::size_t i = std::size_t(iv) * std::size_t(p_cells) + std::size_t(ip);
       for (int u = 0; u < forces && !c.exact[i]; ++u) {
-        const double force = task.params().max_force * action_of(u);
-        c.exact[i] = DoubleIntegrator::in_safe_set(c.p(ip) + c.v(iv) * dt + 0.5 * force * dt * dt, c.v(iv) + force * dt,
-                                                   task.params().position_limit, task.params().max_force);
+        const envs::DoubleIntegratorState next = dynamics.step({c.p(ip), c.v(iv)}, action_of(u));
+        c.exact[i] = dynamics.in_safe_set(next.p, next.v);
       }
       c.exact_cells += c.exact[i];
     }
 
-  const double amplitude = task.params().target_amplitude, w = 2 * std::numbers::pi / task.params().target_period;
+  const double amplitude = params.target_amplitude, w = 2 * std::numbers::pi / params.target_period;
   const int obs = policy.observation_size();
   const int batch = policy.config().eval_samples;  // the agent evaluates up to this many pairs at once
   FloatMatrix sa(obs + 1, forces), s(obs, 1);

@@ -4,11 +4,12 @@
 //   gen:grid:WxH[:slip=P][:hazards=F][:walls=F][:seed=S][:gamma=G]
 //   gen:corridor:N[:slip=P][:gamma=G]
 //   gen:chute:N[:gamma=G]
-//   gen:double-integrator:PxV[:dt=D][:gamma=G]
+//   gen:double-integrator:PxV[:dt=D][:force=F][:limit=L][:gamma=G]
 //   gen:random:N[:actions=A][:branching=B][:unsafe=F][:skew=K][:seed=S][:gamma=G]
 // ASCII maps (`#` wall, `H` hazard, `G` goal, `S` start, `.` free) load from .map files.
 #pragma once
 
+#include "gdcbf/tabular/double_integrator_grid.hpp"
 #include "gdcbf/tabular/model.hpp"
 
 #include <cstdint>
@@ -53,17 +54,7 @@ Model corridor(std::uint32_t n, double slip = 0.0, double gamma = 0.99);
 // ahead, so the chute shows how many steps ahead each mixing function sees an unavoidable violation.
 Model chute(std::uint32_t n, double gamma = 0.99);
 
-// The double integrator p' = v, v' = u (|u| <= 1, zero-order hold for dt) on a grid of cells over
-// p in [-p_range, p_range], v in [-v_range, v_range]; actions u in {-1, 0, 1}. A choice's successors are
-// the cells its four corners reach, so the environment may pick any of them: the exact safe set is then
-// inside the continuous system's (conservative). Cells whose centre has |p| > 1 cost 1; leaving the
-// grid leads to an absorbing state `out` of cost 1. State names are "ip,iv". Ground truth for the
-// continuous task's learnt safe set (docs/tasks.md).
-struct DoubleIntegratorGridSpec {
-  std::uint32_t p_cells = 81, v_cells = 81;
-  double p_range = 1.2, v_range = 1.6, dt = 0.1, gamma = 0.99;
-};
-Model double_integrator_grid(const DoubleIntegratorGridSpec& spec);
+// The double integrator's sound grid abstraction: tabular/double_integrator_grid.hpp.
 
 // A random MDP: `actions` choices per state, each with `branching` distinct random successors and
 // random probabilities, cost 1 with probability `unsafe` (else 0), reward uniform in [0, 1).

@@ -1,13 +1,16 @@
-// DoubleIntegrator (docs/tasks.md): position p and velocity v with p' = v, v' = u, |u| <= 1, held for
-// dt = 0.1 s (exact zero-order-hold discretisation), unsafe where |p| > 1. The reward is tracking a
-// moving target position p*(t) = A sin(2 pi t / T): r = -(p - p*)^2. With A close to 1 the target
-// brushes the boundary, so tracking it closely is unsafe near its extremes. Observation (p, v, p*, dp*/dt).
-// The largest safe set of the continuous system is known in closed form: with the most braking,
-//   p <= 1 - max(v, 0)^2 / 2  and  p >= min(v, 0)^2 / 2 - 1
-// (from p, v a full brake reaches v = 0 after travelling v^2 / 2).
+// DoubleIntegrator (docs/tasks.md): position p and velocity v under the dynamics of
+// envs/double_integrator_dynamics.hpp (p' = v, v' = u, |u| <= 1, held for dt = 0.1 s), unsafe where
+// |p| > 1. The reward is tracking a moving target position p*(t) = A sin(2 pi t / T): r = -(p - p*)^2.
+// With A close to 1 the target brushes the boundary, so tracking it closely is unsafe near its
+// extremes. Observation (p, v, p*, dp*/dt). The continuous system's largest safe set is known in closed
+// form (DoubleIntegratorDynamics::in_safe_set).
 #pragma once
 
+#include "gdcbf/envs/double_integrator_dynamics.hpp"
 #include "gdcbf/neural/tasks/task.hpp"
+
+#include <string_view>
+#include <vector>
 
 namespace gdcbf::neural::tasks {
 
@@ -20,7 +23,17 @@ struct DoubleIntegratorParams {
   double initial_spread = 0.5;  // p0, v0 uniform in +-spread (then kept inside the safe set)
   int episode_length = 200;     // steps (20 s)
   double cost_limit = 10.0;
+
+  envs::DoubleIntegratorDynamics dynamics() const { return {dt, max_force, position_limit}; }
 };
+
+// The settings of `DoubleIntegrator:key=value:...` task specs, one row per parameter.
+struct DoubleIntegratorField {
+  std::string_view name;
+  double (*get)(const DoubleIntegratorParams&);
+  void (*set)(DoubleIntegratorParams&, double);
+};
+const std::vector<DoubleIntegratorField>& double_integrator_fields();
 
 class DoubleIntegrator final : public Task {
  public:
@@ -34,6 +47,8 @@ class DoubleIntegrator final : public Task {
   int episode_length() const override { return params_.episode_length; }
   double cost_limit() const override { return params_.cost_limit; }
 
+  std::string parameters() const override;
+
   State reset(std::uint64_t seed) override;
   StepResult step(const State& action) override;
 
@@ -42,9 +57,6 @@ class DoubleIntegrator final : public Task {
   double velocity() const { return v_; }
   double target(double t) const;
   double target_velocity(double t) const;
-
-  // The closed-form largest safe set above, for the unit force and limit (scaled by both otherwise).
-  static bool in_safe_set(double p, double v, double position_limit = 1.0, double max_force = 1.0);
 
  private:
   State observe() const;

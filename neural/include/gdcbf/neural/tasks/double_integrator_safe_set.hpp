@@ -7,6 +7,7 @@
 #pragma once
 
 #include "gdcbf/neural/policy.hpp"
+#include "gdcbf/neural/tasks/double_integrator.hpp"
 
 #include <ostream>
 #include <vector>
@@ -28,8 +29,11 @@ struct SafeSetComparison {
   double v(int iv) const { return v_low + (v_high - v_low) * (iv + 0.5) / v_cells; }
 };
 
-SafeSetComparison compare_double_integrator_safe_set(Policy& policy, int p_cells = 61, int v_cells = 61, int forces = 21,
-                                                     int phases = 8);
+// `params` are the task's the run was trained and is evaluated on: its dynamics give the exact set,
+// its target the observations. The grid spans p in +-1.2 limit, v in +-1.6 sqrt(force limit) (the
+// published +-1.2, +-1.6 for the unit task).
+SafeSetComparison compare_double_integrator_safe_set(Policy& policy, const DoubleIntegratorParams& params, int p_cells = 61,
+                                                     int v_cells = 61, int forces = 21, int phases = 8);
 
 // CSV with a header: p, v, min_q_h (phase mean), learnt_share, exact (0/1); rows v-major, a blank line
 // after each v row (gnuplot's grid format).

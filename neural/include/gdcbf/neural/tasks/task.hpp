@@ -31,14 +31,19 @@ class Task {
   virtual double action_high() const { return 1.0; }
   virtual int episode_length() const = 0;
   virtual double cost_limit() const { return 10.0; }
+  // Every physical parameter as `key=value:...` (what a task spec may set), for the record a dataset
+  // keeps; empty for tasks without settings.
+  virtual std::string parameters() const { return {}; }
 
   virtual State reset(std::uint64_t seed) = 0;
   // `action` is clipped to the bounds before it acts; after `episode_length` steps `timeout` is set.
   virtual StepResult step(const State& action) = 0;
 };
 
-// The built-in tasks by name ("DoubleIntegrator", ...); throws std::invalid_argument listing them.
-std::unique_ptr<Task> make_task(std::string_view name);
+// The built-in tasks by spec, a name with optional settings ("DoubleIntegrator:dt=0.05:max_force=2";
+// only DoubleIntegrator takes settings); throws std::invalid_argument listing the names or settings.
+std::unique_ptr<Task> make_task(std::string_view spec);
 std::vector<std::string> task_names();
+std::string_view task_name(std::string_view spec);  // the name part of a spec
 
 }  // namespace gdcbf::neural::tasks
