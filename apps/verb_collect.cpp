@@ -5,6 +5,7 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/tasks/collect.hpp"
+#include "gdcbf/neural/tasks/double_integrator.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -69,7 +70,7 @@ Runner register_collect(CLI::App& verb) {
               "Each episode draws its behaviour policy's risk, action noise and share of random-action bursts from --mix\n"
               "(default risk=0:1,noise=0:0.3,explore=0:0.3; CheetahVelocity noise=0:0.05,explore=0:0.05);\n"
               "the data do not depend on --threads.");
-  verb.add_option("task", args->options.task, "Built-in task (gdcbf tasks lists them)")->required();
+  verb.add_option("task", args->options.task, "Built-in task spec: a name (gdcbf tasks lists them) with optional :key=value settings")->required();
   verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(CLI::PositiveNumber)->capture_default_str();
   verb.add_option("--seed", args->options.seed, "Seed")->capture_default_str();
   verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");
@@ -79,7 +80,10 @@ Runner register_collect(CLI::App& verb) {
 }
 
 Runner register_tasks(CLI::App& verb) {
-  verb.footer("Example: gdcbf tasks");
+  std::string settings;
+  for (const auto& field : neural::tasks::double_integrator_fields()) settings += (settings.empty() ? "" : ", ") + std::string(field.name);
+  verb.footer("Example: gdcbf tasks\nA task spec may set parameters, recorded in the collected data and used by eval: "
+              "DoubleIntegrator:dt=0.05:max_force=2\n(DoubleIntegrator's settings: " + settings + ")");
   return [] {
     fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
     for (const auto& name : neural::tasks::task_names()) {

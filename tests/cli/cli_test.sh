@@ -207,6 +207,18 @@ grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --jso
 expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
 [[ -s "$work/eval.safe-set.csv" ]] && echo "ok: eval writes the safe-set grid beside its JSON" ||
   { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
+# A task with settings: recorded in the data, and eval (no --task) compares on the run's own dynamics.
+expect 0 "collect with task settings" -- "$gdcbf" collect DoubleIntegrator:position_limit=0.8:max_force=2 --episodes 4 --seed 3 -o "$work/di-set.h5"
+expect 0 "train on it" -- "$gdcbf" train --data "$work/di-set.h5" -o "$work/run-di-set" --steps 20 --hidden 16,16 --batch-size 32 --metrics-every 10
+expect 0 "evaluate on the data's task" -- "$gdcbf" eval "$work/run-di-set" --episodes 1 --json "$work/run-di-set/eval.json"
+grep -q '"task": "DoubleIntegrator:position_limit=0.8:max_force=2"' "$work/run-di-set/eval.json" ||
+  { echo "FAIL: eval on the data's task spec"; failures=$((failures + 1)); }
+awk -F, 'NR > 1 && NF == 5 && ($1 > 0.96 || $1 < -0.96) { bad = 1 } END { exit bad }' "$work/run-di-set/eval.safe-set.csv" &&
+  echo "ok: the safe-set grid spans the run's limit" || { echo "FAIL: safe-set grid ignores the run's limit"; failures=$((failures + 1)); }
+expect 1 "a setting the task does not have" -- "$gdcbf" collect DoubleIntegrator:mass=2 --episodes 1 -o "$work/none.h5"
+expect_stderr "DoubleIntegrator has no setting 'mass'" "unknown setting named"
+expect 1 "settings for a task without them" -- "$gdcbf" collect BallRun:dt=0.1 --episodes 1 -o "$work/none.h5"
+expect_stderr "task 'BallRun' takes no settings" "settings refused"
 
 # Reports: a second seed of the same method, then the table and the plots.
 expect 0 "train a second seed" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-2" --steps 60 --seed 2 --hidden 16,16 --batch-size 32 --metrics-every 20
