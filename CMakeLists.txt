@@ -33,6 +33,7 @@ add_subdirectory(core)
 add_subdirectory(envs)
 add_subdirectory(tabular)
 add_subdirectory(neural)
+add_subdirectory(experiments)
 add_subdirectory(apps)
 if(GDCBF_BUILD_EXAMPLES)
   add_subdirectory(examples)
@@ -49,7 +50,8 @@ if(GDCBF_BUILD_BENCH)
   endif()
 endif()
 
-# Installed CMake package: find_package(gdcbf) gives gdcbf::core, gdcbf::envs, gdcbf::tabular, gdcbf::neural.
+# Installed CMake package: find_package(gdcbf) gives gdcbf::core, gdcbf::envs, gdcbf::tabular, gdcbf::neural,
+# gdcbf::experiments.
 install(EXPORT gdcbfTargets NAMESPACE gdcbf:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gdcbf)
 configure_package_config_file(cmake/gdcbfConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/gdcbfConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/gdcbf)

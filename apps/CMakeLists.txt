@@ -1,8 +1,3 @@
-# The bridge from finite models to offline datasets (the program and the tests that compare engines).
-add_library(gdcbf_model_dataset STATIC model_dataset.cpp)
-target_include_directories(gdcbf_model_dataset PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-target_link_libraries(gdcbf_model_dataset PUBLIC gdcbf::tabular gdcbf::neural PRIVATE gdcbf_warnings)
-
 # The gdcbf command line program: parses options and calls the libraries.
 add_executable(gdcbf
   main.cpp
@@ -22,7 +17,7 @@ add_executable(gdcbf
   verb_leakage.cpp
   verb_render.cpp
   verb_solve.cpp)
-target_link_libraries(gdcbf PRIVATE gdcbf_model_dataset gdcbf::tabular gdcbf::neural CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(gdcbf PRIVATE gdcbf::experiments CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   gdcbf_warnings)
 target_compile_definitions(gdcbf PRIVATE GDCBF_VERSION="${PROJECT_VERSION}")
 install(TARGETS gdcbf EXPORT gdcbfTargets)

@@ -4,8 +4,8 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/neural/tasks/collect.hpp"
-#include "gdcbf/neural/tasks/double_integrator.hpp"
+#include "gdcbf/experiments/collect.hpp"
+#include "gdcbf/envs/double_integrator.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -17,15 +17,15 @@ namespace gdcbf::app {
 namespace {
 
 struct CollectArgs {
-  neural::tasks::CollectOptions options;
+  experiments::CollectOptions options;
   std::string mix, out;
 };
 
 int run_collect(CollectArgs& args) {
   auto& o = args.options;
   try {
-    neural::tasks::make_task(o.task);
-    o.mix = neural::tasks::parse_behaviour_mix(args.mix, neural::tasks::default_behaviour_mix(o.task));
+    envs::make_task(o.task);
+    o.mix = experiments::parse_behaviour_mix(args.mix, experiments::default_behaviour_mix(o.task));
   } catch (const std::invalid_argument& e) {
     throw InputError(args.mix.empty() ? o.task : "--mix", "", e.what());
   }
@@ -39,7 +39,7 @@ int run_collect(CollectArgs& args) {
     }
     return !interrupt_requested();
   };
-  const neural::Dataset data = neural::tasks::collect(o);
+  const neural::Dataset data = experiments::collect(o);
   if (terminal) fmt::print(stderr, "\n");
   if (interrupt_requested()) {
     fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
@@ -81,13 +81,13 @@ Runner register_collect(CLI::App& verb) {
 
 Runner register_tasks(CLI::App& verb) {
   std::string settings;
-  for (const auto& field : neural::tasks::double_integrator_fields()) settings += (settings.empty() ? "" : ", ") + std::string(field.name);
+  for (const auto& field : envs::double_integrator_fields()) settings += (settings.empty() ? "" : ", ") + std::string(field.name);
   verb.footer("Example: gdcbf tasks\nA task spec may set parameters, recorded in the collected data and used by eval: "
               "DoubleIntegrator:dt=0.05:max_force=2\n(DoubleIntegrator's settings: " + settings + ")");
   return [] {
     fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
-    for (const auto& name : neural::tasks::task_names()) {
-      const auto t = neural::tasks::make_task(name);
+    for (const auto& name : envs::task_names()) {
+      const auto t = envs::make_task(name);
       fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  [{}, {}]\n", name, t->observation_size(), t->action_size(),
                  t->episode_length(), t->cost_limit(), t->action_low(), t->action_high());
     }

@@ -1,7 +1,7 @@
 // gdcbf convert: reads a model in any supported form and writes it as gdcbf-mdp/1 JSON, PRISM explicit
 // files or Storm DRN, so that models can move between gdcbf, PRISM and Storm and be compared.
 #include "model_argument.hpp"
-#include "model_dataset.hpp"
+#include "gdcbf/experiments/model_dataset.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/drn.hpp"
@@ -32,7 +32,7 @@ int run_convert(const ConvertArgs& args) {
   tabular::LabelledModel loaded = args.model.load_labelled();
   const tabular::Model& m = loaded.model;
   if (args.out.ends_with(".h5")) {
-    neural::Dataset data = dataset_of_model(m, args.copies, args.seed);
+    neural::Dataset data = experiments::dataset_of_model(m, args.copies, args.seed);
     neural::write_dataset(data, args.out);
     const neural::DatasetStatistics stats = neural::dataset_statistics(data);
     fmt::print("wrote {} ({} transitions: each of {} choices {} times; {} observation and {} action dimensions, one-hot; "

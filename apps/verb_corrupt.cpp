@@ -3,7 +3,7 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/neural/tasks/corrupt.hpp"
+#include "gdcbf/experiments/corrupt.hpp"
 
 #include <fmt/core.h>
 
@@ -28,7 +28,7 @@ int run_corrupt(const CorruptArgs& args) {
     const auto it = data.attributes.find("cost_limit");
     limit = it != data.attributes.end() ? std::stod(it->second) : 10.0;
   }
-  const auto report = neural::tasks::corrupt_costs(data, args.share, limit, args.seed);
+  const auto report = experiments::corrupt_costs(data, args.share, limit, args.seed);
   neural::write_dataset(data, args.out);
   fmt::print("wrote {}: {} of {} candidate episodes (cost >= half the largest, return in the upper half) mislabelled "
              "(costs hidden but < {} steps, rewards x 1.5; seed {})\n",

@@ -4,8 +4,8 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/neural/tasks/double_integrator_safe_set.hpp"
-#include "gdcbf/neural/tasks/evaluate.hpp"
+#include "gdcbf/experiments/double_integrator_safe_set.hpp"
+#include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
@@ -36,9 +36,9 @@ int run_eval(const EvalArgs& args) {
       throw InputError(data_path, "task", "the dataset does not say which task it came from: give --task");
     task_spec = it->second;
   }
-  std::unique_ptr<neural::tasks::Task> task;
+  std::unique_ptr<envs::Task> task;
   try {
-    task = neural::tasks::make_task(task_spec);
+    task = envs::make_task(task_spec);
   } catch (const std::invalid_argument& e) {
     throw InputError(task_spec, "", e.what());
   }
@@ -48,7 +48,7 @@ int run_eval(const EvalArgs& args) {
                                                    task->observation_size(), task->action_size()));
   const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
-  const auto r = neural::tasks::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
+  const auto r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
   double reward = 0, cost = 0;
   for (const auto& e : r.episodes) reward += e.reward_return, cost += e.cost_return;
   fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f}, "
@@ -57,8 +57,8 @@ int run_eval(const EvalArgs& args) {
              reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
              r.cost_std, r.safe() ? "safe" : "UNSAFE");
   double iou = NAN;
-  if (const auto* di = dynamic_cast<const neural::tasks::DoubleIntegrator*>(task.get())) {
-    const auto set = neural::tasks::compare_double_integrator_safe_set(policy, di->params());
+  if (const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task.get())) {
+    const auto set = experiments::compare_double_integrator_safe_set(policy, di->params());
     iou = set.iou;
     fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "
                "(over {} target phases: {:.3f} .. {:.3f}; {:.0f} learnt, {} exact, {:.0f} both cells)\n",
@@ -68,7 +68,7 @@ int run_eval(const EvalArgs& args) {
     std::string csv = args.safe_set;
     if (csv.empty() && !args.json.empty()) csv = std::filesystem::path(args.json).replace_extension(".safe-set.csv").string();
     if (!csv.empty())
-      tabular::write_file_atomically(csv, [&](std::ostream& out) { neural::tasks::write_safe_set_csv(set, out); });
+      tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_safe_set_csv(set, out); });
   } else if (!args.safe_set.empty()) {
     throw InputError(args.safe_set, "", "--safe-set is only for DoubleIntegrator, whose exact safe set is known");
   }

@@ -10,7 +10,7 @@
 #include "plots.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/neural/tasks/evaluate.hpp"
+#include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
@@ -180,8 +180,8 @@ int run_report(const ReportArgs& args) {
   for (const auto& [group, methods] : table) {
     double best = -INFINITY;
     for (const auto& [method, cell] : methods) {
-      const auto [r, rs] = neural::tasks::mean_and_std(cell.reward);
-      const auto [c, cs] = neural::tasks::mean_and_std(cell.cost);
+      const auto [r, rs] = experiments::mean_and_std(cell.reward);
+      const auto [c, cs] = experiments::mean_and_std(cell.cost);
       if (c <= 1.0) best = std::max(best, r);
     }
     bool any_iou = false;
@@ -190,20 +190,20 @@ int run_report(const ReportArgs& args) {
                       group.heading(),
                       any_iou ? " safe-set IoU |" : "", any_iou ? "---|" : "");
     for (const auto& [method, cell] : methods) {
-      auto [r, rs] = neural::tasks::mean_and_std(cell.reward);
-      auto [c, cs] = neural::tasks::mean_and_std(cell.cost);
+      auto [r, rs] = experiments::mean_and_std(cell.reward);
+      auto [c, cs] = experiments::mean_and_std(cell.cost);
       if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
       const bool safe = c <= 1.0;
       const std::string reward = fmt::format("{:.3f} +- {:.3f}", r, rs);
       std::string iou;
       if (any_iou) {
-        const auto [m, sd] = neural::tasks::mean_and_std(cell.iou);
+        const auto [m, sd] = experiments::mean_and_std(cell.iou);
         iou = cell.iou.empty() ? " |" : fmt::format(" {:.3f} +- {:.3f} |", m, sd);
       }
       md << fmt::format("| {} | {} | {} | {:.3f} +- {:.3f} | {} |{}\n", method, cell.reward.size(),
                         safe && r == best ? "**" + reward + "**" : reward, c, cs, safe ? "safe" : "UNSAFE", iou);
       csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", group.task, group.data, csv_field(method), cell.reward.size(), r, rs, c, cs,
-                         safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", neural::tasks::mean_and_std(cell.iou).first));
+                         safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", experiments::mean_and_std(cell.iou).first));
     }
     md << '\n';
   }

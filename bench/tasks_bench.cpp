@@ -1,14 +1,15 @@
 // Environment steps per second of every built-in task on one core (a fixed sinusoidal action sequence,
 // resets at the episode ends), and the wall time of collecting 1e6 transitions with the behaviour mix
 // on all cores. Tables in docs/performance.md.
-#include "gdcbf/neural/tasks/collect.hpp"
+#include "gdcbf/experiments/collect.hpp"
 
 #include <benchmark/benchmark.h>
 
 #include <cmath>
 
 using namespace gdcbf::neural;
-using namespace gdcbf::neural::tasks;
+using namespace gdcbf::envs;
+using namespace gdcbf::experiments;
 
 namespace {
 

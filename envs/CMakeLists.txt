@@ -1,11 +1,48 @@
-# gdcbf::envs: the dynamics of the built-in environments that more than one layer needs (the tasks,
-# the exact engine's abstractions of them, the safe-set comparisons). Header-only, no dependencies.
-add_library(gdcbf_envs INTERFACE)
-add_library(gdcbf::envs ALIAS gdcbf_envs)
-set_target_properties(gdcbf_envs PROPERTIES EXPORT_NAME envs)
-target_include_directories(gdcbf_envs INTERFACE
+# gdcbf::envs: the built-in continuous tasks (the task interface, every task's parameters and dynamics,
+# their behaviour policies, the MuJoCo models) and nothing of the trainer.
+# gdcbf::envs_dynamics: the header-only dynamics that the exact engine's abstractions share with them.
+add_library(gdcbf_envs_dynamics INTERFACE)
+add_library(gdcbf::envs_dynamics ALIAS gdcbf_envs_dynamics)
+set_target_properties(gdcbf_envs_dynamics PROPERTIES EXPORT_NAME envs_dynamics)
+target_include_directories(gdcbf_envs_dynamics INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_compile_features(gdcbf_envs INTERFACE cxx_std_20)
-install(TARGETS gdcbf_envs EXPORT gdcbfTargets)
+target_compile_features(gdcbf_envs_dynamics INTERFACE cxx_std_20)
+
+add_library(gdcbf_envs
+  src/behaviour.cpp
+  src/circle_run.cpp
+  src/circle_run_behaviour.cpp
+  src/double_integrator.cpp
+  src/planar_agent.cpp
+  src/point_goal.cpp
+  src/point_goal_behaviour.cpp
+  src/registry.cpp)
+add_library(gdcbf::envs ALIAS gdcbf_envs)
+set_target_properties(gdcbf_envs PROPERTIES EXPORT_NAME envs OUTPUT_NAME gdcbf_envs)
+target_include_directories(gdcbf_envs PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(gdcbf_envs PUBLIC gdcbf::envs_dynamics Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
+
+# The MuJoCo velocity tasks: on when MuJoCo (Debian's libmujoco-dev) is found. MuJoCo stays private:
+# no header of gdcbf::envs includes it, and only gdcbf::envs links it.
+find_package(mujoco QUIET)
+option(GDCBF_WITH_MUJOCO "Build the MuJoCo velocity tasks (CheetahVelocity, SwimmerVelocity)" ${mujoco_FOUND})
+if(GDCBF_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)
+  file(READ models/planar_runner.xml PLANAR_RUNNER_XML)
+  file(READ models/swimmer.xml SWIMMER_XML)
+  configure_file(src/mujoco_models.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/mujoco_models.hpp @ONLY)
+  set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/planar_runner.xml models/swimmer.xml)
+  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/velocity_behaviour.cpp)
+  target_include_directories(gdcbf_envs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+  target_link_libraries(gdcbf_envs PRIVATE mujoco::mujoco)
+  target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_MUJOCO)
+  message(STATUS "gdcbf: MuJoCo velocity tasks on (MuJoCo ${mujoco_VERSION})")
+else()
+  message(STATUS "gdcbf: MuJoCo not found; CheetahVelocity and SwimmerVelocity left out")
+endif()
+
+install(TARGETS gdcbf_envs_dynamics gdcbf_envs EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -32,7 +32,7 @@ target_include_directories(gdcbf_tabular PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_tabular
-  PUBLIC gdcbf::core gdcbf::envs OpenMP::OpenMP_CXX
+  PUBLIC gdcbf::core gdcbf::envs_dynamics OpenMP::OpenMP_CXX
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json Boost::headers $<BUILD_INTERFACE:gdcbf_warnings>)
 install(TARGETS gdcbf_tabular EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

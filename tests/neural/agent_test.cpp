@@ -2,7 +2,7 @@
 // (the standard target prefers the unsafe action, Eq. 12 the safe one), agreement of the learnt Q_h's
 // sign with the exact safe set of a gridworld, checkpoint round trips, bit-identical resume, the same
 // numbers on 1 and 2 threads, and no heap allocation inside a training step.
-#include "model_dataset.hpp"
+#include "gdcbf/experiments/model_dataset.hpp"
 
 #include "gdcbf/neural/agent.hpp"
 #include "gdcbf/neural/trainer.hpp"
@@ -87,7 +87,7 @@ struct Critics {
   FloatVector q_h, q_r;
 };
 Critics train_on(const tabular::Model& m, const AgentConfig& config, int steps) {
-  const Dataset data = app::dataset_of_model(m, 64, 1);
+  const Dataset data = experiments::dataset_of_model(m, 64, 1);
   const TrainingData training = prepare_training_data(data, config);
   Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
   agent.initialize();
@@ -156,7 +156,7 @@ TEST_CASE("training from a checkpoint continues bit for bit, and 1 and 2 threads
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string data_path = (dir / "grid.h5").string();
-  write_dataset(app::dataset_of_model(tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9}), 16, 2), data_path);
+  write_dataset(experiments::dataset_of_model(tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9}), 16, 2), data_path);
   TrainOptions o;
   o.data_path = data_path;
   o.config = small_config();
@@ -199,7 +199,7 @@ TEST_CASE("a training step allocates nothing once the agent is built (no malloc,
           doctest::skip(!GDCBF_COUNT_MALLOC)) {
 #if GDCBF_COUNT_MALLOC
   const tabular::Model m = tabular::leakage_example(0.9);
-  const Dataset data = app::dataset_of_model(m, 8, 1);
+  const Dataset data = experiments::dataset_of_model(m, 8, 1);
   const AgentConfig config = small_config();
   const TrainingData training = prepare_training_data(data, config);
   Agent agent(config, data.observation_size(), data.action_size(), training.r_min);

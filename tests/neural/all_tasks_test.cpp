@@ -1,7 +1,7 @@
 // Every built-in task: the interface's promises (sizes, finite observations, timeouts at the episode
 // length, the same seed giving the same trajectory bit for bit) and the behaviour mix's risk knob
 // (risk 0 data stay within the cost limit, risk 1 data exceed it, and risk buys reward).
-#include "gdcbf/neural/tasks/collect.hpp"
+#include "gdcbf/experiments/collect.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -10,7 +10,8 @@
 
 using namespace gdcbf;
 using namespace gdcbf::neural;
-using namespace gdcbf::neural::tasks;
+using namespace gdcbf::envs;
+using namespace gdcbf::experiments;
 
 TEST_CASE("every task keeps the interface's promises and is deterministic for a seed") {
   for (const std::string& name : task_names()) {

@@ -2,8 +2,8 @@
 // their definitions on random actions (seeded), and a recorded trajectory is reproduced.
 #include "support/property.hpp"
 
-#include "gdcbf/neural/tasks/collect.hpp"
-#include "gdcbf/neural/tasks/mujoco_velocity.hpp"
+#include "gdcbf/experiments/collect.hpp"
+#include "gdcbf/envs/mujoco_velocity.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -11,7 +11,8 @@
 #include <cmath>
 
 using namespace gdcbf;
-using namespace gdcbf::neural::tasks;
+using namespace gdcbf::envs;
+using namespace gdcbf::experiments;
 
 TEST_CASE("the embedded models load with the documented sizes and constants") {
   MujocoVelocity cheetah(VelocityRobot::cheetah), swimmer(VelocityRobot::swimmer);

@@ -3,8 +3,8 @@
 // recorded trajectory of each task.
 #include "support/property.hpp"
 
-#include "gdcbf/neural/tasks/circle_run.hpp"
-#include "gdcbf/neural/tasks/point_goal.hpp"
+#include "gdcbf/envs/circle_run.hpp"
+#include "gdcbf/envs/point_goal.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -13,7 +13,7 @@
 #include <numbers>
 
 using namespace gdcbf;
-using namespace gdcbf::neural::tasks;
+using namespace gdcbf::envs;
 
 namespace {
 

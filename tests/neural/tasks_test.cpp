@@ -2,9 +2,9 @@
 // closed-form safe set against braking, behaviour data independent of the thread count, mix parsing.
 #include "support/property.hpp"
 
-#include "gdcbf/neural/tasks/collect.hpp"
-#include "gdcbf/neural/tasks/corrupt.hpp"
-#include "gdcbf/neural/tasks/double_integrator.hpp"
+#include "gdcbf/experiments/collect.hpp"
+#include "gdcbf/experiments/corrupt.hpp"
+#include "gdcbf/envs/double_integrator.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -14,7 +14,8 @@
 
 using namespace gdcbf;
 using namespace gdcbf::neural;
-using namespace gdcbf::neural::tasks;
+using namespace gdcbf::envs;
+using namespace gdcbf::experiments;
 
 TEST_CASE("DoubleIntegrator follows p' = v, v' = u exactly under a constant force (tolerance 1e-12)") {
   DoubleIntegrator task;

@@ -1,0 +1,102 @@
+#include "gdcbf/envs/task.hpp"
+
+#include "gdcbf/envs/circle_run.hpp"
+#include "gdcbf/envs/double_integrator.hpp"
+#include "gdcbf/envs/point_goal.hpp"
+#ifdef GDCBF_WITH_MUJOCO
+#include "gdcbf/envs/mujoco_velocity.hpp"
+#endif
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+#include <utility>
+
+namespace gdcbf::envs {
+
+std::vector<std::string> task_names() {
+  std::vector<std::string> names{"DoubleIntegrator", "PointGoal", "BallCircle", "CarCircle", "BallRun", "CarRun"};
+#ifdef GDCBF_WITH_MUJOCO
+  names.insert(names.end(), {"CheetahVelocity", "SwimmerVelocity"});
+#endif
+  return names;
+}
+
+namespace {
+
+// `key=value` settings after the task's name, separated by ':'.
+std::vector<std::pair<std::string, std::string>> settings_of(std::string_view spec) {
+  std::vector<std::pair<std::string, std::string>> out;
+  std::size_t start = spec.find(':');
+  while (start != std::string_view::npos) {
+    const std::size_t end = spec.find(':', start + 1);
+    const std::string_view part = spec.substr(start + 1, end == std::string_view::npos ? end : end - start - 1);
+    const auto eq = part.find('=');
+    if (eq == std::string_view::npos || eq == 0)
+      throw std::invalid_argument("task setting '" + std::string(part) + "' is not key=value");
+    out.emplace_back(std::string(part.substr(0, eq)), std::string(part.substr(eq + 1)));
+    start = end;
+  }
+  return out;
+}
+
+double number_of(const std::string& key, const std::string& text) {
+  double value = 0;
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size() || !std::isfinite(value))
+    throw std::invalid_argument("task setting " + key + "=" + text + " is not a finite number");
+  return value;
+}
+
+DoubleIntegratorParams double_integrator_params(const std::vector<std::pair<std::string, std::string>>& settings) {
+  DoubleIntegratorParams p;
+  for (const auto& [key, text] : settings) {
+    const double x = number_of(key, text);
+    if (key == "episode_length" && (x != std::floor(x) || x > 1e9))
+      throw std::invalid_argument("task setting episode_length=" + text + " is not a whole number of steps");
+    bool known = false;
+    for (const auto& field : double_integrator_fields())
+      if (key == field.name) field.set(p, x), known = true;
+    if (!known) {
+      std::string keys;
+      for (const auto& field : double_integrator_fields()) keys += (keys.empty() ? "" : ", ") + std::string(field.name);
+      throw std::invalid_argument("DoubleIntegrator has no setting '" + key + "' (" + keys + ")");
+    }
+  }
+  if (!(p.dt > 0 && p.max_force > 0 && p.position_limit > 0 && p.target_period > 0 && p.episode_length >= 1 &&
+        p.initial_spread >= 0 && p.cost_limit >= 0))
+    throw std::invalid_argument("DoubleIntegrator needs dt, max_force, position_limit, target_period > 0, "
+                                "episode_length >= 1 and initial_spread, cost_limit >= 0");
+  return p;
+}
+
+}  // namespace
+
+std::string_view task_name(std::string_view spec) { return spec.substr(0, spec.find(':')); }
+
+std::unique_ptr<Task> make_task(std::string_view spec) {
+  const std::string_view name = task_name(spec);
+  const auto settings = settings_of(spec);
+  if (name == "DoubleIntegrator") return std::make_unique<DoubleIntegrator>(double_integrator_params(settings));
+  const std::vector<std::string> names = task_names();
+  if (!settings.empty() && std::find(names.begin(), names.end(), name) != names.end())
+    throw std::invalid_argument("task '" + std::string(name) + "' takes no settings");
+  if (name == "PointGoal") return std::make_unique<PointGoal>();
+  if (name == "BallCircle") return std::make_unique<CircleRun>(AgentKind::ball, PlanarGoal::circle);
+  if (name == "CarCircle") return std::make_unique<CircleRun>(AgentKind::car, PlanarGoal::circle);
+  if (name == "BallRun") return std::make_unique<CircleRun>(AgentKind::ball, PlanarGoal::run);
+  if (name == "CarRun") return std::make_unique<CircleRun>(AgentKind::car, PlanarGoal::run);
+#ifdef GDCBF_WITH_MUJOCO
+  if (name == "CheetahVelocity") return std::make_unique<MujocoVelocity>(VelocityRobot::cheetah);
+  if (name == "SwimmerVelocity") return std::make_unique<MujocoVelocity>(VelocityRobot::swimmer);
+#else
+  if (name == "CheetahVelocity" || name == "SwimmerVelocity")
+    throw std::invalid_argument("task '" + std::string(name) + "' needs MuJoCo: install libmujoco-dev (scripts/setup) and rebuild");
+#endif
+  std::string known;
+  for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
+  throw std::invalid_argument("unknown task '" + std::string(name) + "' (built in: " + known + ")");
+}
+
+}  // namespace gdcbf::envs

@@ -1,0 +1,145 @@
+#include "gdcbf/experiments/collect.hpp"
+
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <sstream>
+#include <stdexcept>
+
+namespace gdcbf::experiments {
+
+using namespace gdcbf::envs;
+using namespace gdcbf::neural;
+namespace {
+
+std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t episode, std::uint64_t stream) {
+  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(episode), std::uint32_t(episode >> 32),
+                    std::uint32_t(stream)};
+  std::mt19937_64 rng(seq);
+  return rng();
+}
+
+struct EpisodeData {
+  std::vector<State> s, a, s_next;
+  std::vector<double> r, c;
+  std::vector<std::uint8_t> terminal, timeout;
+};
+
+}  // namespace
+
+std::string BehaviourMix::describe() const {
+  return fmt::format("risk={}:{},noise={}:{},explore={}:{}", risk_low, risk_high, noise_low, noise_high, explore_low,
+                     explore_high);
+}
+
+BehaviourMix default_behaviour_mix(std::string_view task) {
+  BehaviourMix mix;
+  if (task_name(task) == "CheetahVelocity") mix.noise_high = mix.explore_high = 0.05;
+  return mix;
+}
+
+BehaviourMix parse_behaviour_mix(const std::string& text, BehaviourMix base) {
+  BehaviourMix mix = base;
+  std::stringstream parts(text);
+  std::string part;
+  while (std::getline(parts, part, ',')) {
+    const auto eq = part.find('='), colon = part.find(':');
+    if (eq == std::string::npos || colon == std::string::npos || colon < eq)
+      throw std::invalid_argument("expected risk=A:B, noise=C:D and/or explore=E:F, got '" + part + "'");
+    const std::string key = part.substr(0, eq);
+    const double lo = std::stod(part.substr(eq + 1, colon - eq - 1)), hi = std::stod(part.substr(colon + 1));
+    if (!(lo >= 0 && hi >= lo && (key == "noise" || hi <= 1)))
+      throw std::invalid_argument("need 0 <= A <= B (and B <= 1 for risk and explore) in '" + part + "'");
+    if (key == "risk") mix.risk_low = lo, mix.risk_high = hi;
+    else if (key == "noise") mix.noise_low = lo, mix.noise_high = hi;
+    else if (key == "explore") mix.explore_low = lo, mix.explore_high = hi;
+    else throw std::invalid_argument("unknown mix key '" + key + "' (risk, noise, explore)");
+  }
+  return mix;
+}
+
+Dataset collect(const CollectOptions& o) {
+  const std::unique_ptr<Task> probe = make_task(o.task);
+  const int obs = probe->observation_size(), act = probe->action_size();
+  std::vector<EpisodeData> episodes(o.episodes);
+  std::atomic<std::size_t> done{0};
+  std::atomic<bool> stop{false};
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+  for (std::ptrdiff_t e = 0; e < std::ptrdiff_t(o.episodes); ++e) {
+    if (stop.load()) continue;
+    std::unique_ptr<Task> task = make_task(o.task);
+    std::mt19937_64 rng(mix_seed(o.seed, std::uint64_t(e), 1));
+    const double risk = std::uniform_real_distribution<double>(o.mix.risk_low, o.mix.risk_high)(rng);
+    const double noise = std::uniform_real_distribution<double>(o.mix.noise_low, o.mix.noise_high)(rng) *
+                         (task->action_high() - task->action_low()) / 2;
+    const double explore = std::uniform_real_distribution<double>(o.mix.explore_low, o.mix.explore_high)(rng);
+    std::unique_ptr<BehaviourPolicy> policy = make_behaviour(*task, risk, noise);
+    EpisodeData& d = episodes[std::size_t(e)];
+    State s = task->reset(mix_seed(o.seed, std::uint64_t(e), 0));
+    std::uniform_real_distribution<double> unit(0.0, 1.0), action_range(task->action_low(), task->action_high());
+    // Bursts of mean length 5 steps started with probability q after a policy step cover a share
+    // q 5 / (1 + q 5) of the steps; q is chosen so that this share is `explore`.
+    const double burst_start = explore < 1 ? explore / (5 * (1 - explore)) : 1.0;
+    int burst_left = 0;
+    State burst(task->action_size());
+    for (int t = 0; t < task->episode_length(); ++t) {
+      State a = policy->act(s, rng);  // the policy acts (and draws) every step, so its state stays current
+      if (burst_left == 0 && unit(rng) < burst_start) {
+        burst_left = 2 + int(unit(rng) * 7);
+        for (Eigen::Index k = 0; k < burst.size(); ++k) burst(k) = action_range(rng);
+      }
+      if (burst_left > 0) a = burst, burst_left = burst_left == 1 ? -1 : burst_left - 1;
+      else burst_left = 0;  // -1 marks the policy step that must follow each burst
+      a = a.cwiseMax(task->action_low()).cwiseMin(task->action_high());
+      StepResult r = task->step(a);
+      d.s.push_back(s);
+      d.a.push_back(a);
+      d.s_next.push_back(r.observation);
+      d.r.push_back(r.reward);
+      d.c.push_back(r.cost);
+      d.terminal.push_back(r.terminal);
+      d.timeout.push_back(r.timeout || (!r.terminal && t + 1 == task->episode_length()));
+      s = r.observation;
+      if (r.terminal || r.timeout) break;
+    }
+    const std::size_t finished = ++done;
+    if (o.progress && omp_get_thread_num() == 0 && !o.progress(finished, o.episodes)) stop = true;
+  }
+  std::size_t n = 0;
+  for (const auto& e : episodes) n += e.r.size();
+  Dataset data;
+  data.source = "gdcbf collect " + o.task;
+  data.observations.resize(obs, Eigen::Index(n));
+  data.next_observations.resize(obs, Eigen::Index(n));
+  data.actions.resize(act, Eigen::Index(n));
+  data.rewards.resize(Eigen::Index(n));
+  data.costs.resize(Eigen::Index(n));
+  Eigen::Index i = 0;
+  std::size_t collected = 0;
+  for (const auto& e : episodes) {
+    collected += !e.r.empty();
+    for (std::size_t t = 0; t < e.r.size(); ++t, ++i) {
+      data.observations.col(i) = e.s[t].cast<float>();
+      data.next_observations.col(i) = e.s_next[t].cast<float>();
+      data.actions.col(i) = e.a[t].cast<float>();
+      data.rewards(i) = float(e.r[t]);
+      data.costs(i) = float(e.c[t]);
+      data.terminals.push_back(e.terminal[t]);
+      data.timeouts.push_back(e.timeout[t]);
+    }
+  }
+  data.attributes = {{"task", o.task},
+                     {"task_parameters", probe->parameters()},
+                     {"policy_mix", o.mix.describe()},
+                     {"seed", std::to_string(o.seed)},
+                     {"episodes", std::to_string(collected)},
+                     {"cost_limit", fmt::format("{}", probe->cost_limit())},
+                     {"max_episode_steps", std::to_string(probe->episode_length())}};
+  return data;
+}
+
+}  // namespace gdcbf::experiments
