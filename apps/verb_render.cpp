@@ -1,6 +1,7 @@
 // gdcbf render: solves the safety critic and the exact safe set, then writes a Graphviz picture
 // (.dot as text; .svg and .png through Graphviz's dot or neato).
 #include "model_argument.hpp"
+#include "psi_option.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/psi.hpp"
@@ -44,12 +45,14 @@ int run_render(const RenderArgs& args) {
   const tabular::ExactSafeSet exact = tabular::compute_exact_safe_set(m);
   std::vector<tabular::Solution> solutions;
   std::vector<tabular::GridPanel> panels;
+  std::vector<std::string> names;  // the full names, which label the panels
   for (const auto& name : args.psis) {
     const PsiKind kind = *parse_psi_kind(name);
+    names.emplace_back(to_string(kind));
     solutions.push_back(tabular::solve(m, make_builtin_psi(kind, m.gamma), options));
   }
-  for (std::size_t k = 0; k < solutions.size(); ++k) panels.push_back({args.psis[k], &solutions[k]});
-  const tabular::RenderOptions render{fmt::format("{}: psi {}, gamma {}", m.name, fmt::join(args.psis, " | "), m.gamma),
+  for (std::size_t k = 0; k < solutions.size(); ++k) panels.push_back({names[k], &solutions[k]});
+  const tabular::RenderOptions render{fmt::format("{}: psi {}, gamma {}", m.name, fmt::join(names, " | "), m.gamma),
                                       args.max_nodes};
   std::ostringstream dot;
   if (solutions.size() == 1) {
@@ -93,7 +96,7 @@ Runner register_render(CLI::App& verb) {
   add_model_argument(verb, args->model);
   verb.add_option("--psi", args->psis, "Mixing functions, comma-separated: several draw a gridworld side by side")
       ->delimiter(',')
-      ->check(CLI::IsMember({"maximum", "smooth", "additive"}))
+      ->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("-o,--out", args->out, "Picture: .dot, .svg or .png")->required();
   verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")->capture_default_str();

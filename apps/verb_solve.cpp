@@ -2,6 +2,7 @@
 // optionally written as gdcbf-solution/1 JSON.
 #include "interrupt.hpp"
 #include "model_argument.hpp"
+#include "psi_option.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/psi.hpp"
@@ -166,7 +167,7 @@ Runner register_solve(CLI::App& verb) {
               "within --max-iter; Ctrl-C writes the partial solution (converged: false) and exits 130.\n"
               "--max-iter 0 sweeps nothing: every numeric verdict is uncertain, --exact-set's are exact.");
   add_model_argument(verb, args->model);
-  verb.add_option("--psi", args->psi, "Mixing function")->check(CLI::IsMember({"maximum", "smooth", "additive"}))
+  verb.add_option("--psi", args->psi, "Mixing function")->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("--gamma", args->gamma, "Discount (default: the model's)")->check(CLI::Range(1e-12, 1.0 - 1e-12));
   verb.add_option("--aggregate", args->aggregate, "Successor aggregation: max (Eq. 7) or expectile/quantile (Eq. 11)")

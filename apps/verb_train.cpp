@@ -1,17 +1,21 @@
 // gdcbf train: Algorithm 1 on a DSRL-layout dataset (neural/trainer.hpp). Every hyperparameter is an
-// option or a key of the --config file (CLI11's TOML/INI); defaults are the paper's Table 5, and
-// --preset code switches to the public code's constants (DESIGN section 5). A progress bar with steps/s
-// and ETA on a terminal, a line every 10 s otherwise; Ctrl-C writes a checkpoint and exits 0.
+// option named after its AgentConfig field (one table, neural/agent_config.hpp) and a key of --config;
+// defaults are the paper's Table 5, and --preset code switches to the public code's constants. A
+// progress bar with steps/s and ETA on a terminal, a line every 10 s otherwise; Ctrl-C writes a
+// checkpoint and exits 0.
 #include "interrupt.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/trainer.hpp"
+#include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <map>
 #include <memory>
 
 namespace gdcbf::app {
@@ -20,17 +24,24 @@ namespace {
 struct TrainArgs {
   neural::TrainOptions options;
   std::string preset = "paper";
-  std::string psi = "maximum", qh_loss = "l1", reward_target = "safety-aware", action_rule = "argmin-qh";
-  std::string activation = "relu";
-  std::vector<int> hidden{256, 256};
   std::string config_file;
-  // Options given on the command line or in the config file override the preset.
+  // One value per AgentConfig field given on the command line (or by a TOML/INI --config file), as
+  // text; flags as bools. Fields not given keep the preset's (or a JSON --config file's) value.
+  std::map<std::string, std::string, std::less<>> values;
+  std::map<std::string, bool, std::less<>> flags;
   CLI::App* verb = nullptr;
 };
 
+std::string option_of(std::string_view field) {
+  std::string name(field);
+  std::replace(name.begin(), name.end(), '_', '-');
+  return "--" + name;
+}
+
 // Applies a TOML or INI file's keys (top level or a [train] section) to the options not given on the
 // command line, which therefore wins. (CLI11's own set_config would only read it before the verb.)
-void apply_config_file(CLI::App& verb, const std::string& path) {
+// Keys are the option names with '_' or '-' alike, so a config.json's keys serve in TOML too.
+void apply_option_file(CLI::App& verb, const std::string& path) {
   std::vector<CLI::ConfigItem> items;
   try {
     items = path.ends_with(".ini") ? CLI::ConfigINI().from_file(path) : CLI::ConfigTOML().from_file(path);
@@ -41,10 +52,13 @@ void apply_config_file(CLI::App& verb, const std::string& path) {
     if (item.name == "++" || item.name == "--") continue;  // section markers
     if (!(item.parents.empty() || (item.parents.size() == 1 && item.parents[0] == "train")))
       throw InputError(path, item.fullname(), "only top-level keys or a [train] section");
-    CLI::Option* option = verb.get_option_no_throw("--" + item.name);
+    CLI::Option* option = verb.get_option_no_throw(option_of(item.name));
     if (!option || item.name == "config") throw InputError(path, item.name, "not an option of gdcbf train");
     if (option->count() > 0) continue;
-    option->add_result(item.inputs);
+    // A list (hidden = [64, 64]) is one value of the command line's form, "64,64".
+    std::string joined;
+    for (const std::string& input : item.inputs) joined += (joined.empty() ? "" : ",") + input;
+    option->add_result(item.inputs.size() > 1 ? std::vector<std::string>{joined} : item.inputs);
     try {
       option->run_callback();
     } catch (const CLI::Error& e) {
@@ -53,41 +67,39 @@ void apply_config_file(CLI::App& verb, const std::string& path) {
   }
 }
 
-int run_train(TrainArgs& args) {
-  if (!args.config_file.empty()) apply_config_file(*args.verb, args.config_file);
+// The configuration: the preset, then a JSON --config file (a run's config.json), then every field given
+// on the command line or by a TOML/INI --config file.
+neural::AgentConfig configuration(TrainArgs& args) {
   neural::AgentConfig c = args.preset == "code" ? neural::AgentConfig::public_code() : neural::AgentConfig::paper();
-  const neural::AgentConfig& given = args.options.config;
-  const auto set = [&](const char* option, auto& field, const auto& value) {
-    if (args.verb->count(option) > 0) field = value;
-  };
-  set("--hidden", c.hidden, args.hidden);
-  set("--activation", c.activation, neural::parse_activation(args.activation));
-  set("--ensemble", c.critic_ensemble, given.critic_ensemble);
-  set("--batch-size", c.batch_size, given.batch_size);
-  set("--lr", c.learning_rate, given.learning_rate);
-  set("--weight-decay", c.weight_decay, given.weight_decay);
-  set("--clip-grad", c.max_gradient_norm, given.max_gradient_norm);
-  set("--gamma", c.gamma, given.gamma);
-  set("--target-rate", c.target_rate, given.target_rate);
-  set("--psi", c.psi, *parse_psi_kind(args.psi));
-  set("--public-code-psi", c.public_code_psi, given.public_code_psi);
-  set("--qh-loss", c.qh_loss, neural::parse_qh_loss(args.qh_loss));
-  set("--qh-tau", c.qh_tau, given.qh_tau);
-  set("--huber-delta", c.huber_delta, given.huber_delta);
-  set("--tau-h", c.tau_h, given.tau_h);
-  set("--cost-scale", c.cost_scale, given.cost_scale);
-  set("--reward-target", c.reward_target, neural::parse_reward_target(args.reward_target));
-  set("--r-min", c.r_min, given.r_min);
-  set("--tau-r", c.tau_r, given.tau_r);
-  set("--beta", c.beta, given.beta);
-  set("--max-weight", c.max_weight, given.max_weight);
-  set("--timeouts-end-episodes", c.timeouts_end_episodes, given.timeouts_end_episodes);
-  set("--scale-rewards", c.scale_rewards, given.scale_rewards);
-  set("--max-episode-steps", c.max_episode_steps, given.max_episode_steps);
-  set("--normalize", c.normalize_observations, given.normalize_observations);
-  set("--action-rule", c.action_rule, neural::parse_action_rule(args.action_rule));
-  set("--eval-samples", c.eval_samples, given.eval_samples);
-  set("--seed", c.seed, given.seed);
+  if (args.config_file.ends_with(".json")) {
+    try {
+      c = neural::config_from_json(tabular::read_text_file(args.config_file), c);
+    } catch (const std::exception& e) {
+      throw InputError(args.config_file, "", e.what());
+    }
+  } else if (!args.config_file.empty()) {
+    apply_option_file(*args.verb, args.config_file);
+  }
+  for (const neural::ConfigField& field : neural::config_fields()) {
+    const std::string option = option_of(field.name);
+    if (args.verb->count(option) == 0) continue;
+    try {
+      neural::set_config_field(c, field.name, field.flag ? (args.flags[std::string(field.name)] ? "true" : "false")
+                                                         : args.values[std::string(field.name)]);
+    } catch (const std::invalid_argument& e) {
+      throw InputError(option, "", e.what());
+    }
+  }
+  try {
+    neural::validate(c);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("gdcbf train", "", e.what());
+  }
+  return c;
+}
+
+int run_train(TrainArgs& args) {
+  const neural::AgentConfig c = configuration(args);
   neural::TrainOptions options = args.options;
   options.config = c;
   if (!options.resume && options.data_path.empty()) throw CLI::RequiredError("--data (unless --resume)");
@@ -132,12 +144,13 @@ Runner register_train(CLI::App& verb) {
   auto args = std::make_shared<TrainArgs>();
   args->verb = &verb;
   auto& o = args->options;
-  auto& c = o.config;
   verb.footer("Example: gdcbf train --data data.h5 -o runs/first --steps 20000 --psi smooth\n"
               "         gdcbf train -o runs/first --resume --steps 40000      # continue bit for bit\n"
-              "A run directory holds config.json, metrics.csv and checkpoint.h5. --config reads any option from\n"
-              "a TOML or INI file (`psi = \"smooth\"`, `steps = 20000`).");
-  verb.add_option("--config", args->config_file, "TOML or INI file with any of these options (the command line wins)")
+              "A run directory holds config.json, metrics.csv and checkpoint.h5. --config RUN/config.json trains\n"
+              "with a run's configuration again; a TOML or INI file may set any option (`psi = \"smooth\"`,\n"
+              "`steps = 20000`). The command line wins over both.");
+  verb.add_option("--config", args->config_file,
+                  "A run's config.json, or a TOML or INI file with any of these options (the command line wins)")
       ->check(CLI::ExistingFile);
   verb.add_option("--data", o.data_path, "Dataset in the DSRL HDF5 layout")->check(CLI::ExistingFile);
   verb.add_option("-o,--out", o.run_dir, "Run directory")->required();
@@ -146,39 +159,31 @@ Runner register_train(CLI::App& verb) {
   verb.add_option("--metrics-every", o.metrics_every, "Steps between metric rows")->check(CLI::PositiveNumber)->capture_default_str();
   verb.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")->check(CLI::PositiveNumber)->capture_default_str();
   verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
-  verb.add_option("--preset", args->preset, "paper (Table 5) or code (the public code, DESIGN 5)")
+  verb.add_option("--preset", args->preset, "paper (Table 5) or code (the public code's constants)")
       ->check(CLI::IsMember({"paper", "code"}))->capture_default_str();
-  verb.add_option("--hidden", args->hidden, "Hidden layer widths")->delimiter(',')->capture_default_str();
-  verb.add_option("--activation", args->activation, "relu, tanh")->check(CLI::IsMember({"relu", "tanh"}))->capture_default_str();
-  verb.add_option("--ensemble", c.critic_ensemble, "Members of each critic ensemble")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--batch-size", c.batch_size, "Minibatch size")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--lr", c.learning_rate, "Adam learning rate")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--weight-decay", c.weight_decay, "Adam L2 weight decay")->check(CLI::NonNegativeNumber);
-  verb.add_option("--clip-grad", c.max_gradient_norm, "Clip each network's gradient norm (0: off)")->check(CLI::NonNegativeNumber);
-  verb.add_option("--gamma", c.gamma, "Discount")->check(CLI::Range(1e-6, 1.0 - 1e-9))->capture_default_str();
-  verb.add_option("--target-rate", c.target_rate, "Soft target update rate (paper 0.001, code 0.005)")->check(CLI::Range(0.0, 1.0));
-  verb.add_option("--psi", args->psi, "Mixing function")->check(CLI::IsMember({"maximum", "smooth", "additive"}))->capture_default_str();
-  verb.add_flag("--public-code-psi", c.public_code_psi, "The public code's mixers (undiscounted maximum, offset additive)");
-  verb.add_option("--qh-loss", args->qh_loss, "Q_h loss: l1 (deterministic), huber, pinball, expectile (robust)")
-      ->check(CLI::IsMember({"l1", "huber", "pinball", "expectile"}))->capture_default_str();
-  verb.add_option("--qh-tau", c.qh_tau, "tau of the pinball/expectile Q_h loss")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  verb.add_option("--huber-delta", c.huber_delta, "Huber threshold")->check(CLI::PositiveNumber);
-  verb.add_option("--tau-h", c.tau_h, "Expectile of V_h")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  verb.add_option("--cost-scale", c.cost_scale, "M: h = M c where c > 0")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--reward-target", args->reward_target, "safety-aware (Eq. 12), standard (IQL), extraction-only (FISOR-style)")
-      ->check(CLI::IsMember({"safety-aware", "standard", "extraction-only"}))->capture_default_str();
-  verb.add_option("--r-min", c.r_min, "Eq. 12's r_min (default: the dataset's smallest reward)");
-  verb.add_option("--tau-r", c.tau_r, "Expectile of V_r")->check(CLI::Range(0.0, 1.0))->capture_default_str();
-  verb.add_option("--beta", c.beta, "AWR temperature")->check(CLI::NonNegativeNumber)->capture_default_str();
-  verb.add_option("--max-weight", c.max_weight, "AWR weight clip")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_flag("--timeouts-end-episodes", c.timeouts_end_episodes, "Mask V(s') at timeouts too (public code)");
-  verb.add_flag("--scale-rewards", c.scale_rewards, "Scale rewards by max_episode_steps / return range (public code)");
-  verb.add_option("--max-episode-steps", c.max_episode_steps, "For --scale-rewards")->check(CLI::PositiveNumber);
-  verb.add_flag("--normalize", c.normalize_observations, "Normalise observations by the dataset's mean and std");
-  verb.add_option("--action-rule", args->action_rule, "Evaluation: argmin-qh (paper), mean, safest-then-best")
-      ->check(CLI::IsMember({"argmin-qh", "mean", "safest-then-best"}))->capture_default_str();
-  verb.add_option("--eval-samples", c.eval_samples, "Actor samples per decision")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--seed", c.seed, "Seed of initialisation and sampling")->capture_default_str();
+  // Every AgentConfig field from its one table, under its one name (and a short alias where it has one).
+  const neural::AgentConfig defaults = neural::AgentConfig::paper();
+  for (const neural::ConfigField& field : neural::config_fields()) {
+    std::string names = option_of(field.name);
+    if (!field.alias.empty()) names += ",--" + std::string(field.alias);
+    if (field.flag) {
+      verb.add_flag(names, args->flags[std::string(field.name)], std::string(field.help));
+    } else {
+      // A value that does not parse is a usage error (exit 2), as for any other option.
+      const auto parses = [name = std::string(field.name)](const std::string& text) {
+        neural::AgentConfig scratch;
+        try {
+          neural::set_config_field(scratch, name, text);
+        } catch (const std::invalid_argument& e) {
+          return std::string(e.what());
+        }
+        return std::string();
+      };
+      verb.add_option(names, args->values[std::string(field.name)], std::string(field.help))
+          ->default_str(neural::config_field_text(defaults, field.name))
+          ->check(CLI::Validator(parses, "", std::string(field.name)));
+    }
+  }
   return [args] { return run_train(*args); };
 }
 

@@ -2,6 +2,7 @@
 // for each mixing function and gamma asked, printed as one table and optionally written as JSON.
 #include "check_report.hpp"
 #include "model_argument.hpp"
+#include "psi_option.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/exact_safe_set.hpp"
@@ -70,7 +71,7 @@ Runner register_verify(CLI::App& verb) {
   add_model_argument(verb, args->model);
   verb.add_option("--psi", args->psis, "Mixing functions, comma-separated")
       ->delimiter(',')
-      ->check(CLI::IsMember({"maximum", "smooth", "additive"}))
+      ->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("--gamma", args->gammas, "Discounts, comma-separated (default: the model's)")
       ->delimiter(',')

@@ -15,14 +15,6 @@
 
 namespace gdcbf::envs {
 
-std::vector<std::string> task_names() {
-  std::vector<std::string> names{"DoubleIntegrator", "PointGoal", "BallCircle", "CarCircle", "BallRun", "CarRun"};
-#ifdef GDCBF_WITH_MUJOCO
-  names.insert(names.end(), {"CheetahVelocity", "SwimmerVelocity"});
-#endif
-  return names;
-}
-
 namespace {
 
 // `key=value` settings after the task's name, separated by ':'.
@@ -71,31 +63,60 @@ DoubleIntegratorParams double_integrator_params(const std::vector<std::pair<std:
   return p;
 }
 
+using Settings = std::vector<std::pair<std::string, std::string>>;
+
+// Every built-in task, once: its name and how to make it from its settings.
+struct Entry {
+  std::string_view name;
+  std::unique_ptr<Task> (*make)(const Settings&);
+};
+
+template <class T, auto... Args>
+std::unique_ptr<Task> without_settings(const Settings& settings) {
+  auto task = std::make_unique<T>(Args...);
+  if (!settings.empty()) throw std::invalid_argument("task '" + std::string(task->name()) + "' takes no settings");
+  return task;
+}
+
+const std::vector<Entry>& registry() {
+  static const std::vector<Entry> entries{
+      {"DoubleIntegrator", [](const Settings& s) -> std::unique_ptr<Task> {
+         return std::make_unique<DoubleIntegrator>(double_integrator_params(s));
+       }},
+      {"PointGoal", &without_settings<PointGoal>},
+      {"BallCircle", &without_settings<CircleRun, AgentKind::ball, PlanarGoal::circle>},
+      {"CarCircle", &without_settings<CircleRun, AgentKind::car, PlanarGoal::circle>},
+      {"BallRun", &without_settings<CircleRun, AgentKind::ball, PlanarGoal::run>},
+      {"CarRun", &without_settings<CircleRun, AgentKind::car, PlanarGoal::run>},
+#ifdef GDCBF_WITH_MUJOCO
+      {"CheetahVelocity", &without_settings<MujocoVelocity, VelocityRobot::cheetah>},
+      {"SwimmerVelocity", &without_settings<MujocoVelocity, VelocityRobot::swimmer>},
+#endif
+  };
+  return entries;
+}
+
 }  // namespace
+
+std::vector<std::string> task_names() {
+  std::vector<std::string> names;
+  for (const Entry& e : registry()) names.emplace_back(e.name);
+  return names;
+}
 
 std::string_view task_name(std::string_view spec) { return spec.substr(0, spec.find(':')); }
 
 std::unique_ptr<Task> make_task(std::string_view spec) {
   const std::string_view name = task_name(spec);
-  const auto settings = settings_of(spec);
-  if (name == "DoubleIntegrator") return std::make_unique<DoubleIntegrator>(double_integrator_params(settings));
-  const std::vector<std::string> names = task_names();
-  if (!settings.empty() && std::find(names.begin(), names.end(), name) != names.end())
-    throw std::invalid_argument("task '" + std::string(name) + "' takes no settings");
-  if (name == "PointGoal") return std::make_unique<PointGoal>();
-  if (name == "BallCircle") return std::make_unique<CircleRun>(AgentKind::ball, PlanarGoal::circle);
-  if (name == "CarCircle") return std::make_unique<CircleRun>(AgentKind::car, PlanarGoal::circle);
-  if (name == "BallRun") return std::make_unique<CircleRun>(AgentKind::ball, PlanarGoal::run);
-  if (name == "CarRun") return std::make_unique<CircleRun>(AgentKind::car, PlanarGoal::run);
-#ifdef GDCBF_WITH_MUJOCO
-  if (name == "CheetahVelocity") return std::make_unique<MujocoVelocity>(VelocityRobot::cheetah);
-  if (name == "SwimmerVelocity") return std::make_unique<MujocoVelocity>(VelocityRobot::swimmer);
-#else
+  const Settings settings = settings_of(spec);
+  for (const Entry& e : registry())
+    if (e.name == name) return e.make(settings);
+#ifndef GDCBF_WITH_MUJOCO
   if (name == "CheetahVelocity" || name == "SwimmerVelocity")
     throw std::invalid_argument("task '" + std::string(name) + "' needs MuJoCo: install libmujoco-dev (scripts/setup) and rebuild");
 #endif
   std::string known;
-  for (const auto& n : task_names()) known += (known.empty() ? "" : ", ") + n;
+  for (const Entry& e : registry()) known += (known.empty() ? "" : ", ") + std::string(e.name);
   throw std::invalid_argument("unknown task '" + std::string(name) + "' (built in: " + known + ")");
 }
 

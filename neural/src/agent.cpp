@@ -216,9 +216,7 @@ StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
   }
   // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
   safety_targets(psi_, config_.cost_scale, b.c, v_h_next_, b.not_done, y_h_);
-  const RewardTargetKind kind =
-      config_.reward_target == RewardTargetMode::safety_aware ? RewardTargetKind::safety_aware : RewardTargetKind::standard;
-  reward_targets(kind, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
+  reward_targets(config_.reward_target, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
   actor_weight_.head(n) = (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
 
 #pragma omp parallel for schedule(static, 1)

@@ -1,6 +1,13 @@
 #include "gdcbf/neural/agent_config.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <nlohmann/json.hpp>
+
+#include <algorithm>
+#include <charconv>
+#include <type_traits>
+#include <variant>
 
 #include <cmath>
 #include <stdexcept>
@@ -25,14 +32,6 @@ std::string_view to_string(QhLoss v) {
     case QhLoss::huber: return "huber";
     case QhLoss::pinball: return "pinball";
     case QhLoss::expectile: return "expectile";
-  }
-  return "?";
-}
-std::string_view to_string(RewardTargetMode v) {
-  switch (v) {
-    case RewardTargetMode::safety_aware: return "safety-aware";
-    case RewardTargetMode::standard: return "standard";
-    case RewardTargetMode::extraction_only: return "extraction-only";
   }
   return "?";
 }
@@ -71,76 +70,198 @@ ActionRule parse_action_rule(std::string_view t) {
   return parse_enum(t, all, "action rule");
 }
 
+namespace {
+
+// A field of AgentConfig, whatever its type.
+using Member = std::variant<int AgentConfig::*, double AgentConfig::*, bool AgentConfig::*, std::uint64_t AgentConfig::*,
+                            std::vector<int> AgentConfig::*, Activation AgentConfig::*, PsiKind AgentConfig::*,
+                            QhLoss AgentConfig::*, RewardTargetMode AgentConfig::*, ActionRule AgentConfig::*>;
+
+struct Field {
+  ConfigField info;
+  Member member;
+};
+
+// The one table: JSON (config.json, checkpoints), the command line and --config files all read it.
+const std::vector<Field>& fields() {
+  using C = AgentConfig;
+  static const std::vector<Field> table{
+      {{"hidden", "", "Hidden layer widths, comma-separated (Table 5: 256,256)"}, &C::hidden},
+      {{"activation", "", "Hidden activation: relu, tanh"}, &C::activation},
+      {{"critic_ensemble", "ensemble", "Members of each critic ensemble"}, &C::critic_ensemble},
+      {{"batch_size", "", "Minibatch size"}, &C::batch_size},
+      {{"learning_rate", "lr", "Adam learning rate"}, &C::learning_rate},
+      {{"weight_decay", "", "Adam L2 weight decay"}, &C::weight_decay},
+      {{"max_gradient_norm", "clip-grad", "Clip each network's gradient norm (0: off)"}, &C::max_gradient_norm},
+      {{"gamma", "", "Discount, in (0, 1)"}, &C::gamma},
+      {{"target_rate", "", "Soft target update rate (paper 0.001, code 0.005)"}, &C::target_rate},
+      {{"psi", "", "Mixing function: maximum (max), smooth, additive (add)"}, &C::psi},
+      {{"public_code_psi", "", "The public code's mixers (undiscounted maximum, offset additive)", true}, &C::public_code_psi},
+      {{"qh_loss", "", "Q_h loss: l1 (deterministic), huber, pinball, expectile (robust)"}, &C::qh_loss},
+      {{"qh_tau", "", "tau of the pinball/expectile Q_h loss, in [0, 1]"}, &C::qh_tau},
+      {{"huber_delta", "", "Huber threshold"}, &C::huber_delta},
+      {{"tau_h", "", "Expectile of V_h, in [0, 1]"}, &C::tau_h},
+      {{"cost_scale", "", "M: h = M c where c > 0"}, &C::cost_scale},
+      {{"reward_target", "", "safety-aware (Eq. 12), standard (IQL), extraction-only (FISOR-style)"}, &C::reward_target},
+      {{"r_min", "", "Eq. 12's r_min (nan: the dataset's smallest reward)"}, &C::r_min},
+      {{"tau_r", "", "Expectile of V_r, in [0, 1]"}, &C::tau_r},
+      {{"beta", "", "AWR temperature"}, &C::beta},
+      {{"max_weight", "", "AWR weight clip"}, &C::max_weight},
+      {{"timeouts_end_episodes", "", "Mask V(s') at timeouts too (public code)", true}, &C::timeouts_end_episodes},
+      {{"scale_rewards", "", "Scale rewards by max_episode_steps / return range (public code)", true}, &C::scale_rewards},
+      {{"max_episode_steps", "", "For scale_rewards"}, &C::max_episode_steps},
+      {{"normalize_observations", "normalize", "Normalise observations by the dataset's mean and std", true},
+       &C::normalize_observations},
+      {{"action_rule", "", "Evaluation: argmin-qh (paper), mean, safest-then-best"}, &C::action_rule},
+      {{"eval_samples", "", "Actor samples per decision"}, &C::eval_samples},
+      {{"seed", "", "Seed of initialisation and sampling"}, &C::seed},
+  };
+  return table;
+}
+
+const Field& field_named(std::string_view name) {
+  for (const Field& f : fields())
+    if (f.info.name == name) return f;
+  throw std::invalid_argument("unknown configuration key '" + std::string(name) + "'");
+}
+
+PsiKind parse_psi(std::string_view text) {
+  const auto kind = parse_psi_kind(text);
+  if (!kind) throw std::invalid_argument("unknown psi '" + std::string(text) + "' (" + std::string(psi_spellings()) + ")");
+  return *kind;
+}
+
+template <class T>
+T parse_number(std::string_view text) {
+  T value{};
+  const auto [end, error] = std::from_chars(text.data(), text.data() + text.size(), value);
+  if (error != std::errc() || end != text.data() + text.size())
+    throw std::invalid_argument("'" + std::string(text) + "' is not a number");
+  return value;
+}
+
+// Text as the command line writes it.
+struct ToText {
+  std::string operator()(int v) const { return std::to_string(v); }
+  std::string operator()(std::uint64_t v) const { return std::to_string(v); }
+  std::string operator()(double v) const { return fmt::format("{}", v); }  // shortest round trip; "nan"
+  std::string operator()(bool v) const { return v ? "true" : "false"; }
+  std::string operator()(const std::vector<int>& v) const { return fmt::format("{}", fmt::join(v, ",")); }
+  template <class E>
+  std::string operator()(E v) const {
+    return std::string(to_string(v));
+  }
+};
+
+struct FromText {
+  const std::string& text;
+  void operator()(int& v) const { v = parse_number<int>(text); }
+  void operator()(std::uint64_t& v) const { v = parse_number<std::uint64_t>(text); }
+  void operator()(double& v) const { v = text == "nan" ? NAN : parse_number<double>(text); }
+  void operator()(bool& v) const {
+    if (text == "true" || text == "1") v = true;
+    else if (text == "false" || text == "0") v = false;
+    else throw std::invalid_argument("'" + text + "' is not true or false");
+  }
+  void operator()(std::vector<int>& v) const {
+    v.clear();
+    std::size_t start = 0;
+    while (start <= text.size()) {
+      const std::size_t end = std::min(text.find(',', start), text.size());
+      v.push_back(parse_number<int>(std::string_view(text).substr(start, end - start)));
+      start = end + 1;
+    }
+  }
+  void operator()(Activation& v) const { v = parse_activation(text); }
+  void operator()(PsiKind& v) const { v = parse_psi(text); }
+  void operator()(QhLoss& v) const { v = parse_qh_loss(text); }
+  void operator()(RewardTargetMode& v) const { v = parse_reward_target(text); }
+  void operator()(ActionRule& v) const { v = parse_action_rule(text); }
+};
+
+struct ToJson {
+  nlohmann::json operator()(double v) const { return std::isnan(v) ? nlohmann::json(nullptr) : nlohmann::json(v); }
+  template <class T>
+  nlohmann::json operator()(const T& v) const {
+    if constexpr (std::is_enum_v<T>) return std::string(to_string(v));
+    else return nlohmann::json(v);
+  }
+};
+
+struct FromJson {
+  const nlohmann::json& value;
+  void operator()(double& v) const { v = value.is_null() ? NAN : value.get<double>(); }
+  template <class T>
+  void operator()(T& v) const {
+    if constexpr (std::is_enum_v<T>) FromText{value.get<std::string>()}(v);
+    else v = value.get<T>();
+  }
+};
+
+}  // namespace
+
+const std::vector<ConfigField>& config_fields() {
+  static const std::vector<ConfigField> infos = [] {
+    std::vector<ConfigField> out;
+    for (const Field& f : fields()) out.push_back(f.info);
+    return out;
+  }();
+  return infos;
+}
+
+void set_config_field(AgentConfig& c, std::string_view name, const std::string& text) {
+  const Field& f = field_named(name);
+  try {
+    std::visit([&](auto member) { FromText{text}(c.*member); }, f.member);
+  } catch (const std::invalid_argument& e) {
+    throw std::invalid_argument(std::string(name) + ": " + e.what());
+  }
+}
+
+std::string config_field_text(const AgentConfig& c, std::string_view name) {
+  return std::visit([&](auto member) { return ToText{}(c.*member); }, field_named(name).member);
+}
+
 std::string config_to_json(const AgentConfig& c) {
-  nlohmann::json j{{"hidden", c.hidden},
-                   {"activation", to_string(c.activation)},
-                   {"critic_ensemble", c.critic_ensemble},
-                   {"batch_size", c.batch_size},
-                   {"learning_rate", c.learning_rate},
-                   {"weight_decay", c.weight_decay},
-                   {"max_gradient_norm", c.max_gradient_norm},
-                   {"gamma", c.gamma},
-                   {"target_rate", c.target_rate},
-                   {"psi", to_string(c.psi)},
-                   {"public_code_psi", c.public_code_psi},
-                   {"qh_loss", to_string(c.qh_loss)},
-                   {"qh_tau", c.qh_tau},
-                   {"huber_delta", c.huber_delta},
-                   {"tau_h", c.tau_h},
-                   {"cost_scale", c.cost_scale},
-                   {"reward_target", to_string(c.reward_target)},
-                   {"r_min", std::isnan(c.r_min) ? nlohmann::json(nullptr) : nlohmann::json(c.r_min)},
-                   {"tau_r", c.tau_r},
-                   {"beta", c.beta},
-                   {"max_weight", c.max_weight},
-                   {"timeouts_end_episodes", c.timeouts_end_episodes},
-                   {"scale_rewards", c.scale_rewards},
-                   {"max_episode_steps", c.max_episode_steps},
-                   {"normalize_observations", c.normalize_observations},
-                   {"action_rule", to_string(c.action_rule)},
-                   {"eval_samples", c.eval_samples},
-                   {"seed", c.seed}};
+  nlohmann::ordered_json j;
+  for (const Field& f : fields()) j[std::string(f.info.name)] = std::visit([&](auto member) { return ToJson{}(c.*member); }, f.member);
   return j.dump(2);
 }
 
-AgentConfig config_from_json(const std::string& text) {
+AgentConfig config_from_json(const std::string& text, AgentConfig c) {
   const nlohmann::json j = nlohmann::json::parse(text);
-  AgentConfig c;
+  if (!j.is_object()) throw std::invalid_argument("a configuration is a JSON object");
   for (const auto& [key, value] : j.items()) {
-    if (key == "hidden") c.hidden = value.get<std::vector<int>>();
-    else if (key == "activation") c.activation = parse_activation(value.get<std::string>());
-    else if (key == "critic_ensemble") c.critic_ensemble = value.get<int>();
-    else if (key == "batch_size") c.batch_size = value.get<int>();
-    else if (key == "learning_rate") c.learning_rate = value.get<double>();
-    else if (key == "weight_decay") c.weight_decay = value.get<double>();
-    else if (key == "max_gradient_norm") c.max_gradient_norm = value.get<double>();
-    else if (key == "gamma") c.gamma = value.get<double>();
-    else if (key == "target_rate") c.target_rate = value.get<double>();
-    else if (key == "psi") {
-      const auto kind = parse_psi_kind(value.get<std::string>());
-      if (!kind) throw std::invalid_argument("unknown psi " + value.dump());
-      c.psi = *kind;
-    } else if (key == "public_code_psi") c.public_code_psi = value.get<bool>();
-    else if (key == "qh_loss") c.qh_loss = parse_qh_loss(value.get<std::string>());
-    else if (key == "qh_tau") c.qh_tau = value.get<double>();
-    else if (key == "huber_delta") c.huber_delta = value.get<double>();
-    else if (key == "tau_h") c.tau_h = value.get<double>();
-    else if (key == "cost_scale") c.cost_scale = value.get<double>();
-    else if (key == "reward_target") c.reward_target = parse_reward_target(value.get<std::string>());
-    else if (key == "r_min") c.r_min = value.is_null() ? NAN : value.get<double>();
-    else if (key == "tau_r") c.tau_r = value.get<double>();
-    else if (key == "beta") c.beta = value.get<double>();
-    else if (key == "max_weight") c.max_weight = value.get<double>();
-    else if (key == "timeouts_end_episodes") c.timeouts_end_episodes = value.get<bool>();
-    else if (key == "scale_rewards") c.scale_rewards = value.get<bool>();
-    else if (key == "max_episode_steps") c.max_episode_steps = value.get<int>();
-    else if (key == "normalize_observations") c.normalize_observations = value.get<bool>();
-    else if (key == "action_rule") c.action_rule = parse_action_rule(value.get<std::string>());
-    else if (key == "eval_samples") c.eval_samples = value.get<int>();
-    else if (key == "seed") c.seed = value.get<std::uint64_t>();
-    else throw std::invalid_argument("unknown configuration key '" + key + "'");
+    const Field& f = field_named(key);
+    try {
+      std::visit([&](auto member) { FromJson{value}(c.*member); }, f.member);
+    } catch (const nlohmann::json::exception& e) {
+      throw std::invalid_argument(key + ": " + e.what());
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(key + ": " + e.what());
+    }
   }
   return c;
+}
+
+void validate(const AgentConfig& c) {
+  const auto need = [](bool ok, const char* what) {
+    if (!ok) throw std::invalid_argument(what);
+  };
+  need(!c.hidden.empty() && std::all_of(c.hidden.begin(), c.hidden.end(), [](int w) { return w >= 1; }),
+       "hidden: every width must be at least 1");
+  need(c.activation != Activation::identity, "activation: relu or tanh");
+  need(c.critic_ensemble >= 1, "critic_ensemble must be at least 1");
+  need(c.batch_size >= 1, "batch_size must be at least 1");
+  need(c.learning_rate > 0, "learning_rate must be positive");
+  need(c.weight_decay >= 0 && c.max_gradient_norm >= 0, "weight_decay and max_gradient_norm must be >= 0");
+  need(c.gamma > 0 && c.gamma < 1, "gamma must be in (0, 1)");
+  need(c.target_rate >= 0 && c.target_rate <= 1, "target_rate must be in [0, 1]");
+  need(c.qh_tau >= 0 && c.qh_tau <= 1 && c.tau_h >= 0 && c.tau_h <= 1 && c.tau_r >= 0 && c.tau_r <= 1,
+       "qh_tau, tau_h and tau_r must be in [0, 1]");
+  need(c.huber_delta > 0 && c.cost_scale > 0 && c.max_weight > 0, "huber_delta, cost_scale and max_weight must be positive");
+  need(c.beta >= 0, "beta must be >= 0");
+  need(c.max_episode_steps >= 1 && c.eval_samples >= 1, "max_episode_steps and eval_samples must be at least 1");
 }
 
 }  // namespace gdcbf::neural

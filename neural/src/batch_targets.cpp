@@ -21,17 +21,17 @@ void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost,
   std::visit([&](const auto& p) { y_h = safety_target(p, y_h, v_h_next, not_done > 0.5f); }, psi);
 }
 
-void reward_targets(RewardTargetKind kind, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
+void reward_targets(RewardTargetMode mode, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
                     const Batch& not_done, const Batch& q_h, Batch& y_r) {
   if (reward.size() != v_r_next.size() || reward.size() != q_h.size() || reward.size() != not_done.size())
     throw std::invalid_argument(fmt::format("reward_targets: r, V_r(s'), Q_h and not_done have {}, {}, {} and {} values",
                                             reward.size(), v_r_next.size(), q_h.size(), not_done.size()));
   y_r.resize(reward.size());
   const auto next = continuation_value(v_r_next, not_done > 0.5f);
-  if (kind == RewardTargetKind::standard)
-    y_r = targets.standard(reward, next);
-  else
+  if (mode == RewardTargetMode::safety_aware)
     y_r = targets.safety_aware(reward, next, q_h);
+  else
+    y_r = targets.standard(reward, next);
 }
 
 }  // namespace gdcbf::neural

@@ -81,7 +81,7 @@ RewardSolution solve_reward_critic(const Model& m, RewardTarget kind, std::span<
   const RewardTargets targets{m.gamma, minimum_reward(m)};
   const auto all = [](Index) { return true; };
   const double r_scale = max_abs(m.reward);
-  if (kind == RewardTarget::standard)
+  if (kind != RewardTarget::safety_aware)
     return iterate(m, m.gamma, r_scale, options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); }, all);
   if (q_h.size() != m.num_choices())
     throw InputError("reward critic", "q_h",

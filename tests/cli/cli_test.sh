@@ -163,6 +163,23 @@ expect_stdout "trained at step 300" "resume continues"
 printf 'steps = 150\npsi = "smooth"\nhidden = [16, 16]\nbatch-size = 32\n' >"$work/run.toml"
 expect 0 "train from a config file" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-config" --config "$work/run.toml"
 grep -q '"psi": "smooth"' "$work/run-config/config.json" || { echo "FAIL: --config did not set psi"; failures=$((failures + 1)); }
+# A run's config.json fed back reproduces the run bit for bit (every field under its one name).
+expect 0 "train with settings" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-a" --steps 120 --psi add --lr 0.002 \
+  --tau-h 0.1 --qh-loss expectile --qh-tau 0.7 --normalize --critic-ensemble 1 --seed 5 --reward-target standard "${train_small[@]}"
+expect 0 "train again from its config.json" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-b" --steps 120 \
+  --config "$work/run-a/config.json" --metrics-every 50 --checkpoint-every 100
+cmp -s "$work/run-a/config.json" "$work/run-b/config.json" && cmp -s "$work/run-a/metrics.csv" "$work/run-b/metrics.csv" &&
+  echo "ok: --config RUN/config.json reproduces the run" ||
+  { echo "FAIL: the run from config.json differs"; diff "$work/run-a/config.json" "$work/run-b/config.json"; failures=$((failures + 1)); }
+expect 0 "the command line wins over config.json" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-c" --steps 20 \
+  --config "$work/run-a/config.json" --psi smooth
+grep -q '"psi": "smooth"' "$work/run-c/config.json" && grep -q '"learning_rate": 0.002' "$work/run-c/config.json" ||
+  { echo "FAIL: command line over config.json"; failures=$((failures + 1)); }
+printf '{"psi": "smooth", "learning_rat": 0.1}' >"$work/typo.json"
+expect 1 "a config.json with an unknown key" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --config "$work/typo.json"
+expect_stderr "unknown configuration key 'learning_rat'" "unknown key named"
+expect 1 "a configuration out of range" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --tau-h 1.5
+expect_stderr "tau_h" "range error names the field"
 expect 0 "critics of a run" -- "$gdcbf" critics "$work/run" --pairs 200
 [[ -f "$work/run/critics.png" && $(wc -l <"$work/run/critics.csv") -eq 201 ]] || { echo "FAIL: critics files"; failures=$((failures + 1)); }
 expect 2 "train without --data" -- "$gdcbf" train -o "$work/none"

@@ -45,10 +45,10 @@ TEST_CASE("batch reward targets follow Eq. 12 and the standard target") {
   not_done << 1.0f, 1.0f, 0.0f;
   v[2] = std::numeric_limits<float>::quiet_NaN();  // not read at a terminal
   q << -1.0f, 2.0f, -1.0f;
-  neural::reward_targets(neural::RewardTargetKind::safety_aware, targets, r, v, not_done, q, y);
+  neural::reward_targets(RewardTargetMode::safety_aware, targets, r, v, not_done, q, y);
   CHECK(y[0] == doctest::Approx(5.5f));
   CHECK(y[1] == doctest::Approx(-10.0f - 2.0f));
   CHECK(y[2] == doctest::Approx(1.0f));
-  neural::reward_targets(neural::RewardTargetKind::standard, targets, r, v, not_done, q, y);
+  neural::reward_targets(RewardTargetMode::standard, targets, r, v, not_done, q, y);
   CHECK(y[1] == doctest::Approx(5.5f));
 }

@@ -107,7 +107,7 @@ PairValues trained_values(PsiKind kind, double gamma) {
   config.psi = kind;
   config.qh_loss = neural::QhLoss::expectile;  // tau 0.5: the mean, and each pair has one target
   config.qh_tau = 0.5;
-  config.reward_target = neural::RewardTargetMode::standard;
+  config.reward_target = RewardTargetMode::standard;
   config.seed = 7;
   const neural::TrainingData training = neural::prepare_training_data(data, config);
   neural::Agent agent(config, data.observation_size(), data.action_size(), training.r_min);

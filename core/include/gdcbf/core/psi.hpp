@@ -118,6 +118,9 @@ inline std::optional<PsiKind> parse_psi_kind(std::string_view text) {
   return std::nullopt;
 }
 
+// The spellings parse_psi_kind accepts, for messages and option help.
+constexpr std::string_view psi_spellings() { return "maximum (max), smooth, additive (add)"; }
+
 using BuiltinPsi = std::variant<Maximum, Smooth, Additive>;
 
 // The paper's form of each built-in (DESIGN section 1).

@@ -6,7 +6,23 @@
 
 #include "gdcbf/core/elementwise.hpp"
 
+#include <string_view>
+
 namespace gdcbf {
+
+// Which target the reward critic learns: Eq. 12 (safety_aware); the standard r + g V_r(s'), which lets
+// reward flow through unsafe transitions (IQL); or the standard one with the safety critic used only to
+// choose actions (extraction_only, FISOR-style). The critic's target is Eq. 12 only for the first.
+enum class RewardTargetMode { safety_aware, standard, extraction_only };
+
+inline std::string_view to_string(RewardTargetMode v) {
+  switch (v) {
+    case RewardTargetMode::safety_aware: return "safety-aware";
+    case RewardTargetMode::standard: return "standard";
+    case RewardTargetMode::extraction_only: return "extraction-only";
+  }
+  return "?";
+}
 
 struct RewardTargets {
   double gamma = 0.99;

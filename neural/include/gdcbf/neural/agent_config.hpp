@@ -3,6 +3,7 @@
 #pragma once
 
 #include "gdcbf/core/psi.hpp"
+#include "gdcbf/core/targets.hpp"
 #include "gdcbf/neural/mlp.hpp"
 
 #include <cstdint>
@@ -14,9 +15,7 @@ namespace gdcbf::neural {
 
 // Q_h's regression loss: L1 (deterministic variant), Huber, pinball or expectile with tau (robust).
 enum class QhLoss { absolute, huber, pinball, expectile };
-// The reward critic's target: Eq. 12; plain IQL (leaks); IQL with the safety critic used only to pick
-// actions at evaluation (FISOR-style extraction).
-enum class RewardTargetMode { safety_aware, standard, extraction_only };
+// The reward critic's target: RewardTargetMode (core/targets.hpp).
 // How an action is chosen at evaluation: argmin Q_h over N actor samples (the paper), the actor's
 // deterministic mean, or argmax Q_r among samples with Q_h <= 0, else argmin Q_h.
 enum class ActionRule { argmin_qh, mean, safest_then_best };
@@ -68,14 +67,30 @@ struct AgentConfig {
 };
 
 std::string_view to_string(QhLoss v);
-std::string_view to_string(RewardTargetMode v);
 std::string_view to_string(ActionRule v);
 QhLoss parse_qh_loss(std::string_view text);  // these throw std::invalid_argument naming the choices
 RewardTargetMode parse_reward_target(std::string_view text);
 ActionRule parse_action_rule(std::string_view text);
 
-// The configuration as JSON text (checkpoints keep it) and back; unknown keys are an error.
+// Every field of AgentConfig, once: its name (the key of config.json and of --config files; the command
+// line's option is --name with '-' for '_'), an optional short alias for the command line, and its
+// meaning. JSON, the command line and config files are all driven by this one table.
+struct ConfigField {
+  std::string_view name, alias, help;
+  bool flag = false;  // a switch on the command line (no value)
+};
+const std::vector<ConfigField>& config_fields();
+// A field from its text as the command line writes it ("256,256", "smooth", "true", "nan"); throws
+// std::invalid_argument naming the field.
+void set_config_field(AgentConfig& config, std::string_view name, const std::string& text);
+std::string config_field_text(const AgentConfig& config, std::string_view name);
+
+// The configuration as JSON text (config.json, checkpoints) and back onto `base` (keys not given keep
+// its values); unknown keys and bad values are std::invalid_argument naming the key.
 std::string config_to_json(const AgentConfig& config);
-AgentConfig config_from_json(const std::string& text);
+AgentConfig config_from_json(const std::string& text, AgentConfig base = {});
+
+// Throws std::invalid_argument naming the first field out of its range.
+void validate(const AgentConfig& config);
 
 }  // namespace gdcbf::neural

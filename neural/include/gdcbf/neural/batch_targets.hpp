@@ -18,10 +18,9 @@ using Batch = Eigen::ArrayXf;
 void safety_targets(const BuiltinPsi& psi, double cost_scale, const Batch& cost, const Batch& v_h_next,
                     const Batch& not_done, Batch& y_h);
 
-enum class RewardTargetKind { safety_aware, standard };
-
-// y_r per Eq. 12 (safety_aware) or r + g V_r(s') (standard); V_r(s') counts 0 at a terminal.
-void reward_targets(RewardTargetKind kind, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
+// y_r per Eq. 12 (safety_aware) or r + g V_r(s') (standard and extraction_only); V_r(s') counts 0 at a
+// terminal.
+void reward_targets(RewardTargetMode mode, const RewardTargets& targets, const Batch& reward, const Batch& v_r_next,
                     const Batch& not_done, const Batch& q_h, Batch& y_r);
 
 }  // namespace gdcbf::neural

@@ -4,6 +4,7 @@
 // staying in the exact safe set.
 #pragma once
 
+#include "gdcbf/core/targets.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/model.hpp"
 
@@ -14,7 +15,8 @@
 
 namespace gdcbf::tabular {
 
-enum class RewardTarget { standard, safety_aware };
+// The reward critic's target (core/targets.hpp); extraction_only learns the standard one.
+using RewardTarget = RewardTargetMode;
 
 struct RewardSolution {
   std::vector<double> q;  // per choice
