@@ -6,11 +6,10 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/psi.hpp"
-#include "gdcbf/tabular/dataset_restriction.hpp"
+#include "gdcbf/tabular/solve_pipeline.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/load_model.hpp"
-#include "gdcbf/tabular/renumber.hpp"
 #include "gdcbf/tabular/solution_json.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 
@@ -58,28 +57,12 @@ class SweepProgress {
   std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
 };
 
-// values[from[k]] for every k: a warm start carried to the choices of a derived model.
-std::vector<double> gather(const std::vector<double>& values, const std::vector<tabular::Index>& from) {
-  std::vector<double> out(from.size());
-  for (std::size_t k = 0; k < from.size(); ++k) out[k] = values[from[k]];
-  return out;
-}
-
 int run_solve(const SolveArgs& args) {
   const tabular::Model model = args.model.load_model();
-  std::optional<tabular::RestrictedModel> restricted;
-  if (!args.dataset.empty()) {
-    const auto samples = tabular::read_transition_samples(model, args.dataset);
-    restricted = tabular::restrict_to_dataset(model, samples);
-    fmt::print("dataset {}: {} triples; pairs seen {} of {}; data-end states {}; terminal pairs {}\n", args.dataset,
-               samples.size(), restricted->original.size(), model.num_choices(), restricted->data_end_states,
-               restricted->terminal_pairs);
-  }
-  const tabular::Model& unordered = restricted ? restricted->model : model;
-  // Solving in breadth-first order only moves values in memory; the answer is mapped back.
-  std::optional<tabular::Renumbering> renumbered;
-  if (args.renumber == "bfs") renumbered = tabular::renumber_states(unordered, tabular::breadth_first_order(unordered));
-  const tabular::Model& solved = renumbered ? renumbered->model : unordered;
+  tabular::PipelineOptions pipeline;
+  if (!args.dataset.empty()) pipeline.dataset = tabular::read_transition_samples(model, args.dataset);
+  pipeline.breadth_first = args.renumber == "bfs";
+  if (!args.q0.empty()) pipeline.q0 = tabular::read_solution_q(model, args.q0);
   const double gamma = args.gamma > 0 ? args.gamma : model.gamma;
   const PsiKind kind = *parse_psi_kind(args.psi);
   tabular::SolveOptions options;
@@ -90,18 +73,16 @@ int run_solve(const SolveArgs& args) {
   if (args.aggregate == "expectile") options.aggregation = tabular::Aggregation::expectile(args.tau);
   if (args.aggregate == "quantile") options.aggregation = tabular::Aggregation::quantile(args.tau);
   options.on_sweep = SweepProgress{};
-  if (!args.q0.empty()) {
-    std::vector<double> q0 = tabular::read_solution_q(model, args.q0);
-    if (restricted) q0 = gather(q0, restricted->original);
-    if (renumbered) q0 = gather(q0, renumbered->old_choice);
-    options.q0 = std::move(q0);
-  }
 
   const auto start = std::chrono::steady_clock::now();
-  tabular::Solution solution = tabular::solve(solved, make_builtin_psi(kind, gamma), options);
-  if (renumbered) solution = tabular::restore_order(*renumbered, solution);
-  if (restricted) solution = tabular::expand_solution(model, *restricted, solution);
+  const tabular::PipelineResult result = tabular::solve_model(model, make_builtin_psi(kind, gamma), pipeline, options);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const tabular::Solution& solution = result.solution;
+  const auto& restricted = result.restricted;
+  if (restricted)
+    fmt::print("dataset {}: {} triples; pairs seen {} of {}; data-end states {}; terminal pairs {}\n", args.dataset,
+               pipeline.dataset->size(), restricted->original.size(), model.num_choices(), restricted->data_end_states,
+               restricted->terminal_pairs);
 
   std::size_t safe_states = 0, safe_pairs = 0, uncertain = 0;
   for (double v : solution.v) safe_states += v <= 0.0;

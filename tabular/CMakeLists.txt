@@ -24,6 +24,7 @@ add_library(gdcbf_tabular
   src/prism_explicit.cpp
   src/state_labels.cpp
   src/solution_json.cpp
+  src/solve_pipeline.cpp
   src/value_iteration.cpp
   src/verify_model.cpp)
 add_library(gdcbf::tabular ALIAS gdcbf_tabular)

@@ -3,7 +3,9 @@
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
+#include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/renumber.hpp"
+#include "gdcbf/tabular/solve_pipeline.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 
 #include "support/property.hpp"
@@ -56,4 +58,37 @@ TEST_CASE("an order that misses or repeats a state is refused") {
   CHECK_THROWS_AS(renumber_states(m, std::vector<Index>{0, 1}), std::invalid_argument);
   CHECK_THROWS_AS(renumber_states(m, std::vector<Index>{0, 1, 1}), std::invalid_argument);
   CHECK_THROWS_AS(renumber_states(m, std::vector<Index>{0, 1, 7}), std::invalid_argument);
+}
+
+// solve_model (the pipeline of `gdcbf solve`): restriction, breadth-first order and a warm start give,
+// mapped back, exactly what the steps give by hand.
+TEST_CASE("the solve pipeline equals restricting, renumbering and warm-starting by hand") {
+  const Model m = generate("gen:grid:6x5:slip=0.2:hazards=0.2:seed=3");
+  std::vector<TransitionSample> samples;
+  for (Index c = 0; c < m.num_choices(); c += 2) samples.push_back({c, m.successor[m.first_transition(c)]});
+  const BuiltinPsi psi = Smooth{0.9};
+  SolveOptions options;
+  options.tol = 1e-12;
+  const Solution warm = solve(m, psi, options);
+  PipelineOptions pipeline;
+  pipeline.dataset = samples;
+  pipeline.breadth_first = true;
+  pipeline.q0 = warm.q;
+  const PipelineResult piped = solve_model(m, psi, pipeline, options);
+  REQUIRE(piped.restricted);
+
+  const RestrictedModel r = restrict_to_dataset(m, samples);
+  const Renumbering order = renumber_states(r.model, breadth_first_order(r.model));
+  SolveOptions by_hand = options;
+  std::vector<double> q0;
+  for (Index k : r.original) q0.push_back(warm.q[k]);
+  std::vector<double> q0_ordered;
+  for (Index k : order.old_choice) q0_ordered.push_back(q0[k]);
+  by_hand.q0 = q0_ordered;
+  const Solution expected = expand_solution(m, r, restore_order(order, solve(order.model, psi, by_hand)));
+  CHECK(piped.solution.q == expected.q);
+  CHECK(piped.solution.v == expected.v);
+  CHECK(piped.solution.iterations == expected.iterations);
+  pipeline.q0 = std::vector<double>(2, 0.0);
+  CHECK_THROWS_AS(solve_model(m, psi, pipeline, options), InputError);
 }
