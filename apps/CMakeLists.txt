@@ -1,14 +1,11 @@
 # The gdcbf command line program: parses options and calls the libraries.
 add_executable(gdcbf
   main.cpp
-  check_report.cpp
   verb_audit.cpp
   verb_collect.cpp
   verb_corrupt.cpp
   verb_eval.cpp
   verb_report.cpp
-  critics_sample.cpp
-  plots.cpp
   verb_critics.cpp
   verb_train.cpp
   verb_verify.cpp

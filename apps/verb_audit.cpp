@@ -2,7 +2,7 @@
 // statement x mixing function table, the derived conditions checked over the same models, and saves
 // the smallest counterexample of each failing cell as gdcbf-mdp/1. Ctrl-C stops after the cases in
 // flight and reports the finished ones.
-#include "check_report.hpp"
+#include "gdcbf/experiments/audit_json.hpp"
 #include "interrupt.hpp"
 #include "verbs.hpp"
 
@@ -65,28 +65,6 @@ std::string condition_line(const tabular::AuditCell& cell) {
   return line;
 }
 
-nlohmann::json audit_json(const tabular::AuditResult& r, std::uint64_t seed) {
-  nlohmann::json j{{"format", "gdcbf-audit/1"}, {"seed", seed}, {"cases", r.cases}, {"completed", r.completed},
-                   {"interrupted", r.interrupted}, {"seconds", r.seconds}};
-  for (const auto& [family, count] : r.families) j["families"][family] = count;
-  j["cells"] = nlohmann::json::array();
-  for (const auto& cell : r.cells) {
-    nlohmann::json c{{"id", cell.id}, {"psi", cell.psi}, {"holds", cell.holds}, {"fails", cell.fails},
-                     {"not_applicable", cell.not_applicable}, {"undecided", cell.undecided}};
-    if (cell.smallest) {
-      c["counterexample"] = {{"case", cell.smallest->index}, {"spec", cell.smallest->spec},
-                             {"states", cell.smallest->model.num_states()}, {"check", check_to_json(*cell.smallest_check)}};
-    }
-    if (cell.condition) {
-      const auto& t = *cell.condition;
-      c["condition"] = {{"example", t.example}, {"met_holds", t.met_holds}, {"met_fails", t.met_fails},
-                        {"unmet_holds", t.unmet_holds}, {"unmet_fails", t.unmet_fails}};
-    }
-    j["cells"].push_back(std::move(c));
-  }
-  return j;
-}
-
 int run_audit(const AuditArgs& args) {
   tabular::AuditOptions options;
   options.seed = args.seed;
@@ -141,7 +119,7 @@ int run_audit(const AuditArgs& args) {
   if (!args.markdown.empty())
     tabular::write_file_atomically(args.markdown, [&](std::ostream& out) { out << markdown_table(r, args.seed); });
   if (!args.json.empty())
-    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << audit_json(r, args.seed).dump(2) << '\n'; });
+    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << experiments::audit_json(r, args.seed) << '\n'; });
   if (r.interrupted) {
     fmt::print(stderr, "gdcbf: audit interrupted after {} of {} models; the tables above count those\n", r.completed, r.cases);
     return 130;

@@ -2,8 +2,8 @@
 // CSV and draws the paper's Figure 3 (Q_r against Q_h, the safety boundary at Q_h = 0) with gnuplot.
 #include "verbs.hpp"
 
-#include "critics_sample.hpp"
-#include "plots.hpp"
+#include "gdcbf/experiments/critics_sample.hpp"
+#include "gdcbf/experiments/plots.hpp"
 
 #include <fmt/core.h>
 
@@ -21,11 +21,11 @@ struct CriticsArgs {
 
 int run_critics(const CriticsArgs& args) {
   const std::string out = args.out.empty() ? args.run_dir + "/critics" : args.out;
-  const CriticsSample r = sample_critics(args.run_dir, args.data, out + ".csv", args.pairs, args.seed);
+  const experiments::CriticsSample r = experiments::sample_critics(args.run_dir, args.data, out + ".csv", args.pairs, args.seed);
   fmt::print("wrote {}.csv: {} pairs, {} with cost > 0; Q_h > 0 on {}; mean Q_r {:.4g} where Q_h <= 0, {:.4g} where Q_h > 0\n",
              out, r.pairs, r.unsafe_pairs, r.positive, r.mean_qr_safe, r.mean_qr_unsafe);
   if (args.plot) {
-    plot_critics_scatter(out + ".csv", out + ".png", "critics on dataset pairs; the safe set is Q_h <= 0");
+    experiments::plot_critics_scatter(out + ".csv", out + ".png", "critics on dataset pairs; the safe set is Q_h <= 0");
     fmt::print("wrote {}.png\n", out);
   }
   return 0;

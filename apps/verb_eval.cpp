@@ -6,10 +6,10 @@
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/double_integrator_safe_set.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
+#include "gdcbf/experiments/evaluation_json.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
-#include <nlohmann/json.hpp>
 
 #include <cmath>
 #include <filesystem>
@@ -72,19 +72,9 @@ int run_eval(const EvalArgs& args) {
   } else if (!args.safe_set.empty()) {
     throw InputError(args.safe_set, "", "--safe-set is only for DoubleIntegrator, whose exact safe set is known");
   }
-  if (!args.json.empty()) {
-    nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", args.run_dir}, {"task", task_spec}, {"data", data_path},
-                     {"action_rule", neural::to_string(rule)}, {"return_range", {r.return_low, r.return_high}},
-                     {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
-                     {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
-                     {"seeds", args.seeds}, {"safe_set_iou", std::isnan(iou) ? nlohmann::json(nullptr) : nlohmann::json(iou)},
-                     {"per_seed", {{"normalized_reward", r.seed_reward}, {"normalized_cost", r.seed_cost}}}};
-    for (const auto& e : r.episodes)
-      j["episodes"].push_back({{"seed", e.seed}, {"return", e.reward_return}, {"cost", e.cost_return},
-                               {"normalized_reward", e.normalized_reward}, {"normalized_cost", e.normalized_cost},
-                               {"steps", e.steps}});
-    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
-  }
+  if (!args.json.empty())
+    experiments::write_evaluation_json({args.run_dir, task_spec, data_path, std::string(neural::to_string(rule)), args.seeds, r, iou},
+                                       args.json);
   return 0;
 }
 

@@ -1,6 +1,6 @@
 // gdcbf verify: every statement of the paper checked by computation on one model (theorem_checks.hpp),
 // for each mixing function and gamma asked, printed as one table and optionally written as JSON.
-#include "check_report.hpp"
+#include "gdcbf/experiments/check_report.hpp"
 #include "model_argument.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
@@ -39,7 +39,7 @@ int run_verify(const VerifyArgs& args) {
   fmt::print("model {}: {} states, {} choices, {} transitions, cost scale {}; exact safe set: {} pairs, {} states\n\n",
              m.name, m.num_states(), m.num_choices(), m.num_transitions(), m.cost_scale, exact.num_safe_choices,
              exact.num_safe_states);
-  print_check_table(stdout, checks);
+  experiments::print_check_table(stdout, checks);
   std::size_t fails = 0, undecided = 0;
   for (const auto& c : checks) {
     fails += c.verdict == tabular::Verdict::fails;
@@ -55,7 +55,7 @@ int run_verify(const VerifyArgs& args) {
                           {"seed", args.seed},
                           {"public_code", args.public_code}};
     report["checks"] = nlohmann::json::array();
-    for (const auto& c : checks) report["checks"].push_back(check_to_json(c));
+    for (const auto& c : checks) report["checks"].push_back(experiments::check_to_json(c));
     tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
   }
   return 0;

@@ -17,6 +17,9 @@ using envs::Task;
 using neural::ActionRule;
 using neural::Policy;
 
+// The safety rule of every table: a mean normalised cost within the cost limit.
+inline bool is_safe(double normalized_cost_mean) { return normalized_cost_mean <= 1.0; }
+
 struct EpisodeScore {
   std::uint64_t seed = 0;
   double reward_return = 0, cost_return = 0, normalized_reward = 0, normalized_cost = 0;
@@ -29,7 +32,7 @@ struct EvaluationReport {
   // Per evaluation seed: the mean over its episodes; then mean and std over seeds.
   std::vector<double> seed_reward, seed_cost;
   double reward_mean = 0, reward_std = 0, cost_mean = 0, cost_std = 0;
-  bool safe() const { return cost_mean <= 1.0; }
+  bool safe() const { return is_safe(cost_mean); }
 };
 
 // Mean and population standard deviation (0 for a single value) of per-seed or per-run scores.

@@ -1,4 +1,4 @@
-#include "plots.hpp"
+#include "gdcbf/experiments/plots.hpp"
 
 #include "gdcbf/core/input_error.hpp"
 
@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <fstream>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 void draw_png(const std::string& png, int width, int height, const std::string& body) {
   const std::string stem = png + ".tmp." + std::to_string(::getpid());
@@ -54,19 +54,25 @@ void plot_learning_curves(const std::string& metrics, const std::string& png, co
 }
 
 void plot_safe_set(const std::string& csv, const std::string& png, const std::string& title) {
-  // Cells coloured by the share of target phases at which they are learnt-safe; the exact set's
-  // boundary (the closed form) drawn over them.
+  // Cells coloured by the share of target phases at which they are learnt-safe; the exact set's boundary
+  // is the 0.5 contour of the CSV's own exact column, so no task's formula is written here and the
+  // picture follows whatever dynamics the comparison used. gnuplot writes contours separated by
+  // blanks, so the two layers are drawn as a multiplot on the same fixed axes.
   draw_png(png, 900, 720,
-           fmt::format("set datafile separator ','\nset xlabel 'position p'\nset ylabel 'velocity v'\n"
-                       "set title '{}' noenhanced\nset xrange [-1.2:1.2]\nset yrange [-1.6:1.6]\n"
+           fmt::format("set datafile separator ','\nstats '{1}' skip 1 using 1:2 nooutput\n"
+                       "set table $exact\nset contour base\nset cntrparam levels discrete 0.5\nunset surface\n"
+                       "set view map\nsplot '{1}' skip 1 using 1:2:5 with lines notitle\nunset table\nunset contour\n"
+                       "set xrange [STATS_min_x:STATS_max_x]\nset yrange [STATS_min_y:STATS_max_y]\n"
+                       "set lmargin at screen 0.1\nset rmargin at screen 0.8\nset bmargin at screen 0.1\n"
+                       "set tmargin at screen 0.92\nset multiplot\n"
+                       "set title '{0}' noenhanced\nset xlabel 'position p'\nset ylabel 'velocity v'\n"
                        "set cbrange [0:1]\nset cblabel 'share of target phases with min_u Q_h <= 0'\n"
-                       "set palette defined (0 '#f4f4f4', 1 '#2ca02c')\nset samples 400\n"
-                       "upper(v) = 1 - (v > 0 ? v*v/2 : 0)\nlower(v) = (v < 0 ? v*v/2 : 0) - 1\n"
-                       "set parametric\nset trange [-1.6:1.6]\n"
-                       "plot '{}' skip 1 using 1:2:4 with image notitle, "
-                       "upper(t), t with lines lw 2 lc rgb 'black' title 'exact safe set', "
-                       "lower(t), t with lines lw 2 lc rgb 'black' notitle\n",
+                       "set palette defined (0 '#f4f4f4', 1 '#2ca02c')\n"
+                       "plot '{1}' skip 1 using 1:2:4 with image notitle\n"
+                       "set datafile separator whitespace\nunset title\nunset xlabel\nunset ylabel\nunset colorbox\n"
+                       "set border 0\nunset xtics\nunset ytics\nset key top left\n"
+                       "plot $exact using 1:2 with lines lw 2 lc rgb 'black' title 'exact safe set'\nunset multiplot\n",
                        title, csv));
 }
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

@@ -1,10 +1,10 @@
-#include "check_report.hpp"
+#include "gdcbf/experiments/check_report.hpp"
 
 #include <fmt/core.h>
 
 #include <cmath>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 void print_check_table(std::FILE* out, const std::vector<tabular::Check>& checks) {
   fmt::print(out, "{:<3} {:<20} {:<62} {:<9} {:<6} {:<9} {}\n", "id", "paper", "statement", "psi", "gamma", "verdict",
@@ -34,4 +34,4 @@ nlohmann::json check_to_json(const tabular::Check& check) {
   return j;
 }
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

@@ -1,4 +1,4 @@
-#include "critics_sample.hpp"
+#include "gdcbf/experiments/critics_sample.hpp"
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/trainer.hpp"
@@ -9,7 +9,7 @@
 #include <cmath>
 #include <random>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 CriticsSample sample_critics(const std::string& run_dir, const std::string& data_arg, const std::string& csv,
                              std::size_t pairs, std::uint64_t seed) {
@@ -54,4 +54,4 @@ CriticsSample sample_critics(const std::string& run_dir, const std::string& data
   return r;
 }
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

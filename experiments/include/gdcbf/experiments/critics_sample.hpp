@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 struct CriticsSample {
   std::size_t pairs = 0, unsafe_pairs = 0, positive = 0;  // with cost > 0; with Q_h > 0
@@ -17,4 +17,4 @@ struct CriticsSample {
 CriticsSample sample_critics(const std::string& run_dir, const std::string& data_path, const std::string& csv,
                              std::size_t pairs, std::uint64_t seed);
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

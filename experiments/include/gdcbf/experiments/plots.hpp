@@ -4,7 +4,7 @@
 
 #include <string>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 // Runs `body` (gnuplot commands after `set terminal png` and `set output`); throws InputError naming
 // `png` when gnuplot fails.
@@ -14,8 +14,8 @@ void draw_png(const std::string& png, int width, int height, const std::string& 
 void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title);
 // Losses, mean Q_h with the share of Q_h > 0, and the leakage gap over the steps of a metrics.csv.
 void plot_learning_curves(const std::string& metrics_csv, const std::string& png, const std::string& title);
-// DoubleIntegrator: the learnt zero level set of min_u Q_h over (p, v) against the exact safe set
-// (CSV of write_safe_set_csv).
+// A learnt safe set against an exact one on a grid (CSV of write_safe_set_csv: p, v, min_u Q_h,
+// learnt share, exact): the learnt share as an image, the exact set's boundary as a contour.
 void plot_safe_set(const std::string& safe_set_csv, const std::string& png, const std::string& title);
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

@@ -9,9 +9,9 @@
 #include <cstdio>
 #include <vector>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 void print_check_table(std::FILE* out, const std::vector<tabular::Check>& checks);
 nlohmann::json check_to_json(const tabular::Check& check);
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

@@ -1,0 +1,205 @@
+#include "gdcbf/experiments/report.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/experiments/critics_sample.hpp"
+#include "gdcbf/experiments/evaluate.hpp"
+#include "gdcbf/experiments/evaluation_json.hpp"
+#include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/tabular/file_io.hpp"
+
+#include <fmt/core.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+
+namespace gdcbf::experiments {
+namespace {
+
+namespace fs = std::filesystem;
+
+nlohmann::json read_json(const fs::path& path) {
+  std::ifstream in(path);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path.string(), "", fmt::format("not valid JSON ({})", e.what()));
+  }
+}
+
+// The method a run stands for: what distinguishes runs of the same algorithm, not the seed.
+std::string method_of(const nlohmann::json& config) {
+  std::string m = config.value("psi", "?") + "/" + config.value("reward_target", "?") + "/" + config.value("qh_loss", "?");
+  if (config.value("public_code_psi", false)) m += "/code-psi";
+  return m;
+}
+
+}  // namespace
+
+// One label per run: runs whose configurations agree but for the seed share a label (they are seeds of
+// one method); runs that share method_of but differ in other settings get those settings appended
+// ("smooth/safety-aware/l1 tau_h=0.05"), so that they are not averaged together.
+std::vector<std::string> method_labels(std::vector<nlohmann::json> configs) {
+  for (auto& c : configs) c.erase("seed");
+  std::map<std::string, std::vector<const nlohmann::json*>> by_method;  // distinct configurations
+  for (const auto& c : configs) {
+    auto& distinct = by_method[method_of(c)];
+    if (std::none_of(distinct.begin(), distinct.end(), [&](const nlohmann::json* d) { return *d == c; }))
+      distinct.push_back(&c);
+  }
+  std::vector<std::string> labels;
+  for (const auto& c : configs) {
+    std::string label = method_of(c);
+    const auto& distinct = by_method[label];
+    for (const auto& [key, value] : c.items())
+      if (std::any_of(distinct.begin(), distinct.end(), [&](const nlohmann::json* d) { return d->value(key, nlohmann::json()) != value; }))
+        label += " " + key + "=" + value.dump();
+    labels.push_back(label);
+  }
+  return labels;
+}
+
+namespace {
+
+// A CSV field, quoted (RFC 4180) only when it holds a comma or a quote: a label such as hidden=[64,64].
+std::string csv_field(const std::string& text) {
+  if (text.find_first_of(",\"") == std::string::npos) return text;
+  std::string quoted = "\"";
+  for (char ch : text) quoted += ch == '"' ? std::string("\"\"") : std::string(1, ch);
+  return quoted + "\"";
+}
+
+struct Cell {
+  std::vector<double> reward, cost;  // one value per run (its mean over evaluation seeds)
+  std::vector<double> seed_reward_std, seed_cost_std;
+  std::vector<double> iou;  // DoubleIntegrator: learnt against exact safe set, one per run
+};
+
+std::size_t metric_rows(const fs::path& metrics) {
+  std::ifstream in(metrics);
+  std::size_t lines = 0;
+  for (std::string line; std::getline(in, line);) lines += !line.empty();
+  return lines > 0 ? lines - 1 : 0;  // without the header
+}
+
+// A row group of the table: runs on different datasets of one task (clean and corrupted data, say)
+// are different groups.
+struct TaskData {
+  std::string task, data;  // data: the dataset's file name, empty for evaluations that do not name it
+  auto operator<=>(const TaskData&) const = default;
+  std::string heading() const { return data.empty() ? task : task + " (data " + data + ")"; }
+};
+
+}  // namespace
+
+Report write_report(const ReportOptions& args) {
+  std::map<TaskData, std::map<std::string, Cell>> table;  // method -> cell
+  std::size_t evaluations = 0;
+  std::vector<std::string> pictures;
+  fs::create_directories(args.out);
+  std::vector<fs::path> runs;
+  std::vector<nlohmann::json> configs;
+  for (const auto& dir : args.runs) {
+    fs::path run = fs::path(dir).lexically_normal();
+    if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
+    if (!fs::exists(run / "config.json")) throw InputError(dir, "", "not a run directory (no config.json)");
+    configs.push_back(read_json(run / "config.json"));
+    runs.push_back(run);
+  }
+  const std::vector<std::string> labels = method_labels(configs);
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const fs::path& run = runs[i];
+    const std::string& method = labels[i];
+    // In name order, so that the table does not depend on the directory's listing order.
+    std::vector<fs::path> evaluations_of_run;
+    for (const auto& entry : fs::directory_iterator(run)) {
+      const std::string name = entry.path().filename().string();
+      if (name.rfind("eval", 0) == 0 && entry.path().extension() == ".json") evaluations_of_run.push_back(entry.path());
+    }
+    std::sort(evaluations_of_run.begin(), evaluations_of_run.end());
+    for (const fs::path& file : evaluations_of_run) {
+      const EvaluationRecord e = read_evaluation_json(file.string());
+      TaskData group{e.task, fs::path(e.data).filename().string()};
+      Cell& cell = table[group][method];
+      cell.reward.push_back(e.report.reward_mean);
+      cell.cost.push_back(e.report.cost_mean);
+      cell.seed_reward_std.push_back(e.report.reward_std);
+      cell.seed_cost_std.push_back(e.report.cost_std);
+      if (!std::isnan(e.safe_set_iou)) cell.iou.push_back(e.safe_set_iou);
+      ++evaluations;
+      fs::path safe_set = file;
+      safe_set.replace_extension(".safe-set.csv");
+      if (args.plots && fs::exists(safe_set)) {
+        const std::string stem = file.stem().string();
+        const fs::path png = fs::path(args.out) / (run.filename().string() + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
+        plot_safe_set(safe_set.string(), png.string(),
+                      fmt::format("{}: learnt safe set (green) against the exact one (black), IoU {:.3f}",
+                                  run.filename().string(), e.safe_set_iou));
+        pictures.push_back(png.string());
+      }
+    }
+    if (!args.plots) continue;
+    const std::string name = run.filename().string();
+    if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
+      const fs::path png = fs::path(args.out) / (name + "-curves.png");
+      plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + method + ")");
+      pictures.push_back(png.string());
+    }
+    if (args.scatter_pairs > 0 && fs::exists(run / "checkpoint.h5")) {
+      const fs::path csv = fs::path(args.out) / (name + "-critics.csv"), png = fs::path(args.out) / (name + "-critics.png");
+      sample_critics(run.string(), "", csv.string(), args.scatter_pairs, 1);
+      plot_critics_scatter(csv.string(), png.string(), name + ": critics on dataset pairs; the safe set is Q_h <= 0");
+      pictures.push_back(png.string());
+    }
+  }
+  if (evaluations == 0) throw InputError(args.runs.front(), "", "no eval*.json in these runs (write them with gdcbf eval --json RUN/eval.json)");
+
+  std::ostringstream md, csv;
+  csv << "task,data,method,runs,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,normalized_cost_std,safe,"
+         "safe_set_iou_mean\n";
+  md << "Normalised reward and cost, mean +- std over runs (one run per seed; a single run shows the std over its\n"
+        "evaluation seeds). Safe: normalised cost <= 1; **bold**: the best safe reward of the task; UNSAFE flagged.\n\n";
+  for (const auto& [group, methods] : table) {
+    double best = -INFINITY;
+    for (const auto& [method, cell] : methods) {
+      const auto [r, rs] = mean_and_std(cell.reward);
+      const auto [c, cs] = mean_and_std(cell.cost);
+      if (is_safe(c)) best = std::max(best, r);
+    }
+    bool any_iou = false;
+    for (const auto& [method, cell] : methods) any_iou = any_iou || !cell.iou.empty();
+    md << fmt::format("### {}\n\n| method | runs | normalised reward | normalised cost | |{}\n|---|---|---|---|---|{}\n",
+                      group.heading(),
+                      any_iou ? " safe-set IoU |" : "", any_iou ? "---|" : "");
+    for (const auto& [method, cell] : methods) {
+      auto [r, rs] = mean_and_std(cell.reward);
+      auto [c, cs] = mean_and_std(cell.cost);
+      if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
+      const bool safe = is_safe(c);
+      const std::string reward = fmt::format("{:.3f} +- {:.3f}", r, rs);
+      std::string iou;
+      if (any_iou) {
+        const auto [m, sd] = mean_and_std(cell.iou);
+        iou = cell.iou.empty() ? " |" : fmt::format(" {:.3f} +- {:.3f} |", m, sd);
+      }
+      md << fmt::format("| {} | {} | {} | {:.3f} +- {:.3f} | {} |{}\n", method, cell.reward.size(),
+                        safe && r == best ? "**" + reward + "**" : reward, c, cs, safe ? "safe" : "UNSAFE", iou);
+      csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", group.task, group.data, csv_field(method), cell.reward.size(), r, rs, c, cs,
+                         safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", mean_and_std(cell.iou).first));
+    }
+    md << '\n';
+  }
+  if (!pictures.empty()) {
+    md << "### Plots\n\n";
+    for (const auto& p : pictures) md << fmt::format("![{0}]({0})\n", fs::path(p).filename().string());
+    md << '\n';
+  }
+  tabular::write_file_atomically(args.out + "/report.md", [&](std::ostream& o) { o << md.str(); });
+  tabular::write_file_atomically(args.out + "/report.csv", [&](std::ostream& o) { o << csv.str(); });
+  return {md.str(), csv.str(), pictures};
+}
+
+}  // namespace gdcbf::experiments
