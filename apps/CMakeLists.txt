@@ -19,9 +19,6 @@ target_link_libraries(gdcbf PRIVATE gdcbf::experiments CLI11::CLI11 fmt::fmt nlo
 target_compile_definitions(gdcbf PRIVATE GDCBF_VERSION="${PROJECT_VERSION}")
 install(TARGETS gdcbf EXPORT gdcbfTargets)
 
-# Large allocations on huge pages for the program and the benchmarks (apps/huge_page_new.cpp).
-add_library(gdcbf_huge_page_new OBJECT huge_page_new.cpp)
-target_link_libraries(gdcbf_huge_page_new PRIVATE gdcbf::tabular gdcbf_warnings)
 if(GDCBF_HUGE_PAGE_NEW)
   target_link_libraries(gdcbf PRIVATE gdcbf_huge_page_new)
 endif()

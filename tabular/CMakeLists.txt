@@ -37,3 +37,8 @@ target_link_libraries(gdcbf_tabular
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json Boost::headers $<BUILD_INTERFACE:gdcbf_warnings>)
 install(TARGETS gdcbf_tabular EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
+# Large allocations on huge pages for the program and the benchmarks (src/huge_page_new.cpp): an object
+# library they link, not part of the installed engine.
+add_library(gdcbf_huge_page_new OBJECT src/huge_page_new.cpp)
+target_link_libraries(gdcbf_huge_page_new PRIVATE gdcbf::tabular gdcbf_warnings)

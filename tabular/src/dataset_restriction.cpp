@@ -1,7 +1,7 @@
 #include "gdcbf/tabular/dataset_restriction.hpp"
 
 #include "gdcbf/tabular/file_io.hpp"
-#include "gdcbf/tabular/text_lines.hpp"
+#include "text_lines.hpp"
 
 #include <fmt/format.h>
 

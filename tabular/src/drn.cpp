@@ -2,7 +2,7 @@
 
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
-#include "gdcbf/tabular/text_lines.hpp"
+#include "text_lines.hpp"
 #include "pending_choice.hpp"
 
 #include <fmt/format.h>

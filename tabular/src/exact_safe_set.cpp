@@ -1,6 +1,6 @@
 #include "gdcbf/tabular/exact_safe_set.hpp"
 
-#include "gdcbf/tabular/huge_pages.hpp"
+#include "huge_pages.hpp"
 
 #include "transition_edges.hpp"
 

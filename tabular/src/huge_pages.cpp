@@ -1,4 +1,4 @@
-#include "gdcbf/tabular/huge_pages.hpp"
+#include "huge_pages.hpp"
 
 #include <sys/mman.h>
 

@@ -4,7 +4,7 @@
 #pragma once
 
 #include "gdcbf/tabular/model_builder.hpp"
-#include "gdcbf/tabular/text_lines.hpp"
+#include "text_lines.hpp"
 
 #include <cmath>
 #include <string>

@@ -1,9 +1,8 @@
 // Uses core, tabular and neural from an installed gdcbf: solves the leakage example with a user's own
 // mixing function and checks the answer.
-#include <gdcbf/core/psi.hpp>
-#include <gdcbf/neural/batch_targets.hpp>
-#include <gdcbf/tabular/generators.hpp>
-#include <gdcbf/tabular/value_iteration.hpp>
+#include <gdcbf/core.hpp>
+#include <gdcbf/neural.hpp>
+#include <gdcbf/tabular.hpp>
 
 #include <cmath>
 #include <cstdio>

@@ -2,7 +2,7 @@
 // including those inside Boost.Graph and Eigen, may live on transparent huge pages (see
 // tabular/huge_pages.hpp for why that matters on virtual machines). Small requests are untouched.
 // Left out of sanitizer builds, whose runtime provides its own operator new.
-#include "gdcbf/tabular/huge_pages.hpp"
+#include "huge_pages.hpp"
 
 #include <cstdlib>
 #include <new>
