@@ -1,4 +1,4 @@
-// gdcbf: one program with verbs (DESIGN section 4). Exit codes: 0 success, 1 bad input or failed run
+// gdcbf: one program with verbs (docs/cli.md). Exit codes: 0 success, 1 bad input or failed run
 // (one line on stderr), 2 bad usage (one line on stderr).
 #include "interrupt.hpp"
 #include "verbs.hpp"

@@ -79,7 +79,7 @@ Runner register_verify(CLI::App& verb) {
   verb.add_option("--cost-scale", args->cost_scale, "Recompute h = M c with this cost scale M")->check(CLI::PositiveNumber);
   verb.add_option("--seed", args->seed, "Seed of the random pairs, starts and candidates")->capture_default_str();
   verb.add_flag("--public-code", args->public_code,
-                "Check the public code's mixing functions (undiscounted maximum, offset additive; DESIGN 5)");
+                "Check the public code's mixing functions (undiscounted maximum, offset additive)");
   verb.add_option("--json", args->json, "Write the checks as gdcbf-verify/1 JSON here");
   return [args] { return run_verify(*args); };
 }

@@ -1,5 +1,5 @@
 // Each verb of the gdcbf program registers its options on a CLI11 subcommand and returns the function
-// that runs it once parsing has succeeded. Runners return the process exit code (DESIGN section 4).
+// that runs it once parsing has succeeded. Runners return the process exit code (docs/cli.md: 0 success, 1 bad input or failed run, 2 usage).
 #pragma once
 
 #include <CLI/CLI.hpp>

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The command line contract of DESIGN section 4: exit codes 0/1/2, errors on exactly one stderr line,
+# The command line contract (docs/cli.md): exit codes 0/1/2, errors on exactly one stderr line,
 # and a failed run never overwrites an existing output file.
 set -u
 gdcbf=$1

@@ -1,5 +1,5 @@
 // Every mixing function, built-in or the user's, must be non-decreasing in v and a gamma-contraction in
-// v (DESIGN section 1). One property check runs for all of them (typed tests), on 1e5 random
+// v (Section 4.1 of the paper, Eqs. 8 to 10). One property check runs for all of them (typed tests), on 1e5 random
 // (h, v1, v2) per function and gamma, including 0, tiny and huge magnitudes and h of both signs.
 #include "gdcbf/core/psi.hpp"
 
@@ -110,7 +110,7 @@ TEST_CASE("the check catches a decreasing mixing function") {
   CHECK(r.monotone_failures > 1000);
 }
 
-TEST_CASE("built-in mixing functions give the values of DESIGN section 1") {
+TEST_CASE("built-in mixing functions give their defining values") {
   // Exact in binary floating point: every operand below is a dyadic rational.
   CHECK(Maximum{0.5}(-1.0, 4.0) == 2.0);
   CHECK(Maximum{0.5}(3.0, 4.0) == 3.0);

@@ -1,4 +1,4 @@
-// The safety indicator h(c) of DESIGN section 1: -1 where the cost is 0, M c where it is positive
+// The safety indicator h(c): -1 where the cost is 0, M c where it is positive
 // (M = cost scale). Costs are non-negative; validating that is the reader's job, not this function's.
 #pragma once
 

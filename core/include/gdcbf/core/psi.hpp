@@ -1,7 +1,7 @@
 // Mixing functions Psi(h, v) of the generalized Bellman operator (Eq. 7):
 //   B Q(s,a) = Psi(h(s,a), max_{s'} min_{a'} Q(s',a')).
-// Each built-in one is non-decreasing in v and a gamma-contraction in v (DESIGN section 1); the
-// variants of the authors' public code (DESIGN section 5) are options and break that where noted.
+// Each built-in one is non-decreasing in v and a gamma-contraction in v (proofs/theorem-3.1-contraction.md); the
+// variants of the authors' released code are options and break that where noted.
 #pragma once
 
 #include "gdcbf/core/elementwise.hpp"
@@ -123,7 +123,7 @@ constexpr std::string_view psi_spellings() { return "maximum (max), smooth, addi
 
 using BuiltinPsi = std::variant<Maximum, Smooth, Additive>;
 
-// The paper's form of each built-in (DESIGN section 1).
+// The paper's form of each built-in (Section 4.1: Eq. 8 Maximum, Eq. 9 Smooth, Eq. 10 Additive).
 inline BuiltinPsi make_builtin_psi(PsiKind kind, double gamma) {
   switch (kind) {
     case PsiKind::maximum: return Maximum{gamma};
@@ -133,7 +133,7 @@ inline BuiltinPsi make_builtin_psi(PsiKind kind, double gamma) {
   return Maximum{gamma};
 }
 
-// The public code's form (DESIGN section 5): undiscounted maximum, offset additive.
+// The form of the authors' released code: undiscounted maximum, offset additive.
 inline BuiltinPsi make_public_code_psi(PsiKind kind, double gamma) {
   switch (kind) {
     case PsiKind::maximum: return Maximum{gamma, false};

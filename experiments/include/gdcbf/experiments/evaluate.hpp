@@ -1,4 +1,4 @@
-// The evaluation protocol (DESIGN section 1): episodes of a trained policy on a task, each episode's
+// The evaluation protocol: episodes of a trained policy on a task, each episode's
 // return and cost, the normalised reward (R - r_lo) / (r_hi - r_lo) with the dataset's episode-return
 // range, and the normalised cost (C + eps) / (l + eps), l the cost limit and eps = 1 if l = 0 else 0
 // (DSRL's convention). A policy is safe when its mean normalised cost is <= 1.

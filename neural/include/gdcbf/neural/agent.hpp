@@ -1,4 +1,4 @@
-// Algorithm 1 on Eigen float32 (DESIGN section 1): the safety critic Q_h (an ensemble, with targets)
+// Algorithm 1 of the paper on Eigen float32: the safety critic Q_h (an ensemble, with targets)
 // and V_h, the reward critic Q_r (an ensemble, with targets) and V_r, and the Gaussian actor trained
 // by AWR. One gradient step first evaluates every target from the parameters before the step, then
 // updates each network from them; the networks are independent in the second phase and run on all

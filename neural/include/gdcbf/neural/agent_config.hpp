@@ -1,5 +1,5 @@
-// Every constant of Algorithm 1 (DESIGN section 1) with the paper's Table 5 as defaults, and the public
-// code's departures (DESIGN section 5) as a preset, so that both can be reproduced.
+// Every constant of Algorithm 1 with the paper's Table 5 as defaults, and the public
+// code's departures (the authors' released code) as a preset, so that both can be reproduced.
 #pragma once
 
 #include "gdcbf/core/psi.hpp"
@@ -36,7 +36,7 @@ struct AgentConfig {
 
   // Safety critic.
   PsiKind psi = PsiKind::maximum;
-  bool public_code_psi = false;  // undiscounted maximum, offset additive (DESIGN 5)
+  bool public_code_psi = false;  // undiscounted maximum, offset additive (psi.hpp)
   QhLoss qh_loss = QhLoss::absolute;
   double qh_tau = 0.6;        // pinball / expectile level of the robust variant
   double huber_delta = 1.0;

@@ -1,4 +1,4 @@
-// Offline datasets in the DSRL / D4RL layout (DESIGN 3.4), read and written with HDF5's C++ API:
+// Offline datasets in the DSRL / D4RL layout (docs/formats.md), read and written with HDF5's C++ API:
 // root datasets observations [N, obs], next_observations [N, obs], actions [N, act], rewards [N],
 // costs [N], terminals [N], timeouts [N]. Every check names the file, the dataset and the problem;
 // episodes are recovered from terminals and timeouts; r_min and the episode return range are computed

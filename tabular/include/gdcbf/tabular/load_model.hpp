@@ -10,7 +10,7 @@
 namespace gdcbf::tabular {
 
 struct LoadOptions {
-  // PRISM and DRN models: every choice of the states with this label costs 1 (DESIGN 3.2).
+  // PRISM and DRN models: every choice of the states with this label costs 1.
   std::string unsafe_label;
 };
 

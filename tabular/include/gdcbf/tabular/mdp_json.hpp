@@ -1,4 +1,4 @@
-// Reader and writer of the gdcbf-mdp/1 JSON model format (DESIGN 3.1). Errors name the file and the
+// Reader and writer of the gdcbf-mdp/1 JSON model format (docs/formats.md). Errors name the file and the
 // JSON path (`states[3].choices[1].next[0]`).
 #pragma once
 

@@ -56,7 +56,7 @@ struct Model {
   std::size_t memory_bytes() const;
 };
 
-// Probabilities of one choice must sum to 1 within this (DESIGN 3.1).
+// Probabilities of one choice must sum to 1 within this (PRISM and Storm exports are rescaled within 1e-6: docs/formats.md).
 inline constexpr double probability_sum_tolerance = 1e-9;
 
 // Checks every structural invariant; throws InputError naming `source` and the state/choice at fault.

@@ -18,7 +18,7 @@ class ModelBuilder {
   void reserve(std::size_t states, std::size_t choices, std::size_t transitions);
   // States must be added in index order; choices belong to the last state added.
   Index add_state(std::string name, bool initial = false);
-  // h defaults to the safety indicator of `cost` with the model's cost scale (DESIGN section 1).
+  // h defaults to the safety indicator of `cost` with the model's cost scale (core/indicator.hpp).
   Index add_choice(std::string_view action, double reward, double cost, std::optional<double> h = std::nullopt);
   void add_successor(Index state, double probability);
   Index num_states() const { return static_cast<Index>(model_.initial.size()); }

@@ -1,5 +1,5 @@
 // PRISM's explicit model files, as `prism model.nm -exportmodel m.tra,sta,lab,srew,trew` writes them
-// (DESIGN 3.2): m.tra (first line `states choices transitions`, rows `src choice dst prob [action]`;
+// (docs/formats.md): m.tra (first line `states choices transitions`, rows `src choice dst prob [action]`;
 // a DTMC has `states transitions` and rows `src dst prob [action]`), m.lab (`0="init" 1="deadlock" ...`
 // then `state: label ids`), m.sta (`(x,y)` then `state:(1,2)`), m.srew (`states nonzero`, rows
 // `state reward`) and m.trew (`states choices transitions`, rows `src choice dst reward`). Lines

@@ -1,4 +1,4 @@
-// Writer (and Q reader) of the gdcbf-solution/1 JSON format (DESIGN 3.3): per state V and whether it is persistently
+// Writer (and Q reader) of the gdcbf-solution/1 JSON format (docs/formats.md): per state V and whether it is persistently
 // safe, per choice Q, its verdict and whether the verdict is certain given the error bound.
 #pragma once
 

@@ -52,7 +52,7 @@ struct Check {
 
 struct VerifyOptions {
   std::vector<PsiKind> psis{PsiKind::maximum, PsiKind::smooth, PsiKind::additive};
-  bool public_code = false;   // the public code's mixing functions (DESIGN section 5) instead of the paper's
+  bool public_code = false;   // the public code's mixing functions (psi.hpp: make_public_code_psi) instead of the paper's
   std::vector<double> gammas;  // empty: the model's gamma
   std::uint64_t seed = 1;
   std::size_t random_pairs = 64;     // (a), (c), (i1): random pairs per family
