@@ -11,6 +11,7 @@ endif()
 option(GDCBF_BUILD_TESTS "Build the doctest suites" ON)
 option(GDCBF_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(GDCBF_BUILD_EXAMPLES "Build the teaching examples" ON)
+option(GDCBF_PCH "Precompile the heavy third-party headers (CLI11, nlohmann-json, fmt, Eigen) per target" ON)
 option(GDCBF_HUGE_PAGE_NEW "Programs put large allocations on transparent huge pages (off under sanitizers)" ON)
 
 include(GNUInstallDirs)
@@ -28,6 +29,14 @@ add_library(gdcbf_warnings INTERFACE)
 # GCC 12 warns inside its own AVX-512 intrinsics that Eigen uses (_mm512_undefined_ps, GCC bug 105593).
 target_compile_options(gdcbf_warnings INTERFACE -Wall -Wextra -Wpedantic
   $<$<AND:$<CXX_COMPILER_ID:GNU>,$<VERSION_LESS:$<CXX_COMPILER_VERSION>,13>>:-Wno-maybe-uninitialized>)
+
+# gdcbf_precompile(TARGET header...): the third-party headers every source of TARGET includes, compiled
+# once per target instead of once per source file (where most of a cold build went).
+function(gdcbf_precompile target)
+  if(GDCBF_PCH)
+    target_precompile_headers(${target} PRIVATE ${ARGN})
+  endif()
+endfunction()
 
 add_subdirectory(core)
 add_subdirectory(envs)

@@ -17,6 +17,7 @@ add_executable(gdcbf
 target_link_libraries(gdcbf PRIVATE gdcbf::experiments CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json
   gdcbf_warnings)
 target_compile_definitions(gdcbf PRIVATE GDCBF_VERSION="${PROJECT_VERSION}")
+gdcbf_precompile(gdcbf <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
 install(TARGETS gdcbf EXPORT gdcbfTargets)
 
 if(GDCBF_HUGE_PAGE_NEW)

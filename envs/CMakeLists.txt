@@ -44,5 +44,6 @@ else()
   message(STATUS "gdcbf: MuJoCo not found; CheetahVelocity and SwimmerVelocity left out")
 endif()
 
+gdcbf_precompile(gdcbf_envs <Eigen/Core> <fmt/format.h>)
 install(TARGETS gdcbf_envs_dynamics gdcbf_envs EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

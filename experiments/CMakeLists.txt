@@ -20,5 +20,6 @@ target_include_directories(gdcbf_experiments PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
+gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
 install(TARGETS gdcbf_experiments EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

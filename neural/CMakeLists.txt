@@ -23,5 +23,6 @@ target_compile_definitions(gdcbf_neural PRIVATE ${HDF5_DEFINITIONS})
 # Eigen runs single-threaded inside a step; the trainer spreads whole networks over the cores, so that
 # results do not depend on the thread count (products see the same blocking on every thread).
 target_compile_definitions(gdcbf_neural PUBLIC EIGEN_DONT_PARALLELIZE)
+gdcbf_precompile(gdcbf_neural <fmt/format.h> <Eigen/Core>)
 install(TARGETS gdcbf_neural EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -35,6 +35,7 @@ target_include_directories(gdcbf_tabular PUBLIC
 target_link_libraries(gdcbf_tabular
   PUBLIC gdcbf::core gdcbf::envs_dynamics OpenMP::OpenMP_CXX
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json Boost::headers $<BUILD_INTERFACE:gdcbf_warnings>)
+gdcbf_precompile(gdcbf_tabular <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core> <vector> <string>)
 install(TARGETS gdcbf_tabular EXPORT gdcbfTargets)
 install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
