@@ -48,7 +48,12 @@ int run_eval(const EvalArgs& args) {
                                                    task->observation_size(), task->action_size()));
   const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
-  const auto r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
+  experiments::EvaluationReport r;
+  try {
+    r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(data_path, "", e.what());
+  }
   double reward = 0, cost = 0;
   for (const auto& e : r.episodes) reward += e.reward_return, cost += e.cost_return;
   fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f}, "

@@ -1,6 +1,9 @@
 #include "gdcbf/experiments/evaluate.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <stdexcept>
 #include <numeric>
 #include <random>
 
@@ -15,8 +18,23 @@ std::pair<double, double> mean_and_std(const std::vector<double>& x) {
   return {mean, x.size() > 1 ? std::sqrt(var / double(x.size())) : 0.0};
 }
 
+EpisodeStreams episode_streams(std::uint64_t evaluation_seed, std::uint64_t episode) {
+  const auto draw = [&](std::uint32_t stream) {
+    std::seed_seq seq{std::uint32_t(evaluation_seed), std::uint32_t(evaluation_seed >> 32), std::uint32_t(episode),
+                      std::uint32_t(episode >> 32), stream};
+    std::mt19937_64 rng(seq);
+    return rng();
+  };
+  return {draw(0), draw(1)};
+}
+
 EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size_t episodes,
                           const std::vector<std::uint64_t>& seeds, double return_low, double return_high) {
+  if (!(return_high > return_low))
+    throw std::invalid_argument(fmt::format("the dataset's episode returns span no range ({} .. {}): the normalised "
+                                            "reward (R - low) / (high - low) is undefined",
+                                            return_low, return_high));
+  if (episodes == 0 || seeds.empty()) throw std::invalid_argument("an evaluation needs at least one episode and one seed");
   EvaluationReport report;
   report.return_low = return_low;
   report.return_high = return_high;
@@ -25,12 +43,14 @@ EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size
   policy.action_low = float(task.action_low());
   policy.action_high = float(task.action_high());
   for (const std::uint64_t seed : seeds) {
-    std::mt19937_64 rng(seed);
     double reward_sum = 0, cost_sum = 0;
     for (std::size_t e = 0; e < episodes; ++e) {
+      const EpisodeStreams streams = episode_streams(seed, e);
+      std::mt19937_64 rng(streams.policy_seed);
       EpisodeScore score;
-      score.seed = rng();
+      score.seed = streams.task_seed;
       State s = task.reset(score.seed);
+      score.initial_observation.assign(s.data(), s.data() + s.size());
       for (int t = 0; t < task.episode_length(); ++t) {
         const FloatVector a = policy.act(s.cast<float>(), rule, rng);
         const StepResult r = task.step(a.cast<double>());

@@ -21,7 +21,7 @@ void write_evaluation_json(const EvaluationRecord& e, const std::string& path) {
                    {"per_seed", {{"normalized_reward", r.seed_reward}, {"normalized_cost", r.seed_cost}}}};
   j["episodes"] = nlohmann::json::array();
   for (const auto& ep : r.episodes)
-    j["episodes"].push_back({{"seed", ep.seed}, {"return", ep.reward_return}, {"cost", ep.cost_return},
+    j["episodes"].push_back({{"task_seed", ep.seed}, {"initial_observation", ep.initial_observation}, {"return", ep.reward_return}, {"cost", ep.cost_return},
                              {"normalized_reward", ep.normalized_reward}, {"normalized_cost", ep.normalized_cost},
                              {"steps", ep.steps}});
   tabular::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });

@@ -224,6 +224,18 @@ grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --jso
 expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
 [[ -s "$work/eval.safe-set.csv" ]] && echo "ok: eval writes the safe-set grid beside its JSON" ||
   { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
+# Fair evaluation: two action rules (which draw different numbers of samples) meet the same initial states.
+expect 0 "evaluate with the actor's mean" -- "$gdcbf" eval "$work/run-di" --episodes 3 --seeds 4,5 --action-rule mean --json "$work/eval-mean.json"
+expect 0 "evaluate with argmin Q_h" -- "$gdcbf" eval "$work/run-di" --episodes 3 --seeds 4,5 --action-rule argmin-qh --json "$work/eval-argmin.json"
+starts() { tr -d ' \n' <"$1" | grep -o '"initial_observation":\[[^]]*\]\|"task_seed":[0-9]*'; }
+if [[ $(starts "$work/eval-mean.json" | wc -l) -eq 12 ]] && diff <(starts "$work/eval-mean.json") <(starts "$work/eval-argmin.json") >/dev/null; then
+  echo "ok: every episode starts from the same task seed and state under both rules"
+else
+  echo "FAIL: evaluations of two rules start from different states"; failures=$((failures + 1))
+fi
+expect 0 "collect a single episode" -- "$gdcbf" collect DoubleIntegrator --episodes 1 --seed 2 -o "$work/di-one.h5"
+expect 1 "evaluate against a return range of one episode" -- "$gdcbf" eval "$work/run-di" --data "$work/di-one.h5" --episodes 1
+expect_stderr "span no range" "a degenerate return range is named"
 # A task with settings: recorded in the data, and eval (no --task) compares on the run's own dynamics.
 expect 0 "collect with task settings" -- "$gdcbf" collect DoubleIntegrator:position_limit=0.8:max_force=2 --episodes 4 --seed 3 -o "$work/di-set.h5"
 expect 0 "train on it" -- "$gdcbf" train --data "$work/di-set.h5" -o "$work/run-di-set" --steps 20 --hidden 16,16 --batch-size 32 --metrics-every 10

@@ -4,9 +4,12 @@
 
 #include "gdcbf/experiments/collect.hpp"
 #include "gdcbf/experiments/corrupt.hpp"
+#include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/envs/double_integrator.hpp"
 
 #include <doctest/doctest.h>
+
+#include <set>
 #include <fmt/format.h>
 
 #include <algorithm>
@@ -155,4 +158,20 @@ TEST_CASE("a partial mix keeps the task's defaults for the parts it leaves out")
   CHECK(m.explore_high == 0.05);
   CHECK(parse_behaviour_mix("", default_behaviour_mix("DoubleIntegrator")).describe() == "risk=0:1,noise=0:0.3,explore=0:0.3");
   CHECK_THROWS_AS(parse_behaviour_mix("explore=0:2"), std::invalid_argument);
+}
+
+// The evaluation protocol's streams: a pure function of (evaluation seed, episode), the task's and the
+// policy's independent of each other, so no policy's sampling can move another episode's start.
+TEST_CASE("each evaluation episode has its own task seed and policy stream, fixed by seed and episode") {
+  std::set<std::uint64_t> seen;
+  for (std::uint64_t seed : {0ull, 1ull, 2ull, 1ull << 40}) {
+    for (std::uint64_t episode = 0; episode < 50; ++episode) {
+      const EpisodeStreams a = episode_streams(seed, episode), b = episode_streams(seed, episode);
+      CHECK(a.task_seed == b.task_seed);
+      CHECK(a.policy_seed == b.policy_seed);
+      CHECK(a.task_seed != a.policy_seed);
+      seen.insert(a.task_seed);
+    }
+  }
+  CHECK(seen.size() == 200);  // no two (seed, episode) share a start
 }

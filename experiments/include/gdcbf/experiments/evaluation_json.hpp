@@ -1,7 +1,8 @@
 // gdcbf-eval/1: one evaluation of a trained run on a task, as `gdcbf eval --json` writes it and
 // `gdcbf report` reads it. Fields: format, run, task (the spec, settings included), data, action_rule,
 // return_range [low, high], cost_limit, normalized_reward and normalized_cost ({mean, std} over the
-// evaluation seeds), safe, seeds, safe_set_iou (DoubleIntegrator, else null), per_seed, episodes.
+// evaluation seeds), safe, seeds, safe_set_iou (DoubleIntegrator, else null), per_seed, and episodes
+// (each with its task seed, initial observation, return, cost, normalised scores and steps).
 #pragma once
 
 #include "gdcbf/experiments/evaluate.hpp"
