@@ -18,6 +18,9 @@ target_link_libraries(gdcbf PRIVATE gdcbf::experiments CLI11::CLI11 fmt::fmt nlo
   gdcbf_warnings)
 target_compile_definitions(gdcbf PRIVATE GDCBF_VERSION="${PROJECT_VERSION}")
 gdcbf_precompile(gdcbf <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
+# Every verb instantiates the same CLI11 templates: compiled in batches of five, each instance is
+# compiled once per batch instead of once per verb.
+set_target_properties(gdcbf PROPERTIES UNITY_BUILD ${GDCBF_PCH} UNITY_BUILD_BATCH_SIZE 5)
 install(TARGETS gdcbf EXPORT gdcbfTargets)
 
 if(GDCBF_HUGE_PAGE_NEW)

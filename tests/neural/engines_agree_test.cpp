@@ -99,7 +99,7 @@ PairValues exact_values(PsiKind kind, double gamma) {
 PairValues trained_values(PsiKind kind, double gamma) {
   const neural::Dataset data = dataset();
   neural::AgentConfig config;
-  config.hidden = {32, 32};
+  config.hidden = {16, 16};
   config.batch_size = int(data.size());  // full batch: every transition in every step
   config.learning_rate = 1e-3;
   config.gamma = gamma;

@@ -66,6 +66,27 @@ double overlap(Polygon poly, double p0, double p1, double v0, double v1) {
   return poly.size() < 3 ? 0.0 : area(poly);
 }
 
+// A lower bound of the distance between a convex polygon and a rectangle: the largest gap between their
+// projections on the rectangle's axes and on the polygon's edge normals (separating axes). Positive
+// only where they are apart; unlike a clipped area it does not vanish into rounding at a touching corner.
+double separation(const Polygon& poly, double p0, double p1, double v0, double v1) {
+  std::vector<Point> axes{{1, 0}, {0, 1}};
+  for (std::size_t k = 0; k < poly.size(); ++k) {
+    const Point a = poly[k], b = poly[(k + 1) % poly.size()];
+    const double dp = b.p - a.p, dv = b.v - a.v, length = std::hypot(dp, dv);
+    axes.push_back({-dv / length, dp / length});
+  }
+  const std::array<Point, 4> rect{{{p0, v0}, {p1, v0}, {p1, v1}, {p0, v1}}};
+  double gap = -1e300;
+  for (const Point n : axes) {
+    double a_lo = 1e300, a_hi = -1e300, b_lo = 1e300, b_hi = -1e300;
+    for (const Point x : poly) a_lo = std::min(a_lo, n.p * x.p + n.v * x.v), a_hi = std::max(a_hi, n.p * x.p + n.v * x.v);
+    for (const Point x : rect) b_lo = std::min(b_lo, n.p * x.p + n.v * x.v), b_hi = std::max(b_hi, n.p * x.p + n.v * x.v);
+    gap = std::max(gap, std::max(b_lo - a_hi, a_lo - b_hi));
+  }
+  return gap;
+}
+
 struct Grid {
   DoubleIntegratorGridSpec spec;
   double p_edge(long i) const { return -spec.p_range + double(i) * spec.p_width(); }
@@ -86,7 +107,8 @@ struct Mismatches {
 };
 
 // Against the clip: a cell overlapped by more than 1e-9 of its area must be a successor (none missing);
-// a cell apart from the image by more than 1e-9 of a cell width must not be (none spurious). Between
+// a cell apart from the image by more than 1e-9 of a cell width (separating axes) must not be (none
+// spurious). Between
 // the two lie the cells that the image touches along an edge in decimal arithmetic: on the parameters
 // as doubles (0.1 is not exact in binary) the exact geometry may find a sliver of 1e-17 there, which
 // a clip in double cannot see; they are counted, not judged. The image leaves the grid where a corner
@@ -119,8 +141,7 @@ Mismatches compare_with_clipping(const DoubleIntegratorGridSpec& spec) {
           for (long ii = i0; ii <= i1; ++ii) {
             const double p0 = grid.p_edge(ii), p1 = grid.p_edge(ii + 1), v0 = grid.v_edge(jj), v1 = grid.v_edge(jj + 1);
             const double share = overlap(poly, p0, p1, v0, v1) / cell_area;
-            const double gp = 1e-9 * spec.p_width(), gv = 1e-9 * spec.v_width();
-            const bool apart = overlap(poly, p0 - gp, p1 + gp, v0 - gv, v1 + gv) == 0.0;
+            const bool apart = separation(poly, p0, p1, v0, v1) > 1e-9 * std::min(spec.p_width(), spec.v_width());
             const auto index = std::uint32_t(jj) * spec.p_cells + std::uint32_t(ii);
             const bool listed = std::binary_search(image.cells.begin(), image.cells.end(), index);
             ++m.checked;
