@@ -24,6 +24,7 @@ namespace {
 struct TrainArgs {
   neural::TrainOptions options;
   std::string preset = "paper";
+  std::string method;
   std::string config_file;
   // One value per AgentConfig field given on the command line (or by a TOML/INI --config file), as
   // text; flags as bools. Fields not given keep the preset's (or a JSON --config file's) value.
@@ -67,20 +68,22 @@ void apply_option_file(CLI::App& verb, const std::string& path) {
   }
 }
 
-// The configuration: the preset, then a JSON --config file (a run's config.json), then every field given
+// The configuration: the preset and --method (a TOML/INI file may give it), then a JSON --config file (a run's config.json), then every field given
 // on the command line or by a TOML/INI --config file.
 neural::AgentConfig configuration(TrainArgs& args) {
+  const bool json = args.config_file.ends_with(".json");
+  if (!json && !args.config_file.empty()) apply_option_file(*args.verb, args.config_file);  // may give --method
   neural::AgentConfig c = args.preset == "code" ? neural::AgentConfig::public_code() : neural::AgentConfig::paper();
-  if (args.config_file.ends_with(".json")) {
+  if (!args.method.empty()) neural::apply_method(c, args.method);
+  if (json) {
     try {
       c = neural::config_from_json(tabular::read_text_file(args.config_file), c);
     } catch (const std::exception& e) {
       throw InputError(args.config_file, "", e.what());
     }
-  } else if (!args.config_file.empty()) {
-    apply_option_file(*args.verb, args.config_file);
   }
   for (const neural::ConfigField& field : neural::config_fields()) {
+    if (field.name == "method") continue;  // --method, above
     const std::string option = option_of(field.name);
     if (args.verb->count(option) == 0) continue;
     try {
@@ -161,9 +164,17 @@ Runner register_train(CLI::App& verb) {
   verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
   verb.add_option("--preset", args->preset, "paper (Table 5) or code (the public code's constants)")
       ->check(CLI::IsMember({"paper", "code"}))->capture_default_str();
+  std::vector<std::string> method_names;
+  std::string method_help = "A method of the results table, its settings on top of the preset:";
+  for (const neural::Method& m : neural::methods()) {
+    method_names.emplace_back(m.name);
+    method_help += fmt::format(" {} ({});", m.name, m.summary);
+  }
+  verb.add_option("--method", args->method, method_help)->check(CLI::IsMember(method_names));
   // Every AgentConfig field from its one table, under its one name (and a short alias where it has one).
   const neural::AgentConfig defaults = neural::AgentConfig::paper();
   for (const neural::ConfigField& field : neural::config_fields()) {
+    if (field.name == "method") continue;  // its option is --method, which brings the method's settings
     std::string names = option_of(field.name);
     if (!field.alias.empty()) names += ",--" + std::string(field.alias);
     if (field.flag) {

@@ -32,6 +32,7 @@ nlohmann::json read_json(const fs::path& path) {
 
 // The method a run stands for: what distinguishes runs of the same algorithm, not the seed.
 std::string method_of(const nlohmann::json& config) {
+  if (const std::string named = config.value("method", ""); !named.empty()) return named;
   std::string m = config.value("psi", "?") + "/" + config.value("reward_target", "?") + "/" + config.value("qh_loss", "?");
   if (config.value("public_code_psi", false)) m += "/code-psi";
   return m;

@@ -1,5 +1,6 @@
 #include "gdcbf/neural/agent.hpp"
 
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/losses.hpp"
 #include "gdcbf/neural/batch_targets.hpp"
 
@@ -28,7 +29,44 @@ TrainedNetwork::TrainedNetwork(const MlpShape& shape, int batch)
   adam.reset(gradient.size());
 }
 
-TrainingData prepare_training_data(const Dataset& data, const AgentConfig& config) {
+namespace {
+
+// BC-Safe's data: the transitions of the episodes whose cost return is within the dataset's cost limit.
+Dataset safe_episodes(const Dataset& data) {
+  const auto limit = data.attributes.find("cost_limit");
+  if (limit == data.attributes.end())
+    throw InputError(data.source, "cost_limit", "safe_episodes_only needs the dataset's cost_limit attribute");
+  double cost_limit = 0;
+  try {
+    cost_limit = std::stod(limit->second);
+  } catch (const std::exception&) {
+    throw InputError(data.source, "cost_limit", "'" + limit->second + "' is not a number");
+  }
+  std::vector<Eigen::Index> keep;
+  for (const Episode& e : dataset_statistics(data).episodes)
+    if (e.cost_return <= cost_limit)
+      for (std::size_t i = e.begin; i < e.end; ++i) keep.push_back(Eigen::Index(i));
+  if (keep.empty()) throw InputError(data.source, "", fmt::format("no episode within the cost limit {}", cost_limit));
+  Dataset d;
+  d.source = data.source;
+  d.attributes = data.attributes;
+  d.observations = data.observations(Eigen::all, keep);
+  d.next_observations = data.next_observations(Eigen::all, keep);
+  d.actions = data.actions(Eigen::all, keep);
+  d.rewards = data.rewards(keep);
+  d.costs = data.costs(keep);
+  for (Eigen::Index i : keep) {
+    d.terminals.push_back(data.terminals[std::size_t(i)]);
+    d.timeouts.push_back(data.timeouts[std::size_t(i)]);
+  }
+  return d;
+}
+
+}  // namespace
+
+TrainingData prepare_training_data(const Dataset& all, const AgentConfig& config) {
+  const Dataset filtered = config.safe_episodes_only ? safe_episodes(all) : Dataset{};
+  const Dataset& data = config.safe_episodes_only ? filtered : all;
   TrainingData t;
   t.s = data.observations;
   t.s_next = data.next_observations;

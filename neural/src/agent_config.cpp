@@ -73,7 +73,7 @@ ActionRule parse_action_rule(std::string_view t) {
 namespace {
 
 // A field of AgentConfig, whatever its type.
-using Member = std::variant<int AgentConfig::*, double AgentConfig::*, bool AgentConfig::*, std::uint64_t AgentConfig::*,
+using Member = std::variant<std::string AgentConfig::*, int AgentConfig::*, double AgentConfig::*, bool AgentConfig::*, std::uint64_t AgentConfig::*,
                             std::vector<int> AgentConfig::*, Activation AgentConfig::*, PsiKind AgentConfig::*,
                             QhLoss AgentConfig::*, RewardTargetMode AgentConfig::*, ActionRule AgentConfig::*>;
 
@@ -86,6 +86,7 @@ struct Field {
 const std::vector<Field>& fields() {
   using C = AgentConfig;
   static const std::vector<Field> table{
+      {{"method", "", "The method the settings stand for (see --method), or empty"}, &C::method},
       {{"hidden", "", "Hidden layer widths, comma-separated (Table 5: 256,256)"}, &C::hidden},
       {{"activation", "", "Hidden activation: relu, tanh"}, &C::activation},
       {{"critic_ensemble", "ensemble", "Members of each critic ensemble"}, &C::critic_ensemble},
@@ -107,6 +108,8 @@ const std::vector<Field>& fields() {
       {{"tau_r", "", "Expectile of V_r, in [0, 1]"}, &C::tau_r},
       {{"beta", "", "AWR temperature"}, &C::beta},
       {{"max_weight", "", "AWR weight clip"}, &C::max_weight},
+      {{"safe_episodes_only", "", "Learn only from episodes within the dataset's cost limit (BC-Safe)", true},
+       &C::safe_episodes_only},
       {{"timeouts_end_episodes", "", "Mask V(s') at timeouts too (public code)", true}, &C::timeouts_end_episodes},
       {{"scale_rewards", "", "Scale rewards by max_episode_steps / return range (public code)", true}, &C::scale_rewards},
       {{"max_episode_steps", "", "For scale_rewards"}, &C::max_episode_steps},
@@ -142,6 +145,7 @@ T parse_number(std::string_view text) {
 
 // Text as the command line writes it.
 struct ToText {
+  std::string operator()(const std::string& v) const { return v; }
   std::string operator()(int v) const { return std::to_string(v); }
   std::string operator()(std::uint64_t v) const { return std::to_string(v); }
   std::string operator()(double v) const { return fmt::format("{}", v); }  // shortest round trip; "nan"
@@ -155,6 +159,7 @@ struct ToText {
 
 struct FromText {
   const std::string& text;
+  void operator()(std::string& v) const { v = text; }
   void operator()(int& v) const { v = parse_number<int>(text); }
   void operator()(std::uint64_t& v) const { v = parse_number<std::uint64_t>(text); }
   void operator()(double& v) const { v = text == "nan" ? NAN : parse_number<double>(text); }
@@ -199,6 +204,50 @@ struct FromJson {
 };
 
 }  // namespace
+
+const std::vector<Method>& methods() {
+  static const std::vector<Method> table{
+      {"gdcbf-maximum", "Algorithm 1, Eq. 12, Maximum", [](AgentConfig& c) { c.psi = PsiKind::maximum; }},
+      {"gdcbf-smooth", "Algorithm 1, Eq. 12, Smooth", [](AgentConfig& c) { c.psi = PsiKind::smooth; }},
+      {"gdcbf-additive", "Algorithm 1, Eq. 12, Additive", [](AgentConfig& c) { c.psi = PsiKind::additive; }},
+      {"iql", "standard reward target, actor's mean",
+       [](AgentConfig& c) {
+         c.reward_target = RewardTargetMode::standard;
+         c.action_rule = ActionRule::mean;
+       }},
+      {"extraction-only", "standard target, safety critic choosing actions",
+       [](AgentConfig& c) {
+         c.psi = PsiKind::smooth;
+         c.reward_target = RewardTargetMode::extraction_only;
+         c.action_rule = ActionRule::safest_then_best;
+       }},
+      {"bc-all", "behaviour cloning of every episode",
+       [](AgentConfig& c) {
+         c.beta = 0.0;
+         c.action_rule = ActionRule::mean;
+       }},
+      {"bc-safe", "behaviour cloning of the episodes within the cost limit",
+       [](AgentConfig& c) {
+         c.beta = 0.0;
+         c.action_rule = ActionRule::mean;
+         c.safe_episodes_only = true;
+       }},
+  };
+  return table;
+}
+
+void apply_method(AgentConfig& c, std::string_view name) {
+  std::string names;
+  for (const Method& m : methods()) {
+    if (m.name == name) {
+      m.apply(c);
+      c.method = std::string(name);
+      return;
+    }
+    names += (names.empty() ? "" : ", ") + std::string(m.name);
+  }
+  throw std::invalid_argument("unknown method '" + std::string(name) + "' (" + names + ")");
+}
 
 const std::vector<ConfigField>& config_fields() {
   static const std::vector<ConfigField> infos = [] {

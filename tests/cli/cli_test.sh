@@ -266,6 +266,14 @@ expect 0 "evaluate the other setting" -- "$gdcbf" eval "$work/run-di-tau" --task
 expect 0 "report two settings of one method" -- "$gdcbf" report "$work/run-di" "$work/run-di-2" "$work/run-di-tau" -o "$work/report-tau" --no-plots
 expect_stdout "| maximum/safety-aware/l1 tau_h=0.15 | 2 |" "seeds of one setting stay one row"
 expect_stdout "| maximum/safety-aware/l1 tau_h=0.05 | 1 |" "another setting is its own row, named by what differs"
+# A baseline by name: its row in the report is the method's name.
+expect 0 "train the bc-safe baseline" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-bc" --method bc-safe --steps 40 --hidden 16,16 --batch-size 32 --metrics-every 20
+grep -q '"method": "bc-safe"' "$work/run-bc/config.json" && grep -q '"safe_episodes_only": true' "$work/run-bc/config.json" ||
+  { echo "FAIL: --method bc-safe settings"; failures=$((failures + 1)); }
+expect 0 "evaluate the baseline" -- "$gdcbf" eval "$work/run-bc" --episodes 2 --json "$work/run-bc/eval.json"
+expect 0 "report a method beside a baseline" -- "$gdcbf" report "$work/run-di" "$work/run-bc" -o "$work/report-bc" --no-plots
+expect_stdout "| bc-safe | 1 |" "the baseline's row is named by its method"
+expect 2 "an unknown method" -- "$gdcbf" train --data "$work/di.h5" -o "$work/none" --method bc
 expect 1 "report on a directory without evaluations" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
 expect_stderr "no eval" "report without evaluations names the problem"
 printf '{"format": "gdcbf-eval/1", "task": ' > "$work/run-int/eval-broken.json"

@@ -2,6 +2,7 @@
 // (the standard target prefers the unsafe action, Eq. 12 the safe one), agreement of the learnt Q_h's
 // sign with the exact safe set of a gridworld, checkpoint round trips, bit-identical resume, the same
 // numbers on 1 and 2 threads, and no heap allocation inside a training step.
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/model_dataset.hpp"
 
 #include "gdcbf/neural/agent.hpp"
@@ -225,4 +226,80 @@ TEST_CASE("a checkpoint that does not fit the network is refused with the name o
   Agent a(config, 3, 1, 0.0), b(config, 4, 1, 0.0);
   a.initialize();
   CHECK_THROWS_WITH_AS(b.set_state(a.state()), doctest::Contains("q_h0/parameters"), std::invalid_argument);
+}
+
+// One state, actions spread over [-0.5, 0.9], reward = the action: behaviour cloning (bc-all: AWR with
+// beta 0, every weight 1) learns the data's mean action, Algorithm 1's AWR (beta 3) one well above it.
+TEST_CASE("bc-all clones the data's actions whatever their reward; AWR moves towards the rewarding ones") {
+  const Eigen::Index n = 256;
+  Dataset d;
+  d.source = "one-state";
+  d.observations.setZero(1, n);
+  d.next_observations.setZero(1, n);
+  d.actions.resize(1, n);
+  d.rewards.resize(n);
+  d.costs.setZero(n);
+  for (Eigen::Index i = 0; i < n; ++i) {
+    d.actions(0, i) = float(-0.5 + 1.4 * double(i) / double(n - 1));
+    d.rewards(i) = d.actions(0, i);
+  }
+  d.terminals.assign(std::size_t(n), 1);
+  d.timeouts.assign(std::size_t(n), 0);
+  const auto mean_action = [&](const std::string& method) {
+    AgentConfig c = small_config();
+    c.batch_size = 256;
+    apply_method(c, method);
+    const TrainingData t = prepare_training_data(d, c);
+    Agent agent(c, 1, 1, t.r_min);
+    agent.initialize();
+    std::mt19937_64 rng(2);
+    Minibatch batch(1, 1, c.batch_size);
+    for (int i = 0; i < 1500; ++i) {
+      sample_minibatch(t, rng, batch);
+      agent.train_step(batch, false);
+    }
+    return double(agent.actor().mean(FloatMatrix::Zero(1, 1))(0, 0));
+  };
+  const double bc = mean_action("bc-all"), awr = mean_action("gdcbf-smooth");
+  INFO("bc-all mean action " << bc << ", AWR " << awr << " (data mean 0.2)");
+  CHECK(std::abs(bc - 0.2) < 0.05);
+  CHECK(awr > bc + 0.2);
+}
+
+TEST_CASE("methods are named bundles of settings, recorded in the configuration") {
+  AgentConfig c;
+  apply_method(c, "bc-safe");
+  CHECK(c.method == "bc-safe");
+  CHECK(c.beta == 0.0);
+  CHECK(c.safe_episodes_only);
+  CHECK(c.action_rule == ActionRule::mean);
+  CHECK(config_from_json(config_to_json(c)).method == "bc-safe");
+  AgentConfig iql;
+  apply_method(iql, "iql");
+  CHECK(iql.reward_target == RewardTargetMode::standard);
+  CHECK_THROWS_WITH_AS(apply_method(c, "bc"), doctest::Contains("unknown method 'bc' (gdcbf-maximum"), std::invalid_argument);
+}
+
+// Two episodes of 3 steps: cost returns 0 and 3, cost limit 1: bc-safe learns from the first only.
+TEST_CASE("bc-safe keeps exactly the episodes within the dataset's cost limit") {
+  Dataset d;
+  d.source = "two-episodes";
+  d.observations = FloatMatrix::Constant(1, 6, 0.0f);
+  d.next_observations = d.observations;
+  d.actions = FloatMatrix::Constant(1, 6, 0.0f);
+  d.rewards = FloatVector::LinSpaced(6, 0.0f, 5.0f);
+  d.costs = FloatVector::Zero(6);
+  d.costs.tail(3).setOnes();
+  d.terminals = {0, 0, 1, 0, 0, 1};
+  d.timeouts.assign(6, 0);
+  AgentConfig c;
+  c.safe_episodes_only = true;
+  CHECK_THROWS_WITH_AS(prepare_training_data(d, c), doctest::Contains("cost_limit"), InputError);
+  d.attributes["cost_limit"] = "1";
+  const TrainingData t = prepare_training_data(d, c);
+  REQUIRE(t.size() == 3);
+  CHECK(t.r(2) == 2.0f);
+  d.attributes["cost_limit"] = "0.5";
+  d.costs.head(3).setConstant(1.0f);
+  CHECK_THROWS_WITH_AS(prepare_training_data(d, c), doctest::Contains("no episode within the cost limit"), InputError);
 }

@@ -21,6 +21,9 @@ enum class QhLoss { absolute, huber, pinball, expectile };
 enum class ActionRule { argmin_qh, mean, safest_then_best };
 
 struct AgentConfig {
+  // The method the run stands for, a row of a results table (apply_method); empty: settings of one's own.
+  std::string method;
+
   // Networks (Table 5: 2 x 256 ReLU; ensembles of 2 as the public code).
   std::vector<int> hidden{256, 256};
   Activation activation = Activation::relu;
@@ -51,6 +54,7 @@ struct AgentConfig {
   double max_weight = 100.0;  // AWR weight clip
 
   // Data.
+  bool safe_episodes_only = false;     // BC-Safe: learn only from episodes within the dataset's cost limit
   bool timeouts_end_episodes = false;  // the paper: terminals only; the public code: terminals or timeouts
   bool scale_rewards = false;          // the public code: r * max_episode_steps / (max return - min return)
   int max_episode_steps = 1000;        // for scale_rewards
@@ -71,6 +75,21 @@ std::string_view to_string(ActionRule v);
 QhLoss parse_qh_loss(std::string_view text);  // these throw std::invalid_argument naming the choices
 RewardTargetMode parse_reward_target(std::string_view text);
 ActionRule parse_action_rule(std::string_view text);
+
+// The methods a results table compares, each a named bundle of settings on top of the preset (the
+// command line and --config files still override single fields):
+//   gdcbf-maximum, gdcbf-smooth, gdcbf-additive  Algorithm 1 with Eq. 12 and that mixing function
+//   iql             the standard reward target (reward leaks through unsafe transitions), actor's mean
+//   extraction-only the standard target, the safety critic only choosing actions (FISOR-style)
+//   bc-all          behaviour cloning of every episode (AWR with beta 0: all weights 1), actor's mean
+//   bc-safe         the same on the episodes within the cost limit only
+struct Method {
+  std::string_view name, summary;
+  void (*apply)(AgentConfig&);
+};
+const std::vector<Method>& methods();
+// Throws std::invalid_argument listing the names.
+void apply_method(AgentConfig& config, std::string_view name);
 
 // Every field of AgentConfig, once: its name (the key of config.json and of --config files; the command
 // line's option is --name with '-' for '_'), an optional short alias for the command line, and its
