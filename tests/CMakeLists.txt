@@ -46,6 +46,12 @@ target_compile_definitions(tabular_theorem_checks PRIVATE GDCBF_SOURCE_DIR="${PR
 # The command line contract: exit codes and one-line errors.
 add_test(NAME cli_contract COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/cli/cli_test.sh $<TARGET_FILE:gdcbf>)
 
+# The results workflow on its smoke grid: through local Snakemake, and through a single-node Slurm the
+# test starts and stops (both need scripts/setup's snakemake, slurm-wlm and munge; the Slurm one root).
+add_test(NAME workflow_local COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/workflow_test.sh $<TARGET_FILE:gdcbf> ${PROJECT_SOURCE_DIR} local)
+add_test(NAME workflow_slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/workflow/workflow_test.sh $<TARGET_FILE:gdcbf> ${PROJECT_SOURCE_DIR} slurm)
+set_tests_properties(workflow_local workflow_slurm PROPERTIES PASS_REGULAR_EXPRESSION "workflow checks passed")
+
 # The teaching examples run and agree with what their READMEs say.
 if(GDCBF_BUILD_EXAMPLES)
   add_test(NAME example_corridor COMMAND example_corridor 12 0.9 1)

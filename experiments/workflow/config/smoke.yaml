@@ -1,0 +1,14 @@
+# A grid small enough for CI: two methods on the double integrator, clean and mislabelled data, one
+# seed, a few hundred steps. The same rules as the full table, only smaller.
+gdcbf: build/release/apps/gdcbf
+out: build/workflow-smoke
+tasks: [DoubleIntegrator]
+methods: [gdcbf-smooth, bc-safe]
+seeds: [1]
+corruption: [0, 0.5]
+episodes: 40
+steps: 200
+train_options: "--hidden 16,16 --batch-size 64 --metrics-every 100 --checkpoint-every 100"
+eval_episodes: 2
+eval_seeds: "1,2"
+report_options: "--no-plots"

@@ -1,0 +1,96 @@
+#!/usr/bin/env bash
+# The results workflow on its smoke grid, for real: `local` runs it with snakemake on this machine,
+# `slurm` starts a single-node Slurm (munge, slurmctld, slurmd on localhost), submits every job through
+# sbatch with the workflow's profile, and stops the daemons. Either way the report must list every
+# method at every corruption level, and a second run must find nothing to do.
+set -u
+gdcbf=$(realpath "$1") source_dir=$(realpath "$2") mode=$3
+work=$(mktemp -d)
+pids=()
+cleanup() {
+  for pid in "${pids[@]}"; do kill "$pid" 2>/dev/null; done
+  [[ -f "$work/slurm/slurmd.pid" ]] && kill "$(cat "$work/slurm/slurmd.pid")" 2>/dev/null
+  [[ -f "$work/slurm/slurmctld.pid" ]] && kill "$(cat "$work/slurm/slurmctld.pid")" 2>/dev/null
+  [[ -f "$work/munge/munged.pid" ]] && kill "$(cat "$work/munge/munged.pid")" 2>/dev/null
+  sleep 1
+  rm -rf "$work"
+}
+trap cleanup EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+command -v snakemake >/dev/null || fail "snakemake is not installed (scripts/setup installs it)"
+
+profile=()
+if [[ $mode == slurm ]]; then
+  for tool in munged slurmctld slurmd sbatch squeue; do command -v $tool >/dev/null || fail "$tool missing (scripts/setup)"; done
+  # munge: its own key and state, owned by the munge user, socket under $work.
+  chmod 755 "$work"
+  mkdir -p "$work/munge" && chown munge: "$work/munge" && chmod 711 "$work/munge"
+  sudo_munge() { runuser -u munge -- "$@"; }
+  sudo_munge /usr/sbin/mungekey -c -k "$work/munge/munge.key" 2>/dev/null || dd if=/dev/urandom of="$work/munge/munge.key" bs=1024 count=1 2>/dev/null
+  chown munge: "$work/munge/munge.key" && chmod 400 "$work/munge/munge.key"
+  sudo_munge munged --key-file="$work/munge/munge.key" --socket="$work/munge/munge.sock" \
+    --pid-file="$work/munge/munged.pid" --log-file="$work/munge/munged.log" --seed-file="$work/munge/munged.seed" ||
+    fail "munged did not start"
+  mkdir -p "$work/slurm/state" "$work/slurm/spool"
+  host=$(hostname -s)
+  memory=$(( $(awk '/MemTotal/ { print int($2 / 1024) }' /proc/meminfo) / 2 ))
+  cat >"$work/slurm/slurm.conf" <<CONF
+ClusterName=gdcbf-test
+SlurmctldHost=$host
+SlurmUser=root
+AuthType=auth/munge
+AuthInfo=socket=$work/munge/munge.sock
+CredType=cred/munge
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core_Memory
+StateSaveLocation=$work/slurm/state
+SlurmdSpoolDir=$work/slurm/spool
+SlurmctldPidFile=$work/slurm/slurmctld.pid
+SlurmdPidFile=$work/slurm/slurmd.pid
+SlurmctldLogFile=$work/slurm/slurmctld.log
+SlurmdLogFile=$work/slurm/slurmd.log
+SlurmctldPort=6917
+SlurmdPort=6918
+MinJobAge=3600
+ReturnToService=2
+NodeName=$host CPUs=2 RealMemory=$memory State=UNKNOWN
+PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP
+CONF
+  export SLURM_CONF=$work/slurm/slurm.conf
+  slurmctld -f "$SLURM_CONF" || fail "slurmctld did not start: $(cat "$work/slurm/slurmctld.log" 2>/dev/null | tail -3)"
+  slurmd -f "$SLURM_CONF" || fail "slurmd did not start: $(cat "$work/slurm/slurmd.log" 2>/dev/null | tail -3)"
+  for _ in $(seq 60); do sinfo -h -o %T 2>/dev/null | grep -q idle && break; sleep 1; done
+  sinfo -h -o %T | grep -q idle || fail "the Slurm node never became idle: $(sinfo 2>&1)"
+  echo "ok: single-node Slurm up ($(sinfo -h -o '%P %D %T'))"
+  # The profile names its status script relative to the repository root; this test runs elsewhere.
+  profile=(--profile "$source_dir/experiments/workflow/profiles/slurm"
+           --cluster-status "$source_dir/experiments/workflow/profiles/slurm/status.sh")
+else
+  profile=(--cores 2)
+fi
+
+run() {
+  (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" \
+    --configfile "$source_dir/experiments/workflow/config/smoke.yaml" \
+    --config gdcbf="$gdcbf" out="$work/out" "${profile[@]}" "$@")
+}
+run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke grid did not run"; }
+report=$work/out/report/report.md
+[[ -s $report ]] || fail "no report"
+for method in gdcbf-smooth bc-safe; do
+  [[ $(grep -c "^| $method |" "$report") -eq 2 ]] || { cat "$report"; fail "report lacks $method on clean and mislabelled data"; }
+done
+grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
+echo "ok: the smoke grid ran ($mode): $(grep -cE '^\| (gdcbf|bc)' "$report") method rows"
+if [[ $mode == slurm ]]; then
+  submitted=$(ls "$work"/*.slurm.log 2>/dev/null | wc -l)
+  [[ $submitted -ge 9 ]] || { ls "$work"; fail "expected every job through sbatch, found $submitted Slurm logs"; }
+  echo "ok: $submitted jobs went through sbatch"
+fi
+run >"$work/second.log" 2>&1 || fail "the second run failed"
+grep -q "Nothing to be done" "$work/second.log" || { tail -20 "$work/second.log"; fail "a second run redid work"; }
+echo "ok: a second run finds nothing to do"
+echo "workflow checks passed ($mode)"
