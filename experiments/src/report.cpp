@@ -111,6 +111,10 @@ Report write_report(const ReportOptions& args) {
     runs.push_back(run);
   }
   const std::vector<std::string> labels = method_labels(configs);
+  // Every evaluation on its own row (what results/ commits; the table above averages them).
+  std::ostringstream runs_csv;
+  runs_csv << "task,data,method,run,seed,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,"
+              "normalized_cost_std,safe,safe_set_iou\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const fs::path& run = runs[i];
     const std::string& method = labels[i];
@@ -123,6 +127,11 @@ Report write_report(const ReportOptions& args) {
     std::sort(evaluations_of_run.begin(), evaluations_of_run.end());
     for (const fs::path& file : evaluations_of_run) {
       const EvaluationRecord e = read_evaluation_json(file.string());
+      runs_csv << fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", csv_field(e.task),
+                              csv_field(fs::path(e.data).filename().string()), csv_field(method),
+                              csv_field(run.string()), configs[i].value("seed", std::uint64_t(0)), e.report.reward_mean,
+                              e.report.reward_std, e.report.cost_mean, e.report.cost_std, is_safe(e.report.cost_mean) ? 1 : 0,
+                              std::isnan(e.safe_set_iou) ? std::string() : fmt::format("{:.6g}", e.safe_set_iou));
       TaskData group{e.task, fs::path(e.data).filename().string()};
       Cell& cell = table[group][method];
       cell.reward.push_back(e.report.reward_mean);
@@ -200,6 +209,7 @@ Report write_report(const ReportOptions& args) {
   }
   tabular::write_file_atomically(args.out + "/report.md", [&](std::ostream& o) { o << md.str(); });
   tabular::write_file_atomically(args.out + "/report.csv", [&](std::ostream& o) { o << csv.str(); });
+  tabular::write_file_atomically(args.out + "/runs.csv", [&](std::ostream& o) { o << runs_csv.str(); });
   return {md.str(), csv.str(), pictures};
 }
 

@@ -247,7 +247,7 @@ TEST_CASE("bc-all clones the data's actions whatever their reward; AWR moves tow
   d.timeouts.assign(std::size_t(n), 0);
   const auto mean_action = [&](const std::string& method) {
     AgentConfig c = small_config();
-    c.batch_size = 256;
+    c.hidden = {16, 16};
     apply_method(c, method);
     const TrainingData t = prepare_training_data(d, c);
     Agent agent(c, 1, 1, t.r_min);

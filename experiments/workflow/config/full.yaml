@@ -2,7 +2,8 @@
 # 2-core machine finishes (2 x 64 networks, 1e5 steps, about 5 min a run on one core; the paper's
 # 2 x 256 at 5e5 steps would take about 25 times longer). Resumable: a re-run does what is missing.
 gdcbf: build/release/apps/gdcbf
-out: experiments/results/table1
+out: build/workflow-table1
+results: experiments/results/table1
 tasks: [DoubleIntegrator, PointGoal, BallCircle, CarCircle, BallRun, CarRun, CheetahVelocity, SwimmerVelocity]
 methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive]
 seeds: [1, 2, 3]

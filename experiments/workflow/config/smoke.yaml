@@ -2,6 +2,7 @@
 # seed, a few hundred steps. The same rules as the full table, only smaller.
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-smoke
+results: build/workflow-smoke/results
 tasks: [DoubleIntegrator]
 methods: [gdcbf-smooth, bc-safe]
 seeds: [1]
