@@ -4,6 +4,8 @@ cluster: "sbatch --parsable --job-name=gdcbf-{rule} --cpus-per-task={threads} --
 cluster-status: "experiments/workflow/profiles/slurm/status.sh"
 cluster-cancel: "scancel"
 jobs: 8
+# Rules that declare no memory or runtime of their own.
+default-resources: [mem_mb=1000, runtime=10]
 latency-wait: 30
 restart-times: 0
 printshellcmds: true
