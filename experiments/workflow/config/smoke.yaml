@@ -5,6 +5,8 @@ out: build/workflow-smoke
 results: build/workflow-smoke/results
 tasks: [DoubleIntegrator]
 methods: [gdcbf-smooth, bc-safe]
+variants:
+  base: ""
 seeds: [1]
 corruption: [0, 0.5]
 episodes: 40
