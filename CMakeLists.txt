@@ -38,6 +38,19 @@ function(gdcbf_precompile target)
   endif()
 endfunction()
 
+# gdcbf_add_library(NAME source...): the installed library gdcbf::NAME (target gdcbf_NAME) with its
+# public headers in include/ beside the calling CMakeLists.txt.
+function(gdcbf_add_library name)
+  add_library(gdcbf_${name} ${ARGN})
+  add_library(gdcbf::${name} ALIAS gdcbf_${name})
+  set_target_properties(gdcbf_${name} PROPERTIES EXPORT_NAME ${name} OUTPUT_NAME gdcbf_${name})
+  target_include_directories(gdcbf_${name} PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  install(TARGETS gdcbf_${name} EXPORT gdcbfTargets)
+  install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
+
 add_subdirectory(core)
 add_subdirectory(envs)
 add_subdirectory(tabular)

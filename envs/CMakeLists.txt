@@ -9,7 +9,7 @@ target_include_directories(gdcbf_envs_dynamics INTERFACE
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(gdcbf_envs_dynamics INTERFACE cxx_std_20)
 
-add_library(gdcbf_envs
+gdcbf_add_library(envs
   src/behaviour.cpp
   src/circle_run.cpp
   src/circle_run_behaviour.cpp
@@ -18,11 +18,6 @@ add_library(gdcbf_envs
   src/point_goal.cpp
   src/point_goal_behaviour.cpp
   src/registry.cpp)
-add_library(gdcbf::envs ALIAS gdcbf_envs)
-set_target_properties(gdcbf_envs PROPERTIES EXPORT_NAME envs OUTPUT_NAME gdcbf_envs)
-target_include_directories(gdcbf_envs PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_envs PUBLIC gdcbf::envs_dynamics Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 
 # The MuJoCo velocity tasks: on when MuJoCo (Debian's libmujoco-dev) is found. MuJoCo stays private:
@@ -45,5 +40,4 @@ else()
 endif()
 
 gdcbf_precompile(gdcbf_envs <Eigen/Core> <fmt/format.h>)
-install(TARGETS gdcbf_envs_dynamics gdcbf_envs EXPORT gdcbfTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS gdcbf_envs_dynamics EXPORT gdcbfTargets)

@@ -1,25 +1,19 @@
 # gdcbf::experiments: what runs the trainer on the tasks and compares it with the exact engine:
 # collection, corruption, the evaluation protocol, the learnt-vs-exact comparisons, finite models as
 # datasets, report aggregation and plots, and the gdcbf-eval/1 and gdcbf-audit/1 formats.
-add_library(gdcbf_experiments
+gdcbf_add_library(experiments
   src/audit_json.cpp
   src/check_report.cpp
   src/collect.cpp
   src/critics_sample.cpp
   src/corrupt.cpp
   src/double_integrator_safe_set.cpp
+  src/episode_streams.cpp
   src/evaluate.cpp
   src/evaluation_json.cpp
   src/model_dataset.cpp
   src/plots.cpp
   src/report.cpp)
-add_library(gdcbf::experiments ALIAS gdcbf_experiments)
-set_target_properties(gdcbf_experiments PROPERTIES EXPORT_NAME experiments OUTPUT_NAME gdcbf_experiments)
-target_include_directories(gdcbf_experiments PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
-install(TARGETS gdcbf_experiments EXPORT gdcbfTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

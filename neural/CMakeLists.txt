@@ -1,6 +1,6 @@
 # gdcbf::neural: the offline actor-critic trainer (Algorithm 1) on Eigen float32.
 find_package(HDF5 REQUIRED COMPONENTS CXX)
-add_library(gdcbf_neural
+gdcbf_add_library(neural
   src/agent.cpp
   src/agent_config.cpp
   src/batch_targets.cpp
@@ -10,11 +10,6 @@ add_library(gdcbf_neural
   src/mlp.cpp
   src/policy.cpp
   src/trainer.cpp)
-add_library(gdcbf::neural ALIAS gdcbf_neural)
-set_target_properties(gdcbf_neural PROPERTIES EXPORT_NAME neural OUTPUT_NAME gdcbf_neural)
-target_include_directories(gdcbf_neural PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:gdcbf_warnings>)
 # HDF5's C++ library and the C library under it (HDF5_LIBRARIES holds both for the CXX component).
@@ -24,5 +19,3 @@ target_compile_definitions(gdcbf_neural PRIVATE ${HDF5_DEFINITIONS})
 # results do not depend on the thread count (products see the same blocking on every thread).
 target_compile_definitions(gdcbf_neural PUBLIC EIGEN_DONT_PARALLELIZE)
 gdcbf_precompile(gdcbf_neural <fmt/format.h> <Eigen/Core>)
-install(TARGETS gdcbf_neural EXPORT gdcbfTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

@@ -1,5 +1,5 @@
 # gdcbf::tabular: exact iteration of the safety operator on finite stochastic MDPs.
-add_library(gdcbf_tabular
+gdcbf_add_library(tabular
   src/audit.cpp
   src/check_barrier.cpp
   src/check_context.cpp
@@ -27,17 +27,10 @@ add_library(gdcbf_tabular
   src/solve_pipeline.cpp
   src/value_iteration.cpp
   src/verify_model.cpp)
-add_library(gdcbf::tabular ALIAS gdcbf_tabular)
-set_target_properties(gdcbf_tabular PROPERTIES EXPORT_NAME tabular OUTPUT_NAME gdcbf_tabular)
-target_include_directories(gdcbf_tabular PUBLIC
-  $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(gdcbf_tabular
   PUBLIC gdcbf::core gdcbf::envs_dynamics OpenMP::OpenMP_CXX
   PRIVATE fmt::fmt nlohmann_json::nlohmann_json Boost::headers $<BUILD_INTERFACE:gdcbf_warnings>)
 gdcbf_precompile(gdcbf_tabular <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core> <vector> <string>)
-install(TARGETS gdcbf_tabular EXPORT gdcbfTargets)
-install(DIRECTORY include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
 # Large allocations on huge pages for the program and the benchmarks (src/huge_page_new.cpp): an object
 # library they link, not part of the installed engine.
