@@ -27,10 +27,7 @@ CheckContext::CheckContext(const Model& m, const BuiltinPsi& p, const VerifyOpti
     if (h > 0) h_unsafe = std::min(h_unsafe, h);
   }
   scale = h_max / (1.0 - std::min(gamma, 1.0 - 1e-9));
-  std::size_t successors = 1;
-  for (Index c = 0; c < model.num_choices(); ++c)
-    successors = std::max<std::size_t>(successors, model.end_transition(c) - model.first_transition(c));
-  rounding = application_rounding(h_max, scale, successors);
+  rounding = application_rounding(h_max, scale, model.max_successors());
   exact = compute_exact_safe_set(model);
   doomed_horizon = 0;
   for (auto steps : exact.choice_steps)

@@ -14,6 +14,12 @@ Index Model::state_of_choice(Index c) const {
   return static_cast<Index>(it - choice_begin.begin() - 1);
 }
 
+std::size_t Model::max_successors() const {
+  std::size_t most = 1;
+  for (Index c = 0; c < num_choices(); ++c) most = std::max<std::size_t>(most, end_transition(c) - first_transition(c));
+  return most;
+}
+
 std::size_t Model::memory_bytes() const {
   std::size_t bytes = 0;
   for (const auto& n : state_names) bytes += sizeof(n) + n.capacity();

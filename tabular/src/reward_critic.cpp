@@ -2,9 +2,7 @@
 
 #include "gdcbf/core/error_bound.hpp"
 #include "gdcbf/core/targets.hpp"
-#include "gdcbf/tabular/input_error.hpp"
-
-#include <fmt/format.h>
+#include "gdcbf/tabular/value_iteration.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -52,13 +50,12 @@ RewardSolution iterate(const Model& m, double gamma, double term_scale, const Re
   }
   // One application combines a reward (or Eq. 12's floor r_min/(1-g) - Q_h, at most |r_min|/(1-g) +
   // |Q_h| in size) with an expectation over a choice's successors.
+  // Choices outside the allowed set hold -infinity: the scale is that of the finite values.
   double q_max = 0;
-  std::size_t terms = 1;
   for (double q : r.q)
     if (std::isfinite(q)) q_max = std::max(q_max, std::abs(q));
-  for (Index c = 0; c < m.num_choices(); ++c) terms = std::max<std::size_t>(terms, m.end_transition(c) - m.first_transition(c));
   r.error_bound = fixed_point_error_bound(gamma, r.residual, r.iterations,
-                                          application_rounding(term_scale, q_max + r.residual, terms));
+                                          application_rounding(term_scale, q_max + r.residual, m.max_successors()));
   return r;
 }
 
@@ -66,35 +63,23 @@ RewardSolution iterate(const Model& m, double gamma, double term_scale, const Re
 
 double minimum_reward(const Model& m) { return *std::min_element(m.reward.begin(), m.reward.end()); }
 
-namespace {
-
-double max_abs(std::span<const double> values) {
-  double m = 0;
-  for (double x : values) m = std::max(m, std::abs(x));
-  return m;
-}
-
-}  // namespace
-
 RewardSolution solve_reward_critic(const Model& m, RewardTarget kind, std::span<const double> q_h,
                                    const RewardOptions& options) {
   const RewardTargets targets{m.gamma, minimum_reward(m)};
   const auto all = [](Index) { return true; };
-  const double r_scale = max_abs(m.reward);
+  const double r_scale = max_magnitude(m.reward);
   if (kind != RewardTarget::safety_aware)
     return iterate(m, m.gamma, r_scale, options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); }, all);
-  if (q_h.size() != m.num_choices())
-    throw InputError("reward critic", "q_h",
-                     fmt::format("has {} values, the model {} choices (one value per choice)", q_h.size(), m.num_choices()));
+  check_per_choice(m, q_h.size(), "reward critic", "q_h");
   // Eq. 12: once Q_h(s,a) > 0 the target no longer depends on V_r, so no reward flows through it.
-  return iterate(m, m.gamma, r_scale + std::abs(targets.value_floor()) + max_abs(q_h), options,
+  return iterate(m, m.gamma, r_scale + std::abs(targets.value_floor()) + max_magnitude(q_h), options,
                  [&](Index c, double ev) { return targets.safety_aware(m.reward[c], ev, q_h[c]); }, all);
 }
 
 RewardSolution solve_safe_reward(const Model& m, const ExactSafeSet& safe, const RewardOptions& options) {
   const RewardTargets targets{m.gamma, minimum_reward(m)};
   return iterate(
-      m, m.gamma, max_abs(m.reward), options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); },
+      m, m.gamma, max_magnitude(m.reward), options, [&](Index c, double ev) { return targets.standard(m.reward[c], ev); },
       [&](Index c) { return safe.safe_choice[c] != 0; });
 }
 

@@ -17,7 +17,7 @@ std::vector<double> gather(const std::vector<double>& values, const std::vector<
 PipelineResult solve_model(const Model& model, const BuiltinPsi& psi, const PipelineOptions& pipeline,
                            SolveOptions options) {
   PipelineResult result;
-  if (pipeline.q0) check_start_values(model, pipeline.q0);
+  if (pipeline.q0) check_per_choice(model, pipeline.q0->size(), "solve", "q0");
   if (pipeline.dataset) result.restricted = restrict_to_dataset(model, *pipeline.dataset);
   const Model& unordered = result.restricted ? result.restricted->model : model;
   // Another state order only moves values in memory; the answer is mapped back below.

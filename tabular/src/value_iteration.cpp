@@ -10,20 +10,15 @@
 namespace gdcbf::tabular {
 
 double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual) {
-  double h_max = 0, q_max = 0;
-  for (double h : m.h) h_max = std::max(h_max, std::abs(h));
-  for (double x : q) q_max = std::max(q_max, std::abs(x));
-  std::size_t terms = 1;
-  if (aggregation.kind != Aggregation::Kind::max)
-    for (Index c = 0; c < m.num_choices(); ++c) terms = std::max<std::size_t>(terms, m.end_transition(c) - m.first_transition(c));
+  const std::size_t terms = aggregation.kind == Aggregation::Kind::max ? 1 : m.max_successors();
   // The sweep read Q_{k-1}, which is within the residual of the Q it wrote.
-  return application_rounding(h_max, q_max + (std::isfinite(residual) ? residual : 0.0), terms);
+  return application_rounding(max_magnitude(m.h), max_magnitude(q) + (std::isfinite(residual) ? residual : 0.0), terms);
 }
 
-void check_start_values(const Model& m, const std::optional<std::vector<double>>& q0) {
-  if (q0 && q0->size() != m.num_choices())
-    throw InputError("solve", "q0",
-                     fmt::format("has {} values, the model {} choices (one value per choice)", q0->size(), m.num_choices()));
+void check_per_choice(const Model& m, std::size_t values, const std::string& source, const std::string& position) {
+  if (values != m.num_choices())
+    throw InputError(source, position,
+                     fmt::format("has {} values, the model {} choices (one value per choice)", values, m.num_choices()));
 }
 
 }  // namespace gdcbf::tabular

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <span>
 
 namespace gdcbf {
 
@@ -39,6 +40,13 @@ inline double iteration_limit_error_bound(double modulus, double residual, std::
 // grows with their number. The factor 8 leaves room for the statistic's own solve.
 inline double application_rounding(double max_abs_h, double max_abs_value, std::size_t terms = 1) {
   return 8.0 * double(3 + terms) * std::numeric_limits<double>::epsilon() * (max_abs_h + max_abs_value);
+}
+
+// The largest magnitude of a set of values: the scale application_rounding needs.
+inline double max_magnitude(std::span<const double> values) {
+  double most = 0;
+  for (double x : values) most = std::max(most, std::abs(x));
+  return most;
 }
 
 // The sign of a computed Q is the sign of Q* when |Q| exceeds the bound (which includes rounding).

@@ -38,6 +38,7 @@ struct Model {
   std::size_t num_states() const { return initial.size(); }
   std::size_t num_choices() const { return h.size(); }
   std::size_t num_transitions() const { return successor.size(); }
+  std::size_t max_successors() const;  // the most successors any choice has (at least 1)
 
   Index first_choice(Index s) const { return choice_begin[s]; }
   Index end_choice(Index s) const { return choice_begin[s + 1]; }

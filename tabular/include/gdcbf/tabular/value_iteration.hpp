@@ -19,6 +19,7 @@
 #include <cstddef>
 #include <functional>
 #include <optional>
+#include <string>
 #include <variant>
 #include <vector>
 
@@ -136,12 +137,13 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
 // it combined, and for the aggregated operators the most successors a choice has.
 double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual);
 
-// Throws InputError naming both sizes unless a warm start has one value per choice.
-void check_start_values(const Model& m, const std::optional<std::vector<double>>& q0);
+// Throws InputError "source: position: has N values, the model M choices" unless `values` holds one
+// value per choice (a warm start, a safety critic handed to the reward critic).
+void check_per_choice(const Model& m, std::size_t values, const std::string& source, const std::string& position);
 
 template <MixingFunction P>
 Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
-  check_start_values(m, options.q0);
+  if (options.q0) check_per_choice(m, options.q0->size(), "solve", "q0");
   Solution result;
   result.q = options.q0 ? *options.q0 : m.h;
   result.v.resize(m.num_states());
