@@ -1,5 +1,6 @@
 #include "gdcbf/experiments/collect.hpp"
 
+#include "gdcbf/experiments/episode_streams.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -14,13 +15,6 @@ namespace gdcbf::experiments {
 using namespace gdcbf::envs;
 using namespace gdcbf::neural;
 namespace {
-
-std::uint64_t mix_seed(std::uint64_t seed, std::uint64_t episode, std::uint64_t stream) {
-  std::seed_seq seq{std::uint32_t(seed), std::uint32_t(seed >> 32), std::uint32_t(episode), std::uint32_t(episode >> 32),
-                    std::uint32_t(stream)};
-  std::mt19937_64 rng(seq);
-  return rng();
-}
 
 struct EpisodeData {
   std::vector<State> s, a, s_next;
@@ -72,14 +66,15 @@ Dataset collect(const CollectOptions& o) {
   for (std::ptrdiff_t e = 0; e < std::ptrdiff_t(o.episodes); ++e) {
     if (stop.load()) continue;
     std::unique_ptr<Task> task = make_task(o.task);
-    std::mt19937_64 rng(mix_seed(o.seed, std::uint64_t(e), 1));
+    const EpisodeStreams streams = episode_streams(o.seed, std::uint64_t(e));
+    std::mt19937_64 rng(streams.policy_seed);
     const double risk = std::uniform_real_distribution<double>(o.mix.risk_low, o.mix.risk_high)(rng);
     const double noise = std::uniform_real_distribution<double>(o.mix.noise_low, o.mix.noise_high)(rng) *
                          (task->action_high() - task->action_low()) / 2;
     const double explore = std::uniform_real_distribution<double>(o.mix.explore_low, o.mix.explore_high)(rng);
     std::unique_ptr<BehaviourPolicy> policy = make_behaviour(*task, risk, noise);
     EpisodeData& d = episodes[std::size_t(e)];
-    State s = task->reset(mix_seed(o.seed, std::uint64_t(e), 0));
+    State s = task->reset(streams.task_seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0), action_range(task->action_low(), task->action_high());
     // Bursts of mean length 5 steps started with probability q after a policy step cover a share
     // q 5 / (1 + q 5) of the steps; q is chosen so that this share is `explore`.

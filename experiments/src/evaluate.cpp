@@ -18,16 +18,6 @@ std::pair<double, double> mean_and_std(const std::vector<double>& x) {
   return {mean, x.size() > 1 ? std::sqrt(var / double(x.size())) : 0.0};
 }
 
-EpisodeStreams episode_streams(std::uint64_t evaluation_seed, std::uint64_t episode) {
-  const auto draw = [&](std::uint32_t stream) {
-    std::seed_seq seq{std::uint32_t(evaluation_seed), std::uint32_t(evaluation_seed >> 32), std::uint32_t(episode),
-                      std::uint32_t(episode >> 32), stream};
-    std::mt19937_64 rng(seq);
-    return rng();
-  };
-  return {draw(0), draw(1)};
-}
-
 EvaluationReport evaluate(Policy& policy, Task& task, ActionRule rule, std::size_t episodes,
                           const std::vector<std::uint64_t>& seeds, double return_low, double return_high) {
   if (!(return_high > return_low))

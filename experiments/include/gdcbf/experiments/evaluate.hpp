@@ -10,6 +10,7 @@
 
 #include "gdcbf/neural/policy.hpp"
 #include "gdcbf/envs/task.hpp"
+#include "gdcbf/experiments/episode_streams.hpp"
 
 #include <cstdint>
 #include <utility>
@@ -23,12 +24,6 @@ using neural::Policy;
 
 // The safety rule of every table: a mean normalised cost within the cost limit.
 inline bool is_safe(double normalized_cost_mean) { return normalized_cost_mean <= 1.0; }
-
-// The two independent streams of one episode: the task's reset seed and the policy's sampling seed.
-struct EpisodeStreams {
-  std::uint64_t task_seed = 0, policy_seed = 0;
-};
-EpisodeStreams episode_streams(std::uint64_t evaluation_seed, std::uint64_t episode);
 
 struct EpisodeScore {
   std::uint64_t seed = 0;  // the task seed the episode was reset with
