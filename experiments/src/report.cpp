@@ -160,7 +160,7 @@ Report write_report(const ReportOptions& args) {
     }
     if (args.scatter_pairs > 0 && fs::exists(run / "checkpoint.h5")) {
       const fs::path csv = fs::path(args.out) / (name + "-critics.csv"), png = fs::path(args.out) / (name + "-critics.png");
-      sample_critics(run.string(), "", csv.string(), args.scatter_pairs, 1);
+      sample_critics(run.string(), CriticsRequest{.data_path = "", .pairs = args.scatter_pairs, .seed = 1, .episode = std::nullopt}, csv.string());
       plot_critics_scatter(csv.string(), png.string(), name + ": critics on dataset pairs; the safe set is Q_h <= 0");
       pictures.push_back(png.string());
     }

@@ -133,7 +133,7 @@ Agent::Agent(const AgentConfig& config, int observations, int actions, double r_
   psi_ = config.public_code_psi ? make_public_code_psi(config.psi, config.gamma) : make_builtin_psi(config.psi, config.gamma);
   adam_ = {config.learning_rate, 0.9, 0.999, 1e-8, config.weight_decay, config.max_gradient_norm};
   for (FloatArray* a : {&v_h_next_, &v_r_next_, &y_h_, &y_r_, &qh_max_, &qr_min_, &qh_target_max_, &qr_target_min_,
-                        &weight_, &actor_weight_})
+                        &v_r_mask_, &actor_weight_})
     a->resize(batch);
 }
 
@@ -161,6 +161,18 @@ template <class L>
 double regress(const L& loss, const FloatArray& u, Eigen::Index n, FloatMatrix& d_out) {
   d_out.leftCols(n) = (loss.derivative(u) * (-1.0f / float(n))).matrix().transpose();
   return double(loss.value(u).mean());
+}
+
+// The same over the pairs where mask is 1 (the mean over them; no gradient where there are none).
+template <class L>
+double regress_where(const L& loss, const FloatArray& u, const FloatArray& mask, Eigen::Index n, FloatMatrix& d_out) {
+  const float count = mask.head(n).sum();
+  if (count == 0) {
+    d_out.leftCols(n).setZero();
+    return 0;
+  }
+  d_out.leftCols(n) = (mask * loss.derivative(u) * (-1.0f / count)).matrix().transpose();
+  return double((mask * loss.value(u)).sum() / count);
 }
 
 double regress_qh(const AgentConfig& c, const FloatArray& u, Eigen::Index n, FloatMatrix& d_out) {
@@ -222,7 +234,8 @@ void Agent::update_task(int task, const Minibatch& b) {
     finish(vh_);
   } else if (task == 2 * e + 1) {  // V_r: expectile tau_r of the targets' min Q_r (step 5)
     vr_.residual.head(n) = qr_target_min_.head(n) - vr_.output.head(n);
-    vr_.loss = regress(ExpectileLoss{config_.tau_r}, vr_.residual, n, vr_.d_out);
+    vr_.loss = config_.v_r_safe_only ? regress_where(ExpectileLoss{config_.tau_r}, vr_.residual, v_r_mask_, n, vr_.d_out)
+                                     : regress(ExpectileLoss{config_.tau_r}, vr_.residual, n, vr_.d_out);
     finish(vr_);
   } else {  // actor: AWR (step 6)
     actor_gradient_.setZero();
@@ -255,6 +268,9 @@ StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
   // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
   safety_targets(psi_, config_.cost_scale, b.c, v_h_next_, b.not_done, y_h_);
   reward_targets(config_.reward_target, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
+  // Eq. 12's floor r_min/(1-g) - Q_h is of the size of a whole return: through V_r's expectile even a
+  // small share of unsafe pairs drags the safe targets towards it (docs/results.md, CarCircle).
+  if (config_.v_r_safe_only) v_r_mask_.head(n) = (qh_max_.head(n) <= 0.0f).cast<float>();
   actor_weight_.head(n) = (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
 
 #pragma omp parallel for schedule(static, 1)
@@ -305,6 +321,12 @@ void Agent::reward_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<Flo
     const auto out = qr_[k].net.forward(sa).row(0).transpose();
     q_r = k == 0 ? FloatVector(out) : FloatVector(q_r.cwiseMin(out));
   }
+}
+
+void Agent::state_values(const Eigen::Ref<const FloatMatrix>& s, Eigen::Ref<FloatVector> v_h,
+                         Eigen::Ref<FloatVector> v_r) {
+  v_h = vh_.net.forward(s).row(0).transpose();
+  v_r = vr_.net.forward(s).row(0).transpose();
 }
 
 template <class Self, class F>

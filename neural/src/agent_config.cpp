@@ -106,6 +106,8 @@ const std::vector<Field>& fields() {
       {{"reward_target", "", "safety-aware (Eq. 12), standard (IQL), extraction-only (FISOR-style)"}, &C::reward_target},
       {{"r_min", "", "Eq. 12's r_min (nan: the dataset's smallest reward)"}, &C::r_min},
       {{"tau_r", "", "Expectile of V_r, in [0, 1]"}, &C::tau_r},
+      {{"v_r_safe_only", "", "V_r learns from pairs with Q_h <= 0 only (keeps Eq. 12's floor out of safe targets)", true},
+       &C::v_r_safe_only},
       {{"beta", "", "AWR temperature"}, &C::beta},
       {{"max_weight", "", "AWR weight clip"}, &C::max_weight},
       {{"safe_episodes_only", "", "Learn only from episodes within the dataset's cost limit (BC-Safe)", true},
@@ -210,6 +212,15 @@ const std::vector<Method>& methods() {
       {"gdcbf-maximum", "Algorithm 1, Eq. 12, Maximum", [](AgentConfig& c) { c.psi = PsiKind::maximum; }},
       {"gdcbf-smooth", "Algorithm 1, Eq. 12, Smooth", [](AgentConfig& c) { c.psi = PsiKind::smooth; }},
       {"gdcbf-additive", "Algorithm 1, Eq. 12, Additive", [](AgentConfig& c) { c.psi = PsiKind::additive; }},
+      // Eq. 12 with the dataset's r_min puts the floor a whole worst-case return below the safe values,
+      // and bootstrapping spreads it over the safe set (docs/results.md, CarCircle); Table 5's r_min
+      // puts it just below zero. The actor then carries the safety, so its mean acts.
+      {"gdcbf-smooth-table5", "Algorithm 1, Smooth, Eq. 12 with Table 5's r_min = -1e-3, actor's mean",
+       [](AgentConfig& c) {
+         c.psi = PsiKind::smooth;
+         c.r_min = -1e-3;
+         c.action_rule = ActionRule::mean;
+       }},
       {"iql", "standard reward target, actor's mean",
        [](AgentConfig& c) {
          c.reward_target = RewardTargetMode::standard;

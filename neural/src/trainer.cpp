@@ -107,6 +107,7 @@ TrainResult train(const TrainOptions& o) {
   std::ofstream metrics(run_metrics_path(o.run_dir), std::ios::app);
   Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
   TrainResult result;
+  if (o.resume) result.resumed_from = agent.steps();
   const auto save = [&] { write_checkpoint(make_checkpoint(agent, config, training, rng, data_path), checkpoint_path); };
   while (agent.steps() < o.steps) {
     sample_minibatch(training, rng, batch);

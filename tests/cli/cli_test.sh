@@ -182,6 +182,11 @@ expect 1 "a configuration out of range" -- "$gdcbf" train --data "$work/grid.h5"
 expect_stderr "tau_h" "range error names the field"
 expect 0 "critics of a run" -- "$gdcbf" critics "$work/run" --pairs 200
 [[ -f "$work/run/critics.png" && $(wc -l <"$work/run/critics.csv") -eq 201 ]] || { echo "FAIL: critics files"; failures=$((failures + 1)); }
+expect 0 "critics along one episode" -- "$gdcbf" critics "$work/run" --episode 0 --no-plot -o "$work/episode0"
+[[ $(head -1 "$work/episode0.csv") == "q_h,q_r,cost,reward,v_h,v_r,index" && $(sed -n 2p "$work/episode0.csv" | cut -d, -f7) == 0 ]] ||
+  { echo "FAIL: critics --episode columns or order"; failures=$((failures + 1)); }
+expect 1 "critics of an episode past the last" -- "$gdcbf" critics "$work/run" --episode 100000 --no-plot -o "$work/none"
+expect_stderr "episode 100000 asked for, the dataset has" "the episode error names the count"
 expect 2 "train without --data" -- "$gdcbf" train -o "$work/none"
 expect 2 "train with an unknown loss" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --qh-loss l3
 expect 1 "resume without a checkpoint" -- "$gdcbf" train -o "$work/empty-run" --resume

@@ -9,6 +9,7 @@
 #include "gdcbf/neural/trainer.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
+#include "gdcbf/tabular/model_builder.hpp"
 
 #include <doctest/doctest.h>
 #include <omp.h>
@@ -277,6 +278,12 @@ TEST_CASE("methods are named bundles of settings, recorded in the configuration"
   AgentConfig iql;
   apply_method(iql, "iql");
   CHECK(iql.reward_target == RewardTargetMode::standard);
+  AgentConfig table5;
+  apply_method(table5, "gdcbf-smooth-table5");
+  CHECK(table5.r_min == -1e-3);
+  CHECK(table5.psi == PsiKind::smooth);
+  CHECK(table5.reward_target == RewardTargetMode::safety_aware);
+  CHECK(config_from_json(config_to_json(table5)).r_min == -1e-3);
   CHECK_THROWS_WITH_AS(apply_method(c, "bc"), doctest::Contains("unknown method 'bc' (gdcbf-maximum"), std::invalid_argument);
 }
 
@@ -302,4 +309,52 @@ TEST_CASE("bc-safe keeps exactly the episodes within the dataset's cost limit") 
   d.attributes["cost_limit"] = "0.5";
   d.costs.head(3).setConstant(1.0f);
   CHECK_THROWS_WITH_AS(prepare_training_data(d, c), doctest::Contains("no episode within the cost limit"), InputError);
+}
+
+// s0 -a_s (r 1)-> s0 (safe loop);  s0 -a_u (r 1)-> doom (stay: r 0, cost 1); gamma 0.9, Smooth, r_min 0.
+// Exactly (V_h the min over actions): Q_h(s0, a_u) = 0.1 (-1) + 0.9 (1) = 0.8, so Eq. 12 gives a_u the floor F = 0 - 0.8. With V_r
+// the tau-expectile of Q_r over both data actions (half each), V = tau (1 + g V) + (1 - tau) F, so
+// V_r(s0) = (0.75 - 0.2) / (1 - 0.675) = 1.69 instead of the safe loop's 1 / (1 - g) = 10: the floor leaks
+// into the safe pair's target. With V_r learnt on the pairs with Q_h <= 0 only, V_r(s0) = 10.
+TEST_CASE("Eq. 12's floor leaks into safe targets through V_r's expectile unless V_r learns from safe pairs only") {
+  tabular::ModelBuilder b("floor-leak", 0.9);
+  b.add_state("s0", true);
+  b.add_choice("a_s", 1.0, 0.0);
+  b.add_successor(0, 1.0);
+  b.add_choice("a_u", 1.0, 0.0);
+  b.add_successor(1, 1.0);
+  b.add_state("doom");
+  b.add_choice("stay", 0.0, 1.0);
+  b.add_successor(1, 1.0);
+  const tabular::Model m = b.finish("floor-leak");
+  const Dataset data = experiments::dataset_of_model(m, 64, 1);
+  const auto v_r_of_s0 = [&](bool safe_only, double& q_r_safe) {
+    AgentConfig c = small_config();
+    c.psi = PsiKind::smooth;
+    c.tau_h = 0.02;  // V_h near the min over the two actions (at 0.15 the same leak makes a_s unsafe)
+    c.v_r_safe_only = safe_only;
+    const TrainingData t = prepare_training_data(data, c);
+    Agent agent(c, data.observation_size(), data.action_size(), t.r_min);
+    agent.initialize();
+    std::mt19937_64 rng(5);
+    Minibatch batch(data.observation_size(), data.action_size(), c.batch_size);
+    for (int i = 0; i < 6000; ++i) {
+      sample_minibatch(t, rng, batch);
+      agent.train_step(batch, false);
+    }
+    const FloatMatrix sa = pairs_of(m);
+    FloatVector q_r(sa.cols()), v_h(1), v_r(1);
+    agent.reward_value(sa, q_r);
+    agent.state_values(sa.topLeftCorner(m.num_states(), 1), v_h, v_r);
+    q_r_safe = q_r(0);
+    return double(v_r(0));
+  };
+  double q_all = 0, q_safe = 0;
+  const double all = v_r_of_s0(false, q_all), safe = v_r_of_s0(true, q_safe);
+  INFO("V_r(s0): over every pair " << all << " (exact 1.69), over safe pairs " << safe << " (exact 10); Q_r(s0, a_s) "
+                                   << q_all << " and " << q_safe);
+  // Tolerances: the fit of the fixed point, and 6000 steps of soft target updates reach about 95 % of 10.
+  CHECK(std::abs(all - 1.69) < 0.3);
+  CHECK(std::abs(safe - 10.0) < 1.0);
+  CHECK(std::abs(q_safe - 10.0) < 1.0);
 }

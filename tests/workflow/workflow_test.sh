@@ -2,7 +2,8 @@
 # The results workflow on its smoke grid, for real: `local` runs it with snakemake on this machine,
 # `slurm` starts a single-node Slurm (munge, slurmctld, slurmd on localhost), submits every job through
 # sbatch with the workflow's profile, and stops the daemons. Either way the report must list every
-# method at every corruption level, and a second run must find nothing to do.
+# method at every corruption level, a second run must find nothing to do, and a stopped training job
+# resumes from its checkpoint.
 set -u
 gdcbf=$(realpath "$1") source_dir=$(realpath "$2") mode=$3
 work=$(mktemp -d)
@@ -94,4 +95,13 @@ fi
 run >"$work/second.log" 2>&1 || fail "the second run failed"
 grep -q "Nothing to be done" "$work/second.log" || { tail -20 "$work/second.log"; fail "a second run redid work"; }
 echo "ok: a second run finds nothing to do"
+# A workflow stopped while training after the job's last checkpoint: the marker and everything after it
+# are missing, the checkpoint is there; the re-run must resume from it rather than start again.
+stopped=$work/out/runs/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
+rm -rf "$stopped/trained" "$stopped/eval.json" "$work/out/report" "$work/results"
+run >"$work/third.log" 2>&1 || { tail -20 "$work/third.log"; fail "the re-run after a stopped job failed"; }
+grep -q "resumed from step 200" "$work/out/logs/train-DoubleIntegrator-0-gdcbf-smooth-base-1.log" ||
+  fail "the stopped job did not resume: $(tail -2 "$work/out/logs/train-DoubleIntegrator-0-gdcbf-smooth-base-1.log")"
+[[ -s "$stopped/eval.json" ]] || fail "the resumed run was not evaluated"
+echo "ok: a stopped training job resumes from its checkpoint"
 echo "workflow checks passed ($mode)"

@@ -78,6 +78,8 @@ class Agent {
   // Evaluation on n <= batch_size columns: Q_h = the ensemble's max (cautious), Q_r = its min.
   void safety_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<FloatVector> q_h);
   void reward_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<FloatVector> q_r);
+  // V_h and V_r of n <= batch_size observations (diagnostics: what the targets bootstrap from).
+  void state_values(const Eigen::Ref<const FloatMatrix>& s, Eigen::Ref<FloatVector> v_h, Eigen::Ref<FloatVector> v_r);
   GaussianActor<float>& actor() { return actor_; }
 
   const AgentConfig& config() const { return config_; }
@@ -109,7 +111,8 @@ class Agent {
 
   // Per-step buffers, batch long.
   std::vector<FloatArray> qh_target_out_, qr_target_out_;
-  FloatArray v_h_next_, v_r_next_, y_h_, y_r_, qh_max_, qr_min_, qh_target_max_, qr_target_min_, weight_;
+  FloatArray v_h_next_, v_r_next_, y_h_, y_r_, qh_max_, qr_min_, qh_target_max_, qr_target_min_;
+  FloatArray v_r_mask_;  // 1 where V_r learns (every pair, or those with Q_h <= 0)
   FloatArray actor_weight_;
   double actor_loss_ = 0, actor_norm_ = 0;
 

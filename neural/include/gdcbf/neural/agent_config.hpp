@@ -50,6 +50,7 @@ struct AgentConfig {
   RewardTargetMode reward_target = RewardTargetMode::safety_aware;
   double r_min = NAN;         // Eq. 12's r_min; NaN: the dataset's smallest reward
   double tau_r = 0.75;        // V_r: expectile of the ensemble's min Q_r
+  bool v_r_safe_only = false; // V_r learns from the pairs with Q_h <= 0 only: the value of the best safe action
   double beta = 3.0;          // AWR temperature
   double max_weight = 100.0;  // AWR weight clip
 
@@ -79,6 +80,8 @@ ActionRule parse_action_rule(std::string_view text);
 // The methods a results table compares, each a named bundle of settings on top of the preset (the
 // command line and --config files still override single fields):
 //   gdcbf-maximum, gdcbf-smooth, gdcbf-additive  Algorithm 1 with Eq. 12 and that mixing function
+//   gdcbf-smooth-table5  Smooth with Table 5's r_min = -1e-3 instead of the dataset's smallest reward,
+//                   the actor's mean acting
 //   iql             the standard reward target (reward leaks through unsafe transitions), actor's mean
 //   extraction-only the standard target, the safety critic only choosing actions (FISOR-style)
 //   bc-all          behaviour cloning of every episode (AWR with beta 0: all weights 1), actor's mean

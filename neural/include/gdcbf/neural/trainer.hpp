@@ -32,6 +32,7 @@ struct TrainOptions {
 
 struct TrainResult {
   std::int64_t steps_done = 0;
+  std::int64_t resumed_from = -1;  // the checkpoint's step when resumed, else -1
   bool interrupted = false;
   double seconds = 0;
   StepMetrics last;
