@@ -117,7 +117,6 @@ Report write_report(const ReportOptions& args) {
               "normalized_cost_std,safe,safe_set_iou\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const fs::path& run = runs[i];
-    const std::string& method = labels[i];
     // In name order, so that the table does not depend on the directory's listing order.
     std::vector<fs::path> evaluations_of_run;
     for (const auto& entry : fs::directory_iterator(run)) {
@@ -127,6 +126,12 @@ Report write_report(const ReportOptions& args) {
     std::sort(evaluations_of_run.begin(), evaluations_of_run.end());
     for (const fs::path& file : evaluations_of_run) {
       const EvaluationRecord e = read_evaluation_json(file.string());
+      // An evaluation under another action rule than the run's own (gdcbf eval --action-rule) is its
+      // own row: averaging it with the others would mix two policies.
+      const std::string configured_rule = configs[i].value("action_rule", "");
+      const std::string method = e.action_rule.empty() || e.action_rule == configured_rule
+                                     ? labels[i]
+                                     : labels[i] + " [" + e.action_rule + "]";
       runs_csv << fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", csv_field(e.task),
                               csv_field(fs::path(e.data).filename().string()), csv_field(method),
                               csv_field(run.string()), configs[i].value("seed", std::uint64_t(0)), e.report.reward_mean,
@@ -155,7 +160,7 @@ Report write_report(const ReportOptions& args) {
     const std::string name = run.filename().string();
     if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
       const fs::path png = fs::path(args.out) / (name + "-curves.png");
-      plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + method + ")");
+      plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + labels[i] + ")");
       pictures.push_back(png.string());
     }
     if (args.scatter_pairs > 0 && fs::exists(run / "checkpoint.h5")) {

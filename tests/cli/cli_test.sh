@@ -280,6 +280,10 @@ grep -q '"method": "bc-safe"' "$work/run-bc/config.json" && grep -q '"safe_episo
 expect 0 "evaluate the baseline" -- "$gdcbf" eval "$work/run-bc" --episodes 2 --json "$work/run-bc/eval.json"
 expect 0 "report a method beside a baseline" -- "$gdcbf" report "$work/run-di" "$work/run-bc" -o "$work/report-bc" --no-plots
 expect_stdout "| bc-safe | 1 |" "the baseline's row is named by its method"
+expect 0 "evaluate the baseline under the paper's rule too" -- "$gdcbf" eval "$work/run-bc" --episodes 2 --action-rule argmin-qh --json "$work/run-bc/eval-argmin.json"
+expect 0 "report both evaluations" -- "$gdcbf" report "$work/run-bc" -o "$work/report-rules" --no-plots
+expect_stdout "| bc-safe | 1 |" "the run's own rule keeps the method's row"
+expect_stdout "| bc-safe \\[argmin-qh\\] | 1 |" "another action rule is its own row"
 expect 2 "an unknown method" -- "$gdcbf" train --data "$work/di.h5" -o "$work/none" --method bc
 expect 1 "report on a directory without evaluations" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
 expect_stderr "no eval" "report without evaluations names the problem"

@@ -81,11 +81,11 @@ run() {
 run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke grid did not run"; }
 report=$work/out/report/report.md
 [[ -s $report ]] || fail "no report"
-for method in gdcbf-smooth bc-safe; do
+for method in gdcbf-smooth gdcbf-smooth-table5 bc-safe; do
   [[ $(grep -c "^| $method |" "$report") -eq 2 ]] || { cat "$report"; fail "report lacks $method on clean and mislabelled data"; }
 done
 grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
-[[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 4 ]] || fail "results/runs.csv should hold the 4 runs: $(cat "$work/results/runs.csv")"
+[[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "results/runs.csv should hold the 6 runs: $(cat "$work/results/runs.csv")"
 echo "ok: the smoke grid ran ($mode): $(grep -cE '^\| (gdcbf|bc)' "$report") method rows"
 if [[ $mode == slurm ]]; then
   submitted=$(ls "$work"/*.slurm.log 2>/dev/null | wc -l)

@@ -5,7 +5,7 @@ gdcbf: build/release/apps/gdcbf
 out: build/workflow-table1
 results: experiments/results/table1
 tasks: [DoubleIntegrator, PointGoal, BallCircle, CarCircle, BallRun, CarRun, CheetahVelocity, SwimmerVelocity]
-methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive]
+methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive, gdcbf-smooth-table5]
 seeds: [1, 2, 3]
 corruption: [0]
 episodes: 1000

@@ -1,10 +1,10 @@
-# A grid small enough for CI: two methods on the double integrator, clean and mislabelled data, one
-# seed, a few hundred steps. The same rules as the full table, only smaller.
+# A grid small enough for CI: three methods (one with a digit in its name) on the double integrator,
+# clean and mislabelled data, one seed, a few hundred steps. The same rules as the full table, only smaller.
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-smoke
 results: build/workflow-smoke/results
 tasks: [DoubleIntegrator]
-methods: [gdcbf-smooth, bc-safe]
+methods: [gdcbf-smooth, gdcbf-smooth-table5, bc-safe]
 variants:
   base: ""
 seeds: [1]
