@@ -1,12 +1,14 @@
 # The Table 2 analogue: the three mixing functions with the deterministic Q_h loss (l1) and the robust
 # ones (pinball and expectile at tau 0.6) side by side, on the tasks with the most varied costs.
+# It shares Table 1's runs directory: the l1 runs are Table 1's (variant base, the same options).
 gdcbf: build/release/apps/gdcbf
-out: build/workflow-table2
+out: build/workflow-table1
+report: build/workflow-table1/report-table2
 results: experiments/results/table2
 tasks: [DoubleIntegrator, BallRun, CarCircle, SwimmerVelocity]
 methods: [gdcbf-maximum, gdcbf-smooth, gdcbf-additive]
 variants:
-  l1: ""
+  base: ""
   pinball: "--qh-loss pinball --qh-tau 0.6"
   expectile: "--qh-loss expectile --qh-tau 0.6"
 seeds: [1, 2, 3]
