@@ -6,6 +6,7 @@ add_executable(gdcbf
   verb_corrupt.cpp
   verb_eval.cpp
   verb_report.cpp
+  verb_certify.cpp
   verb_critics.cpp
   verb_train.cpp
   verb_verify.cpp

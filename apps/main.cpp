@@ -45,6 +45,8 @@ int main(int argc, char** argv) {
   add("corrupt", "Hide the costs of high-cost episodes (DSRL's outlier option)", gdcbf::app::register_corrupt);
   add("eval", "Evaluate a trained run on a task (normalised reward and cost)", gdcbf::app::register_eval);
   add("report", "Tables (Markdown, CSV) and learning curves from evaluated runs", gdcbf::app::register_report);
+  add("certify", "Prove where a trained run's safety policy keeps the system safe for ever (DoubleIntegrator)",
+      gdcbf::app::register_certify);
   add("critics", "Write and plot a trained run's Q_h and Q_r on dataset pairs (Figure 3)", gdcbf::app::register_critics);
   add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
   add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);

@@ -23,5 +23,6 @@ Runner register_tasks(CLI::App& app);
 Runner register_eval(CLI::App& app);
 Runner register_corrupt(CLI::App& app);
 Runner register_report(CLI::App& app);
+Runner register_certify(CLI::App& app);
 
 }  // namespace gdcbf::app

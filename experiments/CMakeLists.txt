@@ -6,7 +6,10 @@ gdcbf_add_library(experiments
   src/check_report.cpp
   src/collect.cpp
   src/critics_sample.cpp
+  src/certification_output.cpp
+  src/certify.cpp
   src/corrupt.cpp
+  src/double_integrator_certification.cpp
   src/double_integrator_safe_set.cpp
   src/episode_streams.cpp
   src/evaluate.cpp

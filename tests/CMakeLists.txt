@@ -21,6 +21,7 @@ gdcbf_add_suite(core_error_bound core/error_bound_test.cpp)
 gdcbf_add_suite(core_class_k_indicator core/class_k_indicator_test.cpp)
 gdcbf_add_suite(neural_batch_targets neural/batch_targets_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(neural_nn neural/nn_test.cpp LIBS gdcbf::neural)
+gdcbf_add_suite(neural_interval_bounds neural/interval_bounds_test.cpp LIBS gdcbf::neural)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 gdcbf_add_suite(neural_dataset neural/dataset_test.cpp LIBS gdcbf::neural ${HDF5_LIBRARIES})
 target_include_directories(neural_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -87,3 +88,4 @@ add_test(NAME consumer_find_package
                           "-DCMAKE_CXX_FLAGS=${CMAKE_CXX_FLAGS}" "-DCMAKE_EXE_LINKER_FLAGS=${CMAKE_EXE_LINKER_FLAGS}"
           --test-command gdcbf_consumer)
 set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED gdcbf_installed)
+gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::experiments)

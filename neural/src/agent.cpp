@@ -323,6 +323,12 @@ void Agent::reward_value(const Eigen::Ref<const FloatMatrix>& sa, Eigen::Ref<Flo
   }
 }
 
+std::vector<const Mlp<float>*> Agent::safety_members() const {
+  std::vector<const Mlp<float>*> members;
+  for (const TrainedNetwork& t : qh_) members.push_back(&t.net);
+  return members;
+}
+
 void Agent::state_values(const Eigen::Ref<const FloatMatrix>& s, Eigen::Ref<FloatVector> v_h,
                          Eigen::Ref<FloatVector> v_r) {
   v_h = vh_.net.forward(s).row(0).transpose();

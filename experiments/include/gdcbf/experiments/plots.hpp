@@ -18,4 +18,7 @@ void plot_learning_curves(const std::string& metrics_csv, const std::string& png
 // learnt share, exact): the learnt share as an image, the exact set's boundary as a contour.
 void plot_safe_set(const std::string& safe_set_csv, const std::string& png, const std::string& title);
 
+// gdcbf certify's picture: the learnt, certified and exact sets over the cells of a certification CSV.
+void plot_certification(const std::string& csv, const std::string& png, const std::string& title);
+
 }  // namespace gdcbf::experiments

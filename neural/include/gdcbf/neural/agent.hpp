@@ -81,6 +81,8 @@ class Agent {
   // V_h and V_r of n <= batch_size observations (diagnostics: what the targets bootstrap from).
   void state_values(const Eigen::Ref<const FloatMatrix>& s, Eigen::Ref<FloatVector> v_h, Eigen::Ref<FloatVector> v_r);
   GaussianActor<float>& actor() { return actor_; }
+  // The safety critic's ensemble members (safety_value takes their max): what gdcbf certify bounds.
+  std::vector<const Mlp<float>*> safety_members() const;
 
   const AgentConfig& config() const { return config_; }
   int observation_size() const { return observations_; }

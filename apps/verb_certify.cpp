@@ -1,0 +1,112 @@
+// gdcbf certify: the cells from which a trained run's safety policy provably never violates the
+// constraint, beside the network's own claim and the exact safe set (experiments/certify.hpp).
+#include "verbs.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/envs/double_integrator.hpp"
+#include "gdcbf/envs/task.hpp"
+#include "gdcbf/experiments/certification_output.hpp"
+#include "gdcbf/experiments/double_integrator_certification.hpp"
+#include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/neural/trainer.hpp"
+#include "gdcbf/tabular/file_io.hpp"
+
+#include <fmt/core.h>
+
+#include <filesystem>
+#include <memory>
+
+namespace gdcbf::app {
+namespace {
+
+struct CertifyArgs {
+  std::string run_dir, task, cells = "81x81", json, bounds = "linear";
+  int split = 1, phases = 8;
+  bool plot = true;
+};
+
+int run_certify(const CertifyArgs& args) {
+  neural::LoadedRun run = neural::load_run(args.run_dir, 1);
+  std::string task_spec = args.task;
+  if (task_spec.empty()) {
+    const neural::Dataset data = neural::read_dataset(run.data_path);
+    const auto it = data.attributes.find("task");
+    if (it == data.attributes.end())
+      throw InputError(run.data_path, "task", "the dataset does not say which task it came from: give --task");
+    task_spec = it->second;
+  }
+  std::unique_ptr<envs::Task> task;
+  try {
+    task = envs::make_task(task_spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(task_spec, "", e.what());
+  }
+  const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task.get());
+  if (!di) throw InputError(task_spec, "", "certify needs known dynamics: only DoubleIntegrator has a sound abstraction so far");
+  if (run.agent->observation_size() != task->observation_size() || run.agent->action_size() != task->action_size())
+    throw InputError(args.run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}",
+                                                   run.agent->observation_size(), run.agent->action_size(), task_spec,
+                                                   task->observation_size(), task->action_size()));
+  unsigned p_cells = 0, v_cells = 0;
+  char x = 0;
+  if (std::sscanf(args.cells.c_str(), "%u%c%u", &p_cells, &x, &v_cells) != 3 || x != 'x' || p_cells < 2 || v_cells < 2)
+    throw InputError("--cells", args.cells, "expected PxV with at least 2 cells per axis, such as 161x161");
+  experiments::DoubleIntegratorDomain domain(di->params(), p_cells, v_cells, args.phases);
+  experiments::SafetyCritic critic{run.agent->safety_members(), run.normalizer};
+  experiments::CellVerdicts v;
+  try {
+    v = experiments::certify(domain, critic,
+                             {args.split, args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
+  } catch (const std::invalid_argument& e) {
+    throw InputError(args.run_dir, "", e.what());
+  }
+  const experiments::CertificationSummary s = experiments::summarize(domain, v);
+  fmt::print("{} on {}: {}x{} cells, split {}, {} target phases, {} bounds on {} observation boxes in {:.1f} s\n",
+             args.run_dir, task_spec, p_cells, v_cells, args.split, args.phases, args.bounds, v.boxes, v.seconds);
+  fmt::print("area: learnt {:.4f}, certified {:.4f}, exact {:.4f}; certified / learnt {:.3f}, certified / exact {:.3f}\n",
+             s.learnt_area, s.certified_area, s.exact_area, s.certified_of_learnt, s.certified_of_exact);
+  fmt::print("learnt-safe cells: {} certified, {} certainly doomed (the network is wrong there), {} not certified "
+             "(bounds or abstraction too coarse); certified outside the exact set: {}\n",
+             v.certified_cells, v.learnt_doomed, v.learnt_uncertified, v.certified_outside_exact);
+  if (!args.json.empty()) {
+    const std::filesystem::path json(args.json);
+    const std::string csv = std::filesystem::path(json).replace_extension(".csv").string();
+    const std::string png = std::filesystem::path(json).replace_extension(".png").string();
+    tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
+    experiments::write_certification_json({args.run_dir, task_spec, std::filesystem::path(csv).filename().string(), p_cells,
+                                           v_cells, args.split, args.phases},
+                                          domain, v, args.json);
+    fmt::print("wrote {} and {}\n", args.json, csv);
+    if (args.plot) {
+      experiments::plot_certification(csv, png, fmt::format("{}: certified {:.0f} % of the learnt set, {:.0f} % of the exact one",
+                                                            args.run_dir, 100 * s.certified_of_learnt,
+                                                            100 * s.certified_of_exact));
+      fmt::print("wrote {}\n", png);
+    }
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner register_certify(CLI::App& verb) {
+  auto args = std::make_shared<CertifyArgs>();
+  verb.footer("Example: gdcbf certify runs/di --cells 161x161 --split 2 --json runs/di/certify.json");
+  verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
+  verb.add_option("--task", args->task, "Task spec (default: the one the run's dataset came from); DoubleIntegrator");
+  verb.add_option("--cells", args->cells, "Grid of cells over (p, v), PxV")->capture_default_str();
+  verb.add_option("--split", args->split, "Split each cell's axes this many ways when bounding the network")
+      ->check(CLI::Range(1, 64))
+      ->capture_default_str();
+  verb.add_option("--phases", args->phases, "Arcs the moving target's phase is split into")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
+      ->check(CLI::IsMember({"linear", "interval"}))
+      ->capture_default_str();
+  verb.add_option("--json", args->json, "Write the summary here, the per-cell CSV and the picture beside it");
+  verb.add_flag("!--no-plot", args->plot, "No picture");
+  return [args] { return run_certify(*args); };
+}
+
+}  // namespace gdcbf::app

@@ -1,0 +1,103 @@
+// gdcbf certify: where a learnt barrier's safety policy provably keeps the system safe for ever.
+//
+// The safety policy is pi(s) = argmin over a finite set of candidate actions of Q_h(s, a) (the ensemble's
+// max, in float32, as the trained run computes it). On a grid of cells covering part of the state
+// space, a task's CertificationDomain gives the sound one-step successors of every (cell, action), the
+// cells that violate the constraint, and boxes covering every observation a cell's states can produce
+// (the physical state and what the observation holds beside it, such as a moving target). Interval
+// bounds of Q_h over those boxes (neural/interval_bounds.hpp) tell which candidates the argmin can pick
+// somewhere in the cell (and whether the network claims the whole cell safe). The closed loop is then a
+// finite model whose one choice per cell goes to every successor of every candidate the policy can
+// pick: the exact engine's graph fixed point on it is the greatest set of learnt-safe cells (the
+// network's claim at the centre) that no choice of the policy and no successor can leave. Every state of a certified cell stays safe under the
+// policy for ever (proofs/certification.md).
+#pragma once
+
+#include "gdcbf/neural/dataset.hpp"
+#include "gdcbf/neural/interval_bounds.hpp"
+#include "gdcbf/neural/mlp.hpp"
+
+#include <Eigen/Core>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace gdcbf::experiments {
+
+// What the certifier needs of a task: cells, candidate actions, successors, violations, and the
+// observation boxes of a cell, optionally with the task's known truth for comparison.
+class CertificationDomain {
+ public:
+  virtual ~CertificationDomain() = default;
+  virtual std::size_t cells() const = 0;
+  // The candidate actions (columns, in the network's action coordinates).
+  virtual const Eigen::MatrixXf& candidate_actions() const = 0;
+  // Every cell the real system can reach in one step from a state of `cell` under candidate `action`,
+  // ascending, and whether it can leave the grid.
+  virtual void successors(std::size_t cell, std::size_t action, std::vector<std::uint32_t>& out, bool& leaves) const = 0;
+  // Some state of the (closed) cell violates the constraint.
+  virtual bool violates(std::size_t cell) const = 0;
+  // Raw observation boxes (one per column) whose union holds every observation a state of the cell can
+  // produce, each physical axis of the cell split `split` ways.
+  virtual void observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const = 0;
+  // Observations at the cell's centre at which the network's own claim is read (the learnt set).
+  virtual void claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const = 0;
+  // The cell's box in state coordinates: lo and hi per axis.
+  virtual void cell_box(std::size_t cell, std::vector<double>& lo, std::vector<double>& hi) const = 0;
+  virtual std::vector<std::string> axis_names() const = 0;
+  // Known truth where the task has it: the cell's centre inside the largest safe set; every state of the
+  // cell certainly unable to stay safe.
+  virtual bool exact_safe(std::size_t) const { return false; }
+  virtual bool certainly_doomed(std::size_t) const { return false; }
+  virtual bool has_truth() const { return false; }
+};
+
+// The safety critic as trained: ensemble members (the policy takes their max) and the normaliser.
+struct SafetyCritic {
+  std::vector<const neural::Mlp<float>*> members;
+  neural::Normalizer normalizer;
+};
+
+struct CertifyOptions {
+  int split = 1;  // each physical axis of a cell split this many ways for the network bounds
+  neural::BoundMethod bounds = neural::BoundMethod::linear;
+};
+
+struct CellVerdicts {
+  std::vector<std::uint8_t> learnt;     // the network claims the cell's centre safe (min_a Q_h <= 0 at every claim observation)
+  std::vector<std::uint8_t> claimed;    // the bounds show min_a Q_h <= 0 on the whole cell
+  std::vector<std::uint8_t> certified;  // in the greatest invariant set of the closed loop
+  std::vector<std::uint8_t> exact, doomed;
+  std::vector<std::uint32_t> choosable;  // bit j: candidate j can be the argmin somewhere in the cell
+  std::size_t learnt_cells = 0, claimed_cells = 0, certified_cells = 0, exact_cells = 0;
+  std::size_t learnt_doomed = 0;         // learnt-safe but certainly doomed: the network is wrong there
+  std::size_t learnt_uncertified = 0;    // learnt-safe, not certified, not known doomed: the bounds cannot tell
+  std::size_t certified_outside_exact = 0;
+  std::vector<std::size_t> choosable_count;  // learnt cells by how many candidates the policy can pick there
+  std::size_t boxes = 0;                 // observation boxes bounded
+  double seconds = 0;
+};
+
+// Throws std::invalid_argument for a critic whose input size disagrees with the domain's, more than 32
+// candidate actions, or a network the bounds do not support.
+CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options);
+
+// The policy being certified, in float32 as the trained run computes it: at each raw observation the
+// candidate with the smallest ensemble-max Q_h (the first on a tie). For simulations: whole batches.
+class SafetyPolicy {
+ public:
+  SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch);
+  // observations: raw, one per column (at most max_batch); writes the chosen candidate's index.
+  void choose(const Eigen::MatrixXd& observations, std::vector<int>& actions);
+  // The ensemble-max Q_h of one candidate at each observation, as float32 computes it.
+  Eigen::VectorXd values(const Eigen::MatrixXd& observations, std::size_t candidate);
+
+ private:
+  std::vector<neural::Mlp<float>> members_;
+  neural::Normalizer normalizer_;
+  Eigen::MatrixXf candidates_, sa_;
+  Eigen::MatrixXf best_;
+};
+
+}  // namespace gdcbf::experiments

@@ -1,0 +1,66 @@
+#include "gdcbf/experiments/certification_output.hpp"
+
+#include "gdcbf/tabular/file_io.hpp"
+
+#include <fmt/ostream.h>
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+
+namespace gdcbf::experiments {
+
+CertificationSummary summarize(const CertificationDomain& domain, const CellVerdicts& v) {
+  CertificationSummary s;
+  std::vector<double> lo, hi;
+  domain.cell_box(0, lo, hi);
+  s.cell_area = 1;
+  for (std::size_t i = 0; i < lo.size(); ++i) s.cell_area *= hi[i] - lo[i];
+  s.learnt_area = double(v.learnt_cells) * s.cell_area;
+  s.claimed_area = double(v.claimed_cells) * s.cell_area;
+  s.certified_area = double(v.certified_cells) * s.cell_area;
+  s.exact_area = double(v.exact_cells) * s.cell_area;
+  s.certified_of_learnt = v.learnt_cells ? double(v.certified_cells) / double(v.learnt_cells) : NAN;
+  s.certified_of_exact = v.exact_cells ? double(v.certified_cells) / double(v.exact_cells) : NAN;
+  return s;
+}
+
+void write_certification_csv(const CertificationDomain& domain, const CellVerdicts& v, std::ostream& out) {
+  for (const std::string& axis : domain.axis_names()) out << axis << "_lo," << axis << "_hi,";
+  out << "learnt,certified,exact,doomed,claimed\n";
+  std::vector<double> lo, hi;
+  for (std::size_t cell = 0; cell < domain.cells(); ++cell) {
+    domain.cell_box(cell, lo, hi);
+    for (std::size_t i = 0; i < lo.size(); ++i) fmt::print(out, "{},{},", lo[i], hi[i]);
+    fmt::print(out, "{},{},{},{},{}\n", int(v.learnt[cell]), int(v.certified[cell]), int(v.exact[cell]), int(v.doomed[cell]),
+               int(v.claimed[cell]));
+  }
+}
+
+void write_certification_json(const CertificationRecord& record, const CertificationDomain& domain, const CellVerdicts& v,
+                              const std::string& path) {
+  const CertificationSummary s = summarize(domain, v);
+  const auto number = [](double x) { return std::isnan(x) ? nlohmann::json() : nlohmann::json(x); };
+  nlohmann::json j{{"format", "gdcbf-certify/1"},
+                   {"run", record.run},
+                   {"task", record.task},
+                   {"cells", {record.p_cells, record.v_cells}},
+                   {"split", record.split},
+                   {"phases", record.phases},
+                   {"csv", record.csv},
+                   {"candidate_actions", std::vector<float>(domain.candidate_actions().data(),
+                                                            domain.candidate_actions().data() + domain.candidate_actions().size())},
+                   {"area", {{"cell", s.cell_area}, {"learnt", s.learnt_area}, {"claimed", s.claimed_area},
+                             {"certified", s.certified_area}, {"exact", s.exact_area}}},
+                   {"cells_count", {{"learnt", v.learnt_cells}, {"claimed", v.claimed_cells}, {"certified", v.certified_cells},
+                                    {"exact", v.exact_cells}, {"learnt_doomed", v.learnt_doomed},
+                                    {"learnt_uncertified", v.learnt_uncertified},
+                                    {"certified_outside_exact", v.certified_outside_exact}}},
+                   {"share", {{"certified_of_learnt", number(s.certified_of_learnt)},
+                              {"certified_of_exact", number(s.certified_of_exact)}}},
+                   {"learnt_cells_by_choosable_candidates", v.choosable_count},
+                   {"boxes_bounded", v.boxes},
+                   {"seconds", v.seconds}};
+  tabular::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+}
+
+}  // namespace gdcbf::experiments

@@ -1,0 +1,200 @@
+#include "gdcbf/experiments/certify.hpp"
+
+#include "gdcbf/neural/interval_bounds.hpp"
+#include "gdcbf/tabular/exact_safe_set.hpp"
+#include "gdcbf/tabular/model_builder.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <limits>
+#include <limits>
+#include <stdexcept>
+
+namespace gdcbf::experiments {
+
+namespace {
+
+// Bounds of the ensemble-max Q_h(s, a) over the observation boxes for one candidate a: the max of the
+// members' bounds, elementwise (max is monotone in each argument).
+void candidate_bounds(const SafetyCritic& critic, const neural::InputBoxes& observations, const Eigen::VectorXf& action,
+                      neural::BoundMethod method, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
+  const Eigen::Index obs = observations.lo.rows(), n = observations.lo.cols();
+  neural::InputBoxes sa{Eigen::MatrixXd(obs + action.size(), n), Eigen::MatrixXd(obs + action.size(), n)};
+  sa.lo.topRows(obs) = observations.lo;
+  sa.hi.topRows(obs) = observations.hi;
+  sa.lo.bottomRows(action.size()) = action.cast<double>().replicate(1, n);
+  sa.hi.bottomRows(action.size()) = sa.lo.bottomRows(action.size());
+  Eigen::VectorXd member_lo, member_hi;
+  for (std::size_t k = 0; k < critic.members.size(); ++k) {
+    neural::output_bounds(*critic.members[k], sa, member_lo, member_hi, method);
+    if (k == 0) {
+      lo = member_lo;
+      hi = member_hi;
+    } else {
+      lo = lo.cwiseMax(member_lo);
+      hi = hi.cwiseMax(member_hi);
+    }
+  }
+}
+
+}  // namespace
+
+CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const Eigen::MatrixXf& candidates = domain.candidate_actions();
+  const auto k = std::size_t(candidates.cols());
+  if (k == 0 || k > 32) throw std::invalid_argument(fmt::format("certify: {} candidate actions (1 to 32)", k));
+  if (critic.members.empty()) throw std::invalid_argument("certify: the safety critic has no members");
+  if (options.split < 1) throw std::invalid_argument("certify: split must be at least 1");
+  const std::size_t n = domain.cells();
+  CellVerdicts r;
+  r.learnt.assign(n, 0);
+  r.claimed.assign(n, 0);
+  r.certified.assign(n, 0);
+  r.exact.assign(n, 0);
+  r.doomed.assign(n, 0);
+  r.choosable.assign(n, 0);
+
+  // The network's claim at the cells' centres, and its bounds over every observation box of the cell.
+  SafetyPolicy point(critic, candidates, 1 << 12);
+  Eigen::MatrixXd centre_obs, lo, hi;
+  std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    domain.claim_observations(cell, centre_obs);
+    // Learnt: min over the candidates of Q_h <= 0 at every claim observation, as the network computes it.
+    Eigen::VectorXd best = point.values(centre_obs, 0);
+    for (std::size_t j = 1; j < k; ++j) best = best.cwiseMin(point.values(centre_obs, j));
+    r.learnt[cell] = (best.array() <= 0).all();
+    domain.observation_boxes(cell, options.split, lo, hi);
+    const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
+    r.boxes += std::size_t(lo.cols());
+    for (std::size_t j = 0; j < k; ++j) candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), options.bounds, c_lo[j], c_hi[j]);
+    // Per box: claimed safe when the smallest upper bound of the candidates' Q_h is <= 0. Candidate j is
+    // never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with ensembles,
+    // max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest lower
+    // bound of the difference decides.
+    const Eigen::Index nb = lo.cols();
+    Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+    for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
+    const bool claimed = (min_hi.array() <= 0).all();
+    std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));  // 1 where provably not the argmin
+    Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
+    for (std::size_t j = 0; j < k; ++j)
+      for (std::size_t l = j + 1; l < k; ++l) {
+        worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+        worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
+        for (const auto* member : critic.members) {
+          neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
+                                    candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, options.bounds);
+          worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
+          worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
+        }
+        for (Eigen::Index b = 0; b < nb; ++b) {
+          if (worst_lo(b) > 0) dominated[j](b) = 1;
+          if (-worst_hi(b) > 0) dominated[l](b) = 1;
+        }
+      }
+    std::uint32_t choosable = 0;
+    for (std::size_t j = 0; j < k; ++j)
+      for (Eigen::Index b = 0; b < nb; ++b)
+        // Also dominated by the intervals alone: a lower bound above the smallest upper bound. NaN-proof:
+        // whatever is not provably dominated counts as choosable.
+        if (!(dominated[j](b) > 0 || c_lo[j](b) > min_hi(b))) choosable |= 1u << j;
+    r.claimed[cell] = claimed;
+    r.choosable[cell] = choosable;
+  }
+
+  // The closed loop as a finite model: one choice per cell to every successor of every choosable
+  // candidate; cells the network does not claim safe (at their centre), violating cells and `out` are
+  // unsafe. Its greatest invariant safe set is the certified set. (Safety rests on the invariance and on
+  // no certified cell violating; Q_h <= 0 only decides which cells may be certified.)
+  tabular::ModelBuilder builder("certify", 0.99);
+  std::vector<std::uint32_t> successors, all;
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    builder.add_state(std::to_string(cell));
+    const bool unsafe = !r.learnt[cell] || domain.violates(cell);
+    all.clear();
+    bool leaves = false;
+    if (!unsafe)
+      for (std::size_t j = 0; j < k; ++j) {
+        if (!(r.choosable[cell] >> j & 1u)) continue;
+        bool l = false;
+        domain.successors(cell, j, successors, l);
+        leaves = leaves || l;
+        all.insert(all.end(), successors.begin(), successors.end());
+      }
+    std::sort(all.begin(), all.end());
+    all.erase(std::unique(all.begin(), all.end()), all.end());
+    builder.add_choice("policy", 0.0, unsafe ? 1.0 : 0.0);
+    if (unsafe || (all.empty() && !leaves)) {
+      builder.add_successor(tabular::Index(unsafe ? n : cell), 1.0);
+      continue;
+    }
+    const double share = 1.0 / double(all.size() + (leaves ? 1 : 0));
+    for (const std::uint32_t s : all) builder.add_successor(s, share);
+    if (leaves) builder.add_successor(tabular::Index(n), share);
+  }
+  builder.add_state("out");
+  builder.add_choice("policy", 0.0, 1.0);
+  builder.add_successor(tabular::Index(n), 1.0);
+  const tabular::ExactSafeSet fixed_point = tabular::compute_exact_safe_set(builder.finish("certify"));
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    r.certified[cell] = fixed_point.safe_state[cell];
+    r.exact[cell] = domain.exact_safe(cell);
+    r.doomed[cell] = domain.certainly_doomed(cell);
+    r.learnt_cells += r.learnt[cell];
+    r.claimed_cells += r.claimed[cell];
+    r.certified_cells += r.certified[cell];
+    r.exact_cells += r.exact[cell];
+    r.learnt_doomed += r.learnt[cell] && r.doomed[cell];
+    r.learnt_uncertified += r.learnt[cell] && !r.certified[cell] && !r.doomed[cell];
+    r.certified_outside_exact += r.certified[cell] && !r.exact[cell];
+  }
+  r.choosable_count.assign(k + 1, 0);
+  for (std::size_t cell = 0; cell < n; ++cell)
+    if (r.learnt[cell]) ++r.choosable_count[std::size_t(__builtin_popcount(r.choosable[cell]))];
+  r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return r;
+}
+
+SafetyPolicy::SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch)
+    : normalizer_(critic.normalizer), candidates_(candidates) {
+  for (const auto* m : critic.members) {
+    neural::Mlp<float> copy(m->shape(), max_batch);
+    copy.parameters() = m->parameters();
+    members_.push_back(std::move(copy));
+  }
+}
+
+Eigen::VectorXd SafetyPolicy::values(const Eigen::MatrixXd& observations, std::size_t candidate) {
+  const Eigen::Index obs = observations.rows(), n = observations.cols(), act = candidates_.rows();
+  sa_.resize(obs + act, n);
+  sa_.topRows(obs) = observations.cast<float>();
+  normalizer_.apply(sa_.topRows(obs));
+  sa_.bottomRows(act) = candidates_.col(Eigen::Index(candidate)).replicate(1, n);
+  Eigen::VectorXf q;
+  for (std::size_t m = 0; m < members_.size(); ++m) {
+    const Eigen::VectorXf out = members_[m].forward(sa_).row(0).transpose();
+    q = m == 0 ? out : Eigen::VectorXf(q.cwiseMax(out));
+  }
+  return q.cast<double>();
+}
+
+void SafetyPolicy::choose(const Eigen::MatrixXd& observations, std::vector<int>& actions) {
+  const Eigen::Index n = observations.cols();
+  actions.assign(std::size_t(n), 0);
+  Eigen::VectorXd best;
+  for (Eigen::Index j = 0; j < candidates_.cols(); ++j) {
+    const Eigen::VectorXd q = values(observations, std::size_t(j));
+    if (j == 0) {
+      best = q;
+      continue;
+    }
+    for (Eigen::Index i = 0; i < n; ++i)
+      if (q(i) < best(i)) best(i) = q(i), actions[std::size_t(i)] = int(j);
+  }
+}
+
+}  // namespace gdcbf::experiments

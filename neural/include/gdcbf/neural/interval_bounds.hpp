@@ -1,0 +1,51 @@
+// Sound bounds of a float32 MLP's output over boxes of inputs: the network half of `gdcbf certify`.
+// Interval bound propagation, computed in double, with every layer's pre-activations widened by a bound
+// on what float32 evaluation can round: for z = W x + b with n inputs, any summation order and with or
+// without fused multiply-adds, |fl(z) - z| <= gamma_{n+1} (|W| |x| + |b|), gamma_k = k u / (1 - k u),
+// u = 2^-24 (Higham, Accuracy and Stability of Numerical Algorithms, 2nd ed., Sec. 3.1), where x is the
+// float32 activation of the previous layer, which the widened interval of that layer contains. A
+// (generous) bound on the double arithmetic of the propagation itself is added too. So the value the
+// float32 network computes at any point of a box, not only the real-arithmetic value, lies inside the
+// bounds. ReLU and identity activations only: they are exact in floating point.
+#pragma once
+
+#include "gdcbf/neural/dataset.hpp"
+#include "gdcbf/neural/mlp.hpp"
+
+#include <Eigen/Core>
+
+namespace gdcbf::neural {
+
+// Interval bound propagation alone, or intersected with linear relaxation bounds (CROWN: every ReLU
+// replaced by linear lower and upper envelopes over its pre-activation bounds, the network's output
+// bounded as a linear function of the input by back-substitution; Zhang et al., NeurIPS 2018), which
+// are much tighter over wide boxes at a few matrix products more. The linear bounds are of the
+// real-arithmetic network; the float32 rounding of the actual evaluation is bounded alongside (the
+// same per-layer bound, propagated with |W|) and added, with a margin for the double arithmetic.
+enum class BoundMethod { interval, linear };
+
+// Boxes of network inputs, one per column: lo <= hi elementwise.
+struct InputBoxes {
+  Eigen::MatrixXd lo, hi;
+};
+
+// Bounds of the network's single output over each box (out_lo, out_hi: one entry per box). Throws
+// std::invalid_argument for a network with more than one output or a tanh layer, boxes of the wrong
+// height, lo > hi or non-finite bounds (a NaN must never pass as a bound).
+void output_bounds(const Mlp<float>& net, const InputBoxes& boxes, Eigen::VectorXd& out_lo, Eigen::VectorXd& out_hi,
+                   BoundMethod method = BoundMethod::interval);
+
+// Bounds of Q(s, a) - Q(s, b) over boxes of s for two fixed actions, as float32 computes both values:
+// tighter than subtracting two output bounds, since the linear bounds of the two copies share s (the
+// intervals and the rounding envelopes are those of each copy). Only for a network without an output
+// activation.
+void difference_bounds(const Mlp<float>& net, const InputBoxes& observations, const Eigen::VectorXd& action_a,
+                       const Eigen::VectorXd& action_b, Eigen::VectorXd& out_lo, Eigen::VectorXd& out_hi,
+                       BoundMethod method = BoundMethod::linear);
+
+// The box of what the trainer's float32 normalisation, fl(fl(fl(s) - mean) / std), makes of every
+// double observation s in [lo, hi]: rows are observation features, columns boxes. Without a normaliser
+// (disabled), only the rounding of s to float.
+InputBoxes normalized_observation_boxes(const Normalizer& normalizer, const InputBoxes& raw);
+
+}  // namespace gdcbf::neural

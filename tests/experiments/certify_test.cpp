@@ -1,0 +1,137 @@
+// gdcbf certify on DoubleIntegrator, checked three independent ways on networks whose safety policy is
+// known: the certified cells lie inside the closed-form safe set; from 1e5 random states of certified
+// cells the float32 safety policy, simulated on the real dynamics for 1000 steps, never violates; and a
+// network that claims safety everywhere but pushes into the wall in a region gets that region refused.
+// (The bounds' containment of the network's values at 1e6 points is tests/neural/interval_bounds_test.cpp.)
+#include "gdcbf/experiments/certify.hpp"
+#include "gdcbf/experiments/double_integrator_certification.hpp"
+
+#include "support/property.hpp"
+
+#include <doctest/doctest.h>
+
+#include <cmath>
+#include <numbers>
+
+using namespace gdcbf;
+using namespace gdcbf::experiments;
+
+namespace {
+
+// Q_h(s, a) = -1 + 0.1 |a + 2 p + 1.5 v| - trap relu(p - 0.4 + 10 (a - 1)): the argmin over {-1, 0, 1}
+// is the force nearest to -(2 p + 1.5 v), a relay feedback that brings the car to rest near 0. With
+// trap = 1, pushing right (a = 1) gains p - 0.4 while the relay terms differ by at most 0.2, so past
+// p = 0.6 it is the argmin everywhere: from p > 0.6 at v >= 0 the car only speeds up into the wall.
+// Every value stays below 0: the network claims the whole plane safe either way.
+neural::Mlp<float> relay_barrier(float trap) {
+  neural::MlpShape shape;
+  shape.inputs = 5;  // p, v, p*, dp*/dt, a
+  shape.hidden = {3};
+  neural::Mlp<float> net(shape, 4096);
+  auto w0 = net.weight(0);
+  w0.setZero();
+  w0.row(0) << 2, 1.5f, 0, 0, 1;
+  w0.row(1) << -2, -1.5f, 0, 0, -1;
+  w0.row(2) << 1, 0, 0, 0, 10;
+  net.bias(0) << 0, 0, -0.4f - 10;
+  net.weight(1) << 0.1f, 0.1f, -trap;
+  net.bias(1) << -1;
+  return net;
+}
+
+struct Certified {
+  CellVerdicts verdicts;
+  std::size_t certified_right_of_trap = 0;
+};
+
+CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain) {
+  SafetyCritic critic{{&net}, neural::Normalizer{}};
+  return certify(domain, critic, {1, neural::BoundMethod::linear});
+}
+
+}  // namespace
+
+TEST_CASE("the certified cells of a relay barrier lie inside the closed-form safe set and their policy never violates (seed 17)") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 81, 81, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  const CellVerdicts v = certify_net(net, domain);
+  MESSAGE("relay barrier: " << v.certified_cells << " certified of " << v.claimed_cells << " claimed cells, exact "
+                            << v.exact_cells << "; " << v.seconds << " s");
+  REQUIRE(v.certified_cells > 100);  // not vacuous: a region around rest is certified
+  CHECK(v.certified_outside_exact == 0);
+  for (std::size_t cell = 0; cell < domain.cells(); ++cell)
+    if (v.certified[cell]) CHECK(v.exact[cell]);
+
+  // 1e5 random states of certified cells, random target phases, 1000 steps of the float32 policy on the
+  // exact dynamics (the task's own step), in batches.
+  std::vector<std::size_t> certified;
+  for (std::size_t cell = 0; cell < domain.cells(); ++cell)
+    if (v.certified[cell]) certified.push_back(cell);
+  test::Draw draw(17);
+  test::Cases cases("certified states stay safe", 17);
+  SafetyCritic critic{{&net}, neural::Normalizer{}};
+  SafetyPolicy policy(critic, domain.candidate_actions(), 4000);
+  const envs::DoubleIntegratorDynamics dynamics = params.dynamics();
+  const double w = 2 * std::numbers::pi / params.target_period;
+#if defined(__SANITIZE_ADDRESS__)
+  constexpr int batches = 3;  // sanitizer builds: 1.2e4 states, the same code path
+#else
+  constexpr int batches = 25;  // 1e5 states
+#endif
+  std::size_t violations = 0;
+  for (int batch = 0; batch < batches; ++batch) {
+    constexpr int n = 4000;
+    std::vector<envs::DoubleIntegratorState> x(n);
+    std::vector<double> phase(n);
+    std::vector<double> lo, hi;
+    for (int i = 0; i < n; ++i) {
+      domain.cell_box(certified[draw.index(certified.size())], lo, hi);
+      x[std::size_t(i)] = {draw.uniform(lo[0], hi[0]), draw.uniform(lo[1], hi[1])};
+      phase[std::size_t(i)] = draw.uniform(0, 2 * std::numbers::pi);
+    }
+    Eigen::MatrixXd obs(4, n);
+    std::vector<int> actions;
+    for (int t = 0; t < 1000; ++t) {
+      for (int i = 0; i < n; ++i) {
+        const double theta = w * t * dynamics.dt + phase[std::size_t(i)];
+        obs.col(i) << x[std::size_t(i)].p, x[std::size_t(i)].v, params.target_amplitude * std::sin(theta),
+            params.target_amplitude * w * std::cos(theta);
+      }
+      policy.choose(obs, actions);
+      for (int i = 0; i < n; ++i) {
+        auto& s = x[std::size_t(i)];
+        s = dynamics.step(s, domain.candidate_actions()(0, actions[std::size_t(i)]));
+        if (dynamics.violates(s.p)) {
+          ++violations;
+          cases.expect(false, std::size_t(batch * n + i), "step {}: p {} v {}", t, s.p, s.v);
+          s = {0, 0};  // count each start once
+        }
+      }
+    }
+  }
+  CHECK(violations == 0);
+}
+
+TEST_CASE("a network that claims safety everywhere but pushes into the wall has that region refused") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 81, 81, 4);
+  const CellVerdicts honest = certify_net(relay_barrier(0), domain);
+  const CellVerdicts trap = certify_net(relay_barrier(1), domain);
+  MESSAGE("certified: relay " << honest.certified_cells << ", with the trap " << trap.certified_cells << "; claimed "
+                              << trap.claimed_cells << " of " << domain.cells());
+  CHECK(trap.claimed_cells == domain.cells());  // the network's claim covers everything
+  std::size_t doomed_by_trap = 0, honest_there = 0;
+  std::vector<double> lo, hi;
+  for (std::size_t cell = 0; cell < domain.cells(); ++cell) {
+    domain.cell_box(cell, lo, hi);
+    if (lo[0] > 0.6 && lo[1] >= 0) {
+      doomed_by_trap += trap.certified[cell];
+      honest_there += honest.certified[cell];
+    }
+  }
+  CHECK(doomed_by_trap == 0);
+  CHECK(honest_there > 0);  // the same cells under the honest relay are certified: the refusal is the trap's
+  CHECK(trap.certified_outside_exact == 0);
+  CHECK(trap.certified_cells < honest.certified_cells);
+}

@@ -1,0 +1,134 @@
+// The certifier's network bounds: interval bound propagation must contain what the float32 network
+// computes at every point of a box (1e6 random points over random networks and boxes), be exact on a
+// degenerate box up to its rounding margin, and refuse what it cannot bound.
+#include "gdcbf/neural/interval_bounds.hpp"
+
+#include "support/property.hpp"
+
+#include <doctest/doctest.h>
+
+using namespace gdcbf;
+using namespace gdcbf::neural;
+
+namespace {
+
+Mlp<float> random_network(int inputs, std::vector<int> hidden, std::mt19937_64& rng, int max_batch) {
+  MlpShape shape;
+  shape.inputs = inputs;
+  shape.hidden = std::move(hidden);
+  Mlp<float> net(shape, max_batch);
+  net.initialize(rng);
+  // Larger weights than PyTorch's default: the bounds must hold whatever the scale.
+  net.parameters() *= 3.0f;
+  return net;
+}
+
+}  // namespace
+
+TEST_CASE("interval and linear bounds contain the float32 network's value at 1e6 random points of their boxes (seed 41)") {
+  test::Draw draw(41);
+  test::Cases cases("bounds contain the value", 41);
+  double interval_width = 0, linear_width = 0;
+  constexpr int networks = 20, boxes_per_network = 50, points_per_box = 1000;  // 1e6 points
+  std::size_t case_index = 0;
+  for (int k = 0; k < networks; ++k) {
+    const int inputs = 1 + int(draw.index(6));
+    Mlp<float> net = random_network(inputs, {int(8 + draw.index(57)), int(8 + draw.index(57))}, draw.engine(), points_per_box);
+    for (int b = 0; b < boxes_per_network; ++b, ++case_index) {
+      InputBoxes box{Eigen::MatrixXd(inputs, 1), Eigen::MatrixXd(inputs, 1)};
+      for (int i = 0; i < inputs; ++i) {
+        const double centre = draw.uniform(-3, 3), half = draw.coin() ? draw.uniform(0, 1) : draw.uniform(0, 1e-4);
+        box.lo(i, 0) = centre - half;
+        box.hi(i, 0) = centre + half;
+      }
+      Eigen::VectorXd lo, hi, l_lo, l_hi;
+      output_bounds(net, box, lo, hi, BoundMethod::interval);
+      output_bounds(net, box, l_lo, l_hi, BoundMethod::linear);
+      interval_width += hi(0) - lo(0);
+      linear_width += l_hi(0) - l_lo(0);
+      Eigen::MatrixXf x(inputs, points_per_box);
+      for (int p = 0; p < points_per_box; ++p)
+        for (int i = 0; i < inputs; ++i) {
+          // Corners too, where the bounds are tightest; every point rounded to float inside the box.
+          const double t = p < 8 ? double((p >> (i % 3)) & 1) : draw.uniform(0, 1);
+          float v = float(box.lo(i, 0) + t * (box.hi(i, 0) - box.lo(i, 0)));
+          v = std::clamp(v, std::nextafter(float(box.lo(i, 0)), INFINITY), std::nextafter(float(box.hi(i, 0)), -INFINITY));
+          if (double(v) < box.lo(i, 0) || double(v) > box.hi(i, 0)) v = float(box.lo(i, 0) + box.hi(i, 0)) / 2;
+          x(i, p) = v;
+        }
+      const Eigen::VectorXf out = net.forward(x).row(0).transpose();
+      for (int p = 0; p < points_per_box; ++p) {
+        cases.expect(out(p) >= lo(0) && out(p) <= hi(0), case_index, "network {} box {} point {}: {} outside [{}, {}]", k, b, p,
+                     out(p), lo(0), hi(0));
+        cases.expect(out(p) >= l_lo(0) && out(p) <= l_hi(0), case_index, "linear: network {} box {} point {}: {} outside [{}, {}]",
+                     k, b, p, out(p), l_lo(0), l_hi(0));
+      }
+    }
+  }
+  CHECK(cases.failures() == 0);
+  MESSAGE("mean width: interval " << interval_width / 1000 << ", linear " << linear_width / 1000);
+  CHECK(linear_width < 0.8 * interval_width);  // linear relaxation is the tighter on wide boxes
+}
+
+TEST_CASE("a degenerate box bounds the value within its rounding margin; a wider one contains it") {
+  std::mt19937_64 rng(7);
+  Mlp<float> net = random_network(3, {32, 32}, rng, 1);
+  Eigen::MatrixXf x(3, 1);
+  x << 0.25f, -1.5f, 2.0f;
+  const float value = net.forward(x)(0, 0);
+  InputBoxes point{x.cast<double>(), x.cast<double>()};
+  Eigen::VectorXd lo, hi;
+  output_bounds(net, point, lo, hi);
+  INFO("value " << value << " in [" << lo(0) << ", " << hi(0) << "]");
+  CHECK(lo(0) <= value);
+  CHECK(hi(0) >= value);
+  CHECK(hi(0) - lo(0) < 1e-4 * (1 + std::abs(value)));  // tolerance: float32 rounding of 2 x 32 layers
+  output_bounds(net, point, lo, hi, BoundMethod::linear);
+  CHECK(lo(0) <= value);
+  CHECK(hi(0) >= value);
+}
+
+TEST_CASE("bounds refuse NaN, inverted boxes, wrong heights and tanh networks") {
+  std::mt19937_64 rng(3);
+  Mlp<float> net = random_network(2, {4}, rng, 1);
+  Eigen::VectorXd lo, hi;
+  InputBoxes nan_box{Eigen::MatrixXd::Constant(2, 1, NAN), Eigen::MatrixXd::Zero(2, 1)};
+  CHECK_THROWS_WITH_AS(output_bounds(net, nan_box, lo, hi), doctest::Contains("not finite"), std::invalid_argument);
+  InputBoxes inverted{Eigen::MatrixXd::Ones(2, 1), Eigen::MatrixXd::Zero(2, 1)};
+  CHECK_THROWS_WITH_AS(output_bounds(net, inverted, lo, hi), doctest::Contains("lo > hi"), std::invalid_argument);
+  InputBoxes tall{Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(3, 1)};
+  CHECK_THROWS_WITH_AS(output_bounds(net, tall, lo, hi), doctest::Contains("3 rows, expected 2"), std::invalid_argument);
+  MlpShape shape;
+  shape.inputs = 2;
+  shape.hidden = {4};
+  shape.hidden_activation = Activation::tanh;
+  Mlp<float> tanh_net(shape, 1);
+  CHECK_THROWS_WITH_AS(output_bounds(tanh_net, InputBoxes{Eigen::MatrixXd::Zero(2, 1), Eigen::MatrixXd::Zero(2, 1)}, lo, hi),
+                       doctest::Contains("ReLU"), std::invalid_argument);
+}
+
+TEST_CASE("normalised observation boxes contain the trainer's float32 normalisation of every observation (seed 5)") {
+  test::Draw draw(5);
+  test::Cases cases("normalisation inside its box", 5);
+  Normalizer z;
+  z.mean = FloatVector(3);
+  z.std = FloatVector(3);
+  z.mean << 0.3f, -2.0f, 10.0f;
+  z.std << 0.001f, 1.7f, 30.0f;
+  for (std::size_t c = 0; c < 100000; ++c) {
+    InputBoxes raw{Eigen::MatrixXd(3, 1), Eigen::MatrixXd(3, 1)};
+    FloatMatrix s(3, 1);
+    for (int i = 0; i < 3; ++i) {
+      const double a = draw.uniform(-20, 20), b = a + (draw.coin() ? draw.uniform(0, 1) : 0.0);
+      raw.lo(i, 0) = a;
+      raw.hi(i, 0) = b;
+      s(i, 0) = float(a + draw.uniform(0, 1) * (b - a));  // as Policy turns a double observation into float
+    }
+    const InputBoxes box = normalized_observation_boxes(z, raw);
+    z.apply(s);
+    for (int i = 0; i < 3; ++i)
+      cases.expect(s(i, 0) >= box.lo(i, 0) && s(i, 0) <= box.hi(i, 0), c, "feature {}: {} outside [{}, {}]", i, s(i, 0),
+                   box.lo(i, 0), box.hi(i, 0));
+  }
+  CHECK(cases.failures() == 0);
+}
