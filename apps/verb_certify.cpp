@@ -20,8 +20,8 @@ namespace gdcbf::app {
 namespace {
 
 struct CertifyArgs {
-  std::string run_dir, task, cells = "81x81", json, bounds = "linear";
-  int split = 1, phases = 8;
+  std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
+  int split = 1, arcs = 0, threads = 1;
   bool plot = true;
 };
 
@@ -51,18 +51,29 @@ int run_certify(const CertifyArgs& args) {
   char x = 0;
   if (std::sscanf(args.cells.c_str(), "%u%c%u", &p_cells, &x, &v_cells) != 3 || x != 'x' || p_cells < 2 || v_cells < 2)
     throw InputError("--cells", args.cells, "expected PxV with at least 2 cells per axis, such as 161x161");
-  experiments::DoubleIntegratorDomain domain(di->params(), p_cells, v_cells, args.phases);
+  const bool tracked = args.phase == "tracked";
+  const int arcs = args.arcs > 0 ? args.arcs : tracked ? 1 : 8;
+  std::unique_ptr<experiments::DoubleIntegratorDomain> made;
+  try {
+    made = std::make_unique<experiments::DoubleIntegratorDomain>(di->params(), p_cells, v_cells, arcs, tracked);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(task_spec, "", e.what());
+  }
+  const experiments::DoubleIntegratorDomain& domain = *made;
   experiments::SafetyCritic critic{run.agent->safety_members(), run.normalizer};
   experiments::CellVerdicts v;
   try {
     v = experiments::certify(domain, critic,
-                             {args.split, args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
+                             {args.split, args.threads,
+                              args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
   } catch (const std::invalid_argument& e) {
     throw InputError(args.run_dir, "", e.what());
   }
   const experiments::CertificationSummary s = experiments::summarize(domain, v);
-  fmt::print("{} on {}: {}x{} cells, split {}, {} target phases, {} bounds on {} observation boxes in {:.1f} s\n",
-             args.run_dir, task_spec, p_cells, v_cells, args.split, args.phases, args.bounds, v.boxes, v.seconds);
+  fmt::print("{} on {}: {}x{} cells x {} target phase bins ({}), split {}, {} arcs, {} bounds on {} observation boxes in "
+             "{:.1f} s\n",
+             args.run_dir, task_spec, p_cells, v_cells, domain.phase_bins(), args.phase, args.split, arcs, args.bounds, v.boxes,
+             v.seconds);
   fmt::print("area: learnt {:.4f}, certified {:.4f}, exact {:.4f}; certified / learnt {:.3f}, certified / exact {:.3f}\n",
              s.learnt_area, s.certified_area, s.exact_area, s.certified_of_learnt, s.certified_of_exact);
   fmt::print("learnt-safe cells: {} certified, {} certainly doomed (the network is wrong there), {} not certified "
@@ -74,7 +85,7 @@ int run_certify(const CertifyArgs& args) {
     const std::string png = std::filesystem::path(json).replace_extension(".png").string();
     tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
     experiments::write_certification_json({args.run_dir, task_spec, std::filesystem::path(csv).filename().string(), p_cells,
-                                           v_cells, args.split, args.phases},
+                                           v_cells, args.split, arcs, domain.phase_bins()},
                                           domain, v, args.json);
     fmt::print("wrote {} and {}\n", args.json, csv);
     if (args.plot) {
@@ -98,9 +109,13 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--split", args->split, "Split each cell's axes this many ways when bounding the network")
       ->check(CLI::Range(1, 64))
       ->capture_default_str();
-  verb.add_option("--phases", args->phases, "Arcs the moving target's phase is split into")
-      ->check(CLI::Range(1, 4096))
+  verb.add_option("--phase", args->phase,
+                  "The target's phase: tracked (cells per phase bin, one bin per step) or any (at every step)")
+      ->check(CLI::IsMember({"tracked", "any"}))
       ->capture_default_str();
+  verb.add_option("--arcs", args->arcs, "Arcs each cell's phase range is split into for the bounds (default 1 tracked, 8 any)")
+      ->check(CLI::Range(1, 4096));
+  verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))
       ->capture_default_str();

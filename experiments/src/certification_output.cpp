@@ -28,7 +28,7 @@ void write_certification_csv(const CertificationDomain& domain, const CellVerdic
   for (const std::string& axis : domain.axis_names()) out << axis << "_lo," << axis << "_hi,";
   out << "learnt,certified,exact,doomed,claimed\n";
   std::vector<double> lo, hi;
-  for (std::size_t cell = 0; cell < domain.cells(); ++cell) {
+  for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell) {
     domain.cell_box(cell, lo, hi);
     for (std::size_t i = 0; i < lo.size(); ++i) fmt::print(out, "{},{},", lo[i], hi[i]);
     fmt::print(out, "{},{},{},{},{}\n", int(v.learnt[cell]), int(v.certified[cell]), int(v.exact[cell]), int(v.doomed[cell]),
@@ -45,7 +45,8 @@ void write_certification_json(const CertificationRecord& record, const Certifica
                    {"task", record.task},
                    {"cells", {record.p_cells, record.v_cells}},
                    {"split", record.split},
-                   {"phases", record.phases},
+                   {"arcs", record.arcs},
+                   {"phase_bins", record.phase_bins},
                    {"csv", record.csv},
                    {"candidate_actions", std::vector<float>(domain.candidate_actions().data(),
                                                             domain.candidate_actions().data() + domain.candidate_actions().size())},

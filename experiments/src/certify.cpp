@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <exception>
 #include <limits>
 #include <limits>
 #include <stdexcept>
@@ -41,6 +42,70 @@ void candidate_bounds(const SafetyCritic& critic, const neural::InputBoxes& obse
 
 }  // namespace
 
+namespace {
+
+struct CellBounds {
+  bool learnt = false, claimed = false;
+  std::uint32_t choosable = 0;
+  std::size_t boxes = 0;
+};
+
+// Which candidates the argmin can pick in one cell, and the network's claims there.
+CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options,
+                      SafetyPolicy& point, std::size_t cell) {
+  const Eigen::MatrixXf& candidates = domain.candidate_actions();
+  const auto k = std::size_t(candidates.cols());
+  CellBounds r;
+  Eigen::MatrixXd centre_obs, lo, hi;
+  domain.claim_observations(cell, centre_obs);
+  // Learnt: min over the candidates of Q_h <= 0 at every claim observation, as the network computes it.
+  Eigen::VectorXd best = point.values(centre_obs, 0);
+  for (std::size_t j = 1; j < k; ++j) best = best.cwiseMin(point.values(centre_obs, j));
+  r.learnt = (best.array() <= 0).all();
+  if (!r.learnt) return r;  // never certified: no bounds needed
+  domain.observation_boxes(cell, options.split, lo, hi);
+  const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
+  r.boxes = std::size_t(lo.cols());
+  const Eigen::Index nb = lo.cols();
+  // Claimed safe on the whole cell when the smallest upper bound of the candidates' Q_h is <= 0 (intervals).
+  std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
+  for (std::size_t j = 0; j < k; ++j)
+    candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), neural::BoundMethod::interval, c_lo[j], c_hi[j]);
+  Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
+  r.claimed = (min_hi.array() <= 0).all();
+  // Candidate j is never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with
+  // ensembles, max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest
+  // lower bound of the difference decides. Intervals first; linear bounds only where they did not.
+  std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));
+  for (std::size_t j = 0; j < k; ++j)
+    for (Eigen::Index b = 0; b < nb; ++b)
+      if (c_lo[j](b) > min_hi(b)) dominated[j](b) = 1;
+  Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
+  for (std::size_t j = 0; j < k; ++j)
+    for (std::size_t l = j + 1; l < k; ++l) {
+      worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+      worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
+      for (const auto* member : critic.members) {
+        neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
+                                  candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, options.bounds);
+        worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
+        worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
+      }
+      for (Eigen::Index b = 0; b < nb; ++b) {
+        if (worst_lo(b) > 0) dominated[j](b) = 1;
+        if (-worst_hi(b) > 0) dominated[l](b) = 1;
+      }
+    }
+  // NaN-proof: whatever is not provably dominated counts as choosable.
+  for (std::size_t j = 0; j < k; ++j)
+    for (Eigen::Index b = 0; b < nb; ++b)
+      if (!(dominated[j](b) > 0)) r.choosable |= 1u << j;
+  return r;
+}
+
+}  // namespace
+
 CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const Eigen::MatrixXf& candidates = domain.candidate_actions();
@@ -49,62 +114,22 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   if (critic.members.empty()) throw std::invalid_argument("certify: the safety critic has no members");
   if (options.split < 1) throw std::invalid_argument("certify: split must be at least 1");
   const std::size_t n = domain.cells();
-  CellVerdicts r;
-  r.learnt.assign(n, 0);
-  r.claimed.assign(n, 0);
-  r.certified.assign(n, 0);
-  r.exact.assign(n, 0);
-  r.doomed.assign(n, 0);
-  r.choosable.assign(n, 0);
-
-  // The network's claim at the cells' centres, and its bounds over every observation box of the cell.
-  SafetyPolicy point(critic, candidates, 1 << 12);
-  Eigen::MatrixXd centre_obs, lo, hi;
-  std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
-  for (std::size_t cell = 0; cell < n; ++cell) {
-    domain.claim_observations(cell, centre_obs);
-    // Learnt: min over the candidates of Q_h <= 0 at every claim observation, as the network computes it.
-    Eigen::VectorXd best = point.values(centre_obs, 0);
-    for (std::size_t j = 1; j < k; ++j) best = best.cwiseMin(point.values(centre_obs, j));
-    r.learnt[cell] = (best.array() <= 0).all();
-    domain.observation_boxes(cell, options.split, lo, hi);
-    const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
-    r.boxes += std::size_t(lo.cols());
-    for (std::size_t j = 0; j < k; ++j) candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), options.bounds, c_lo[j], c_hi[j]);
-    // Per box: claimed safe when the smallest upper bound of the candidates' Q_h is <= 0. Candidate j is
-    // never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with ensembles,
-    // max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest lower
-    // bound of the difference decides.
-    const Eigen::Index nb = lo.cols();
-    Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-    for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
-    const bool claimed = (min_hi.array() <= 0).all();
-    std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));  // 1 where provably not the argmin
-    Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
-    for (std::size_t j = 0; j < k; ++j)
-      for (std::size_t l = j + 1; l < k; ++l) {
-        worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-        worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
-        for (const auto* member : critic.members) {
-          neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
-                                    candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, options.bounds);
-          worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
-          worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
-        }
-        for (Eigen::Index b = 0; b < nb; ++b) {
-          if (worst_lo(b) > 0) dominated[j](b) = 1;
-          if (-worst_hi(b) > 0) dominated[l](b) = 1;
-        }
+  std::vector<CellBounds> bounds(n);
+  std::string failure;
+#pragma omp parallel num_threads(std::max(1, options.threads))
+  {
+    SafetyPolicy point(critic, candidates, 1 << 12);
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t cell = 0; cell < n; ++cell) {
+      try {
+        bounds[cell] = bound_cell(domain, critic, options, point, cell);
+      } catch (const std::exception& e) {
+#pragma omp critical
+        failure = e.what();
       }
-    std::uint32_t choosable = 0;
-    for (std::size_t j = 0; j < k; ++j)
-      for (Eigen::Index b = 0; b < nb; ++b)
-        // Also dominated by the intervals alone: a lower bound above the smallest upper bound. NaN-proof:
-        // whatever is not provably dominated counts as choosable.
-        if (!(dominated[j](b) > 0 || c_lo[j](b) > min_hi(b))) choosable |= 1u << j;
-    r.claimed[cell] = claimed;
-    r.choosable[cell] = choosable;
+    }
   }
+  if (!failure.empty()) throw std::invalid_argument(failure);
 
   // The closed loop as a finite model: one choice per cell to every successor of every choosable
   // candidate; cells the network does not claim safe (at their centre), violating cells and `out` are
@@ -114,12 +139,12 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   std::vector<std::uint32_t> successors, all;
   for (std::size_t cell = 0; cell < n; ++cell) {
     builder.add_state(std::to_string(cell));
-    const bool unsafe = !r.learnt[cell] || domain.violates(cell);
+    const bool unsafe = !bounds[cell].learnt || domain.violates(cell);
     all.clear();
     bool leaves = false;
     if (!unsafe)
       for (std::size_t j = 0; j < k; ++j) {
-        if (!(r.choosable[cell] >> j & 1u)) continue;
+        if (!(bounds[cell].choosable >> j & 1u)) continue;
         bool l = false;
         domain.successors(cell, j, successors, l);
         leaves = leaves || l;
@@ -140,21 +165,38 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   builder.add_choice("policy", 0.0, 1.0);
   builder.add_successor(tabular::Index(n), 1.0);
   const tabular::ExactSafeSet fixed_point = tabular::compute_exact_safe_set(builder.finish("certify"));
+
+  // Per plane cell: a flag holds when it holds over every domain cell above it.
+  CellVerdicts r;
+  const std::size_t planes = domain.plane_cells();
+  r.cell_certified.assign(fixed_point.safe_state.begin(), fixed_point.safe_state.begin() + std::ptrdiff_t(n));
+  r.learnt.assign(planes, 1);
+  r.claimed.assign(planes, 1);
+  r.certified.assign(planes, 1);
+  std::vector<std::uint32_t> choosable(planes, 0);
   for (std::size_t cell = 0; cell < n; ++cell) {
-    r.certified[cell] = fixed_point.safe_state[cell];
-    r.exact[cell] = domain.exact_safe(cell);
-    r.doomed[cell] = domain.certainly_doomed(cell);
-    r.learnt_cells += r.learnt[cell];
-    r.claimed_cells += r.claimed[cell];
-    r.certified_cells += r.certified[cell];
-    r.exact_cells += r.exact[cell];
-    r.learnt_doomed += r.learnt[cell] && r.doomed[cell];
-    r.learnt_uncertified += r.learnt[cell] && !r.certified[cell] && !r.doomed[cell];
-    r.certified_outside_exact += r.certified[cell] && !r.exact[cell];
+    const std::size_t p = domain.plane_cell(cell);
+    r.learnt[p] &= std::uint8_t(bounds[cell].learnt);
+    r.claimed[p] &= std::uint8_t(bounds[cell].claimed);
+    r.certified[p] &= r.cell_certified[cell];
+    choosable[p] |= bounds[cell].choosable;
+    r.boxes += bounds[cell].boxes;
   }
+  r.exact.assign(planes, 0);
+  r.doomed.assign(planes, 0);
   r.choosable_count.assign(k + 1, 0);
-  for (std::size_t cell = 0; cell < n; ++cell)
-    if (r.learnt[cell]) ++r.choosable_count[std::size_t(__builtin_popcount(r.choosable[cell]))];
+  for (std::size_t p = 0; p < planes; ++p) {
+    r.exact[p] = domain.exact_safe(p);
+    r.doomed[p] = domain.certainly_doomed(p);
+    r.learnt_cells += r.learnt[p];
+    r.claimed_cells += r.claimed[p];
+    r.certified_cells += r.certified[p];
+    r.exact_cells += r.exact[p];
+    r.learnt_doomed += r.learnt[p] && r.doomed[p];
+    r.learnt_uncertified += r.learnt[p] && !r.certified[p] && !r.doomed[p];
+    r.certified_outside_exact += r.certified[p] && !r.exact[p];
+    if (r.learnt[p]) ++r.choosable_count[std::size_t(__builtin_popcount(choosable[p]))];
+  }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;
 }

@@ -40,23 +40,40 @@ void sin_bounds(double a, double b, double& lo, double& hi) {
 }  // namespace
 
 DoubleIntegratorDomain::DoubleIntegratorDomain(const envs::DoubleIntegratorParams& params, std::uint32_t p_cells,
-                                               std::uint32_t v_cells, int phases)
-    : params_(params), spec_(grid_of(params, p_cells, v_cells)), abstraction_(spec_), phases_(phases) {
-  if (phases < 1) throw std::invalid_argument("certify: phases must be at least 1");
+                                               std::uint32_t v_cells, int arcs, bool track_phase)
+    : params_(params), spec_(grid_of(params, p_cells, v_cells)), abstraction_(spec_), arcs_(arcs), bins_(1) {
+  if (arcs < 1) throw std::invalid_argument("certify: phases must be at least 1");
+  if (track_phase) {
+    const double steps = params.target_period / params.dt;
+    if (!(std::abs(steps - std::round(steps)) < 1e-9 * steps) || steps < 1 || steps > 100000)
+      throw std::invalid_argument("certify: tracking the target's phase needs target_period / dt to be a whole number, not " +
+                                  std::to_string(steps));
+    bins_ = int(std::round(steps));
+  }
   candidates_.resize(1, 3);
   for (int a = 0; a < 3; ++a) candidates_(0, a) = float(spec_.force(a));
 }
 
+void DoubleIntegratorDomain::phase_range(std::size_t cell, double& lo, double& hi) const {
+  const double bin = double(cell / plane_cells());
+  // theta is computed from t = step dt in double: a margin of 1e-9 rad covers its rounding for any
+  // practical episode length.
+  lo = 2 * std::numbers::pi * bin / bins_ - 1e-9;
+  hi = 2 * std::numbers::pi * (bin + 1) / bins_ + 1e-9;
+}
+
 void DoubleIntegratorDomain::successors(std::size_t cell, std::size_t action, std::vector<std::uint32_t>& out,
                                         bool& leaves) const {
-  const auto ip = std::uint32_t(cell % spec_.p_cells), iv = std::uint32_t(cell / spec_.p_cells);
+  const std::size_t plane = plane_cell(cell), next_bin = (cell / plane_cells() + 1) % std::size_t(bins_);
+  const auto ip = std::uint32_t(plane % spec_.p_cells), iv = std::uint32_t(plane / spec_.p_cells);
   tabular::CellImage image = abstraction_.image(ip, iv, int(action));
   out = std::move(image.cells);
+  for (std::uint32_t& c : out) c = std::uint32_t(c + next_bin * plane_cells());
   leaves = image.leaves_grid;
 }
 
 bool DoubleIntegratorDomain::violates(std::size_t cell) const {
-  return abstraction_.violates(std::uint32_t(cell % spec_.p_cells));
+  return abstraction_.violates(std::uint32_t(plane_cell(cell) % spec_.p_cells));
 }
 
 void DoubleIntegratorDomain::cell_box(std::size_t cell, std::vector<double>& lo, std::vector<double>& hi) const {
@@ -67,22 +84,25 @@ void DoubleIntegratorDomain::cell_box(std::size_t cell, std::vector<double>& lo,
 
 void DoubleIntegratorDomain::observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const {
   std::vector<double> c_lo, c_hi;
-  cell_box(cell, c_lo, c_hi);
+  cell_box(plane_cell(cell), c_lo, c_hi);
+  double theta_lo = 0, theta_hi = 0;
+  phase_range(cell, theta_lo, theta_hi);
   const double a = params_.target_amplitude, w = 2 * std::numbers::pi / params_.target_period;
-  const Eigen::Index n = Eigen::Index(split) * split * phases_;
+  const Eigen::Index n = Eigen::Index(split) * split * arcs_;
   lo.resize(4, n);
   hi.resize(4, n);
   Eigen::Index col = 0;
   for (int sp = 0; sp < split; ++sp)
     for (int sv = 0; sv < split; ++sv)
-      for (int ph = 0; ph < phases_; ++ph, ++col) {
+      for (int ph = 0; ph < arcs_; ++ph, ++col) {
         // Sub-box ends from the cell's own ends, so the sub-boxes cover the cell despite rounding.
         const auto at = [&](double l, double h, int i) { return i == 0 ? l : i == split ? h : l + (h - l) * i / split; };
         lo(0, col) = at(c_lo[0], c_hi[0], sp);
         hi(0, col) = at(c_lo[0], c_hi[0], sp + 1);
         lo(1, col) = at(c_lo[1], c_hi[1], sv);
         hi(1, col) = at(c_lo[1], c_hi[1], sv + 1);
-        const double t0 = 2 * std::numbers::pi * ph / phases_, t1 = 2 * std::numbers::pi * (ph + 1) / phases_;
+        const double t0 = ph == 0 ? theta_lo : theta_lo + (theta_hi - theta_lo) * ph / arcs_;
+        const double t1 = ph + 1 == arcs_ ? theta_hi : theta_lo + (theta_hi - theta_lo) * (ph + 1) / arcs_;
         double s_lo, s_hi, c_lo_, c_hi_;
         sin_bounds(t0, t1, s_lo, s_hi);
         sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo_, c_hi_);  // cos x = sin(x + pi/2)
@@ -99,11 +119,13 @@ void DoubleIntegratorDomain::observation_boxes(std::size_t cell, int split, Eige
 
 void DoubleIntegratorDomain::claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const {
   std::vector<double> c_lo, c_hi;
-  cell_box(cell, c_lo, c_hi);
+  cell_box(plane_cell(cell), c_lo, c_hi);
+  double theta_lo = 0, theta_hi = 0;
+  phase_range(cell, theta_lo, theta_hi);
   const double a = params_.target_amplitude, w = 2 * std::numbers::pi / params_.target_period;
-  observations.resize(4, phases_);
-  for (int ph = 0; ph < phases_; ++ph) {
-    const double theta = 2 * std::numbers::pi * ph / phases_;
+  observations.resize(4, arcs_);
+  for (int ph = 0; ph < arcs_; ++ph) {
+    const double theta = theta_lo + 1e-9 + (theta_hi - theta_lo - 2e-9) * (ph + 0.5) / arcs_;
     observations.col(ph) << (c_lo[0] + c_hi[0]) / 2, (c_lo[1] + c_hi[1]) / 2, a * std::sin(theta), a * w * std::cos(theta);
   }
 }

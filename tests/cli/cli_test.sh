@@ -291,6 +291,17 @@ printf '{"format": "gdcbf-eval/1", "task": ' > "$work/run-int/eval-broken.json"
 expect 1 "report on a broken evaluation file" -- "$gdcbf" report "$work/run-int" -o "$work/report-none"
 expect_stderr "eval-broken.json: not valid JSON" "broken evaluation named"
 
+# certify: the summary, the per-cell CSV and the picture; refusals name the problem.
+expect 0 "certify a run" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --json "$work/certify.json"
+[[ -s "$work/certify.png" && $(wc -l <"$work/certify.csv") -eq 442 && $(head -1 "$work/certify.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed" ]] &&
+  grep -q '"format": "gdcbf-certify/1"' "$work/certify.json" && echo "ok: certify files" ||
+  { echo "FAIL: certify files"; failures=$((failures + 1)); }
+expect 1 "certify with a malformed grid" -- "$gdcbf" certify "$work/run-di" --cells 21 --json "$work/none.json"
+expect_stderr "expected PxV" "the grid error names the form"
+expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
+expect_stderr "only DoubleIntegrator" "certify names what it needs"
+[[ ! -e "$work/none.json" ]] || { echo "FAIL: a refused certify wrote a file"; failures=$((failures + 1)); }
+
 # Every task collects, trains (a few steps), evaluates and reports from the command line.
 task_runs=()
 for task in $("$gdcbf" tasks | awk 'NR > 1 { print $1 }'); do

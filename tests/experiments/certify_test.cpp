@@ -46,7 +46,7 @@ struct Certified {
 
 CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain) {
   SafetyCritic critic{{&net}, neural::Normalizer{}};
-  return certify(domain, critic, {1, neural::BoundMethod::linear});
+  return certify(domain, critic, {1, 1, neural::BoundMethod::linear});
 }
 
 }  // namespace
@@ -56,17 +56,17 @@ TEST_CASE("the certified cells of a relay barrier lie inside the closed-form saf
   const DoubleIntegratorDomain domain(params, 81, 81, 4);
   const neural::Mlp<float> net = relay_barrier(0);
   const CellVerdicts v = certify_net(net, domain);
-  MESSAGE("relay barrier: " << v.certified_cells << " certified of " << v.claimed_cells << " claimed cells, exact "
+  MESSAGE("relay barrier: " << v.certified_cells << " certified of " << v.learnt_cells << " learnt cells, exact "
                             << v.exact_cells << "; " << v.seconds << " s");
   REQUIRE(v.certified_cells > 100);  // not vacuous: a region around rest is certified
   CHECK(v.certified_outside_exact == 0);
-  for (std::size_t cell = 0; cell < domain.cells(); ++cell)
+  for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell)
     if (v.certified[cell]) CHECK(v.exact[cell]);
 
   // 1e5 random states of certified cells, random target phases, 1000 steps of the float32 policy on the
   // exact dynamics (the task's own step), in batches.
   std::vector<std::size_t> certified;
-  for (std::size_t cell = 0; cell < domain.cells(); ++cell)
+  for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell)
     if (v.certified[cell]) certified.push_back(cell);
   test::Draw draw(17);
   test::Cases cases("certified states stay safe", 17);
@@ -119,11 +119,11 @@ TEST_CASE("a network that claims safety everywhere but pushes into the wall has 
   const CellVerdicts honest = certify_net(relay_barrier(0), domain);
   const CellVerdicts trap = certify_net(relay_barrier(1), domain);
   MESSAGE("certified: relay " << honest.certified_cells << ", with the trap " << trap.certified_cells << "; claimed "
-                              << trap.claimed_cells << " of " << domain.cells());
-  CHECK(trap.claimed_cells == domain.cells());  // the network's claim covers everything
+                              << trap.learnt_cells << " of " << domain.plane_cells());
+  CHECK(trap.learnt_cells == domain.plane_cells());  // the network's claim covers everything
   std::size_t doomed_by_trap = 0, honest_there = 0;
   std::vector<double> lo, hi;
-  for (std::size_t cell = 0; cell < domain.cells(); ++cell) {
+  for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell) {
     domain.cell_box(cell, lo, hi);
     if (lo[0] > 0.6 && lo[1] >= 0) {
       doomed_by_trap += trap.certified[cell];

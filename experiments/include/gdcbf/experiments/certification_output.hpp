@@ -22,7 +22,7 @@ void write_certification_csv(const CertificationDomain& domain, const CellVerdic
 struct CertificationRecord {
   std::string run, task, csv;
   std::uint32_t p_cells = 0, v_cells = 0;
-  int split = 1, phases = 0;
+  int split = 1, arcs = 0, phase_bins = 1;
 };
 // Written atomically.
 void write_certification_json(const CertificationRecord& record, const CertificationDomain& domain, const CellVerdicts& v,

@@ -43,11 +43,15 @@ class CertificationDomain {
   virtual void observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const = 0;
   // Observations at the cell's centre at which the network's own claim is read (the learnt set).
   virtual void claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const = 0;
-  // The cell's box in state coordinates: lo and hi per axis.
-  virtual void cell_box(std::size_t cell, std::vector<double>& lo, std::vector<double>& hi) const = 0;
+  // Cells may carry more than the plane of the picture (the target's phase, say): verdicts are reported
+  // per plane cell, which holds when it holds for every cell over it.
+  virtual std::size_t plane_cells() const { return cells(); }
+  virtual std::size_t plane_cell(std::size_t cell) const { return cell; }
+  // A plane cell's box in state coordinates: lo and hi per axis.
+  virtual void cell_box(std::size_t plane_cell, std::vector<double>& lo, std::vector<double>& hi) const = 0;
   virtual std::vector<std::string> axis_names() const = 0;
-  // Known truth where the task has it: the cell's centre inside the largest safe set; every state of the
-  // cell certainly unable to stay safe.
+  // Known truth where the task has it, per plane cell: its centre inside the largest safe set; every state
+  // of it certainly unable to stay safe.
   virtual bool exact_safe(std::size_t) const { return false; }
   virtual bool certainly_doomed(std::size_t) const { return false; }
   virtual bool has_truth() const { return false; }
@@ -61,15 +65,18 @@ struct SafetyCritic {
 
 struct CertifyOptions {
   int split = 1;  // each physical axis of a cell split this many ways for the network bounds
+  int threads = 1;  // cells in parallel (results do not depend on it)
   neural::BoundMethod bounds = neural::BoundMethod::linear;
 };
 
+// Per plane cell (a cell of the domain's plane holds a flag when every domain cell over it does), except
+// `cell_certified`, per domain cell.
 struct CellVerdicts {
+  std::vector<std::uint8_t> cell_certified;
   std::vector<std::uint8_t> learnt;     // the network claims the cell's centre safe (min_a Q_h <= 0 at every claim observation)
   std::vector<std::uint8_t> claimed;    // the bounds show min_a Q_h <= 0 on the whole cell
   std::vector<std::uint8_t> certified;  // in the greatest invariant set of the closed loop
   std::vector<std::uint8_t> exact, doomed;
-  std::vector<std::uint32_t> choosable;  // bit j: candidate j can be the argmin somewhere in the cell
   std::size_t learnt_cells = 0, claimed_cells = 0, certified_cells = 0, exact_cells = 0;
   std::size_t learnt_doomed = 0;         // learnt-safe but certainly doomed: the network is wrong there
   std::size_t learnt_uncertified = 0;    // learnt-safe, not certified, not known doomed: the bounds cannot tell
