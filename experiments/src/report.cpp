@@ -100,6 +100,7 @@ Report write_report(const ReportOptions& args) {
   std::map<TaskData, std::map<std::string, Cell>> table;  // method -> cell
   std::size_t evaluations = 0;
   std::vector<std::string> pictures;
+  std::vector<std::string> certificates;  // table rows of gdcbf certify summaries
   fs::create_directories(args.out);
   std::vector<fs::path> runs;
   std::vector<nlohmann::json> configs;
@@ -156,6 +157,33 @@ Report write_report(const ReportOptions& args) {
         pictures.push_back(png.string());
       }
     }
+    // gdcbf certify's summaries in the run (certify*.json, gdcbf-certify/1): a row each and the picture,
+    // redrawn here from the CSV beside the summary.
+    std::vector<fs::path> certified;
+    for (const auto& entry : fs::directory_iterator(run)) {
+      const std::string file = entry.path().filename().string();
+      if (file.rfind("certify", 0) == 0 && entry.path().extension() == ".json") certified.push_back(entry.path());
+    }
+    std::sort(certified.begin(), certified.end());
+    for (const fs::path& file : certified) {
+      const nlohmann::json j = read_json(file);
+      if (j.value("format", "") != "gdcbf-certify/1") throw InputError(file.string(), "format", "not a gdcbf-certify/1 summary");
+      const auto share = [&](const char* key) {
+        const auto& v = j.at("share").at(key);
+        return v.is_null() ? std::string("-") : fmt::format("{:.3f}", v.get<double>());
+      };
+      certificates.push_back(fmt::format("| {} | {}x{} x {} | {:.4f} | {:.4f} | {:.4f} | {} | {} |", run.filename().string(),
+                                         j.at("cells")[0].get<int>(), j.at("cells")[1].get<int>(), j.value("phase_bins", 1),
+                                         j.at("area").at("learnt").get<double>(), j.at("area").at("certified").get<double>(),
+                                         j.at("area").at("exact").get<double>(), share("certified_of_learnt"),
+                                         share("certified_of_exact")));
+      const fs::path cells = file.parent_path() / j.value("csv", "");
+      if (args.plots && fs::exists(cells)) {
+        const fs::path png = fs::path(args.out) / (run.filename().string() + "-" + file.stem().string() + ".png");
+        plot_certification(cells.string(), png.string(), run.filename().string() + ": certified (green), learnt only (orange), exact only (grey)");
+        pictures.push_back(png.string());
+      }
+    }
     if (!args.plots) continue;
     const std::string name = run.filename().string();
     if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
@@ -205,6 +233,12 @@ Report write_report(const ReportOptions& args) {
       csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", group.task, group.data, csv_field(method), cell.reward.size(), r, rs, c, cs,
                          safe ? 1 : 0, cell.iou.empty() ? std::string() : fmt::format("{:.6g}", mean_and_std(cell.iou).first));
     }
+    md << '\n';
+  }
+  if (!certificates.empty()) {
+    md << "### Certified safe sets (gdcbf certify)\n\n| run | cells | learnt area | certified area | exact area | "
+          "certified / learnt | certified / exact |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& row : certificates) md << row << '\n';
     md << '\n';
   }
   if (!pictures.empty()) {

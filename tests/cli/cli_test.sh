@@ -301,6 +301,11 @@ expect_stderr "expected PxV" "the grid error names the form"
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
 expect_stderr "only DoubleIntegrator" "certify names what it needs"
 [[ ! -e "$work/none.json" ]] || { echo "FAIL: a refused certify wrote a file"; failures=$((failures + 1)); }
+cp "$work/certify.json" "$work/certify.csv" "$work/run-di/"
+expect 0 "report a certified run" -- "$gdcbf" report "$work/run-di" -o "$work/report-certify"
+expect_stdout "### Certified safe sets (gdcbf certify)" "report lists the certificate"
+[[ -s "$work/report-certify/run-di-certify.png" ]] || { echo "FAIL: report did not draw the certificate"; failures=$((failures + 1)); }
+rm "$work/run-di/certify.json" "$work/run-di/certify.csv"
 
 # Every task collects, trains (a few steps), evaluates and reports from the command line.
 task_runs=()
