@@ -122,14 +122,15 @@ Relaxation relax(const Eigen::VectorXd& l, const Eigen::VectorXd& u) {
   return r;
 }
 
-// Linear bounds of the pre-activations of layer k for one box (centre c, radius r), by substituting
-// the relaxations of layers k-1 .. 0 back to the input. Returns (lower, upper) per neuron.
+// Linear bounds of the pre-activations `rows` of layer k for one box (centre c, radius r), by
+// substituting the relaxations of layers k-1 .. 0 back to the input. Returns (lower, upper) per row.
 void back_substitute(const std::vector<Layer>& layers, const std::vector<Relaxation>& relaxations, std::size_t k,
-                     const Eigen::VectorXd& c, const Eigen::VectorXd& r, Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
+                     const std::vector<Eigen::Index>& rows, const Eigen::VectorXd& c, const Eigen::VectorXd& r,
+                     Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
   for (int side = 0; side < 2; ++side) {
     const bool is_lower = side == 0;
-    Eigen::MatrixXd lambda = layers[k].w;
-    Eigen::VectorXd constant = layers[k].b;
+    Eigen::MatrixXd lambda = layers[k].w(rows, Eigen::placeholders::all);
+    Eigen::VectorXd constant = layers[k].b(rows);
     for (std::size_t j = k; j-- > 0;) {
       const Relaxation& x = relaxations[j];
       const Eigen::MatrixXd pos = lambda.cwiseMax(0.0), neg = lambda.cwiseMin(0.0);
@@ -169,13 +170,22 @@ void linear_pass(const std::vector<Layer>& layers, const InputBoxes& boxes, cons
     for (std::size_t k = 0; k < layers.size(); ++k) {
       Eigen::VectorXd l = pass.z_lo[k].col(box), u = pass.z_hi[k].col(box);
       if (k > 0) {
-        back_substitute(layers, relaxations, k, c, r, lower, upper);
-        // The linear bounds are of real arithmetic; widened by a margin for the double arithmetic
-        // (1e-9 relative to everything involved, far above its rounding), and never looser than the
-        // intervals, which hold the real values as well.
-        const double margin = 1e-9 * (1 + scale + lower.cwiseAbs().maxCoeff() + upper.cwiseAbs().maxCoeff());
-        l = l.cwiseMax((lower.array() - margin).matrix());
-        u = u.cwiseMin((upper.array() + margin).matrix());
+        // Only the neurons the intervals leave unstable need tighter bounds: a stable ReLU's
+        // relaxation is exact whatever its bounds. The output always does.
+        std::vector<Eigen::Index> rows;
+        for (Eigen::Index i = 0; i < l.size(); ++i)
+          if (k + 1 == layers.size() || (l(i) < 0 && u(i) > 0)) rows.push_back(i);
+        if (!rows.empty()) {
+          back_substitute(layers, relaxations, k, rows, c, r, lower, upper);
+          // The linear bounds are of real arithmetic; widened by a margin for the double arithmetic
+          // (1e-9 relative to everything involved, far above its rounding), and never looser than the
+          // intervals, which hold the real values as well.
+          const double margin = 1e-9 * (1 + scale + lower.cwiseAbs().maxCoeff() + upper.cwiseAbs().maxCoeff());
+          for (std::size_t i = 0; i < rows.size(); ++i) {
+            l(rows[i]) = std::max(l(rows[i]), lower(Eigen::Index(i)) - margin);
+            u(rows[i]) = std::min(u(rows[i]), upper(Eigen::Index(i)) + margin);
+          }
+        }
       }
       scale = std::max({scale, l.cwiseAbs().maxCoeff(), u.cwiseAbs().maxCoeff()});
       if (k + 1 < layers.size()) {
