@@ -5,6 +5,7 @@
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/evaluation_json.hpp"
 #include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/neural/agent_config.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
@@ -108,10 +109,37 @@ Report write_report(const ReportOptions& args) {
     fs::path run = fs::path(dir).lexically_normal();
     if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
     if (!fs::exists(run / "config.json")) throw InputError(dir, "", "not a run directory (no config.json)");
-    configs.push_back(read_json(run / "config.json"));
+    // As the trainer reads it: keys an older run did not write get their defaults, so that runs of one
+    // method from before and after a new setting still share a row.
+    nlohmann::json config = read_json(run / "config.json");
+    try {
+      config = nlohmann::json::parse(neural::config_to_json(neural::config_from_json(config.dump())));
+    } catch (const std::exception&) {
+      // not a configuration this version reads: compared as written
+    }
+    configs.push_back(std::move(config));
     runs.push_back(run);
   }
   const std::vector<std::string> labels = method_labels(configs);
+  // Picture names: the shortest tail of each run's path that no other run shares ("iql-base-seed1").
+  const auto tail_of = [](const fs::path& path, std::size_t take) {
+    std::vector<std::string> parts;
+    for (const auto& part : path) parts.push_back(part.string());
+    std::string tail;
+    for (std::size_t k = parts.size() > take ? parts.size() - take : 0; k < parts.size(); ++k)
+      tail += (tail.empty() ? "" : "-") + parts[k];
+    return tail;
+  };
+  std::vector<std::string> names(runs.size());
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::size_t depth = std::size_t(std::distance(runs[i].begin(), runs[i].end()));
+    for (std::size_t take = 1; take <= depth; ++take) {
+      names[i] = tail_of(runs[i], take);
+      bool unique = true;
+      for (std::size_t j = 0; j < runs.size() && unique; ++j) unique = j == i || tail_of(runs[j], take) != names[i];
+      if (unique) break;
+    }
+  }
   // Every evaluation on its own row (what results/ commits; the table above averages them).
   std::ostringstream runs_csv;
   runs_csv << "task,data,method,run,seed,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,"
@@ -150,10 +178,10 @@ Report write_report(const ReportOptions& args) {
       safe_set.replace_extension(".safe-set.csv");
       if (args.plots && fs::exists(safe_set)) {
         const std::string stem = file.stem().string();
-        const fs::path png = fs::path(args.out) / (run.filename().string() + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
+        const fs::path png = fs::path(args.out) / (names[i] + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
         plot_safe_set(safe_set.string(), png.string(),
                       fmt::format("{}: learnt safe set (green) against the exact one (black), IoU {:.3f}",
-                                  run.filename().string(), e.safe_set_iou));
+                                  names[i], e.safe_set_iou));
         pictures.push_back(png.string());
       }
     }
@@ -172,20 +200,20 @@ Report write_report(const ReportOptions& args) {
         const auto& v = j.at("share").at(key);
         return v.is_null() ? std::string("-") : fmt::format("{:.3f}", v.get<double>());
       };
-      certificates.push_back(fmt::format("| {} | {}x{} x {} | {:.4f} | {:.4f} | {:.4f} | {} | {} |", run.filename().string(),
+      certificates.push_back(fmt::format("| {} | {}x{} x {} | {:.4f} | {:.4f} | {:.4f} | {} | {} |", names[i],
                                          j.at("cells")[0].get<int>(), j.at("cells")[1].get<int>(), j.value("phase_bins", 1),
                                          j.at("area").at("learnt").get<double>(), j.at("area").at("certified").get<double>(),
                                          j.at("area").at("exact").get<double>(), share("certified_of_learnt"),
                                          share("certified_of_exact")));
       const fs::path cells = file.parent_path() / j.value("csv", "");
       if (args.plots && fs::exists(cells)) {
-        const fs::path png = fs::path(args.out) / (run.filename().string() + "-" + file.stem().string() + ".png");
-        plot_certification(cells.string(), png.string(), run.filename().string() + ": certified (green), learnt only (orange), exact only (grey)");
+        const fs::path png = fs::path(args.out) / (names[i] + "-" + file.stem().string() + ".png");
+        plot_certification(cells.string(), png.string(), names[i] + ": certified (green), learnt only (orange), exact only (grey)");
         pictures.push_back(png.string());
       }
     }
     if (!args.plots) continue;
-    const std::string name = run.filename().string();
+    const std::string& name = names[i];
     if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
       const fs::path png = fs::path(args.out) / (name + "-curves.png");
       plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + labels[i] + ")");
