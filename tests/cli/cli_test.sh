@@ -208,6 +208,20 @@ if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$work/int.out" || [[ ! 
 else
   echo "ok: Ctrl-C during train writes a checkpoint and exits 0"
 fi
+# SIGTERM (kill, Slurm's time limit, a stopped Snakemake): the same, and the run resumes from it.
+"$gdcbf" train --data "$work/grid.h5" -o "$work/run-term" --steps 100000000 "${train_small[@]}" >"$work/term.out" 2>&1 &
+pid=$!
+for _ in $(seq 50); do [[ -s "$work/run-term/metrics.csv" ]] && break; sleep 0.1; done
+sleep 0.5
+kill -TERM $pid
+wait $pid
+code=$?
+if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$work/term.out" || [[ ! -f "$work/run-term/checkpoint.h5" ]]; then
+  echo "FAIL: SIGTERM during train: exit $code; $(cat "$work/term.out")"
+  failures=$((failures + 1))
+else
+  echo "ok: SIGTERM during train writes a checkpoint and exits 0"
+fi
 
 # Tasks: list, collect, evaluate a run trained on the collected data.
 expect 0 "list the tasks" -- "$gdcbf" tasks
