@@ -129,7 +129,7 @@ void back_substitute(const std::vector<Layer>& layers, const std::vector<Relaxat
                      Eigen::VectorXd& lower, Eigen::VectorXd& upper) {
   for (int side = 0; side < 2; ++side) {
     const bool is_lower = side == 0;
-    Eigen::MatrixXd lambda = layers[k].w(rows, Eigen::placeholders::all);
+    Eigen::MatrixXd lambda = layers[k].w(rows, Eigen::all);
     Eigen::VectorXd constant = layers[k].b(rows);
     for (std::size_t j = k; j-- > 0;) {
       const Relaxation& x = relaxations[j];
