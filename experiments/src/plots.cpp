@@ -79,7 +79,9 @@ void plot_certification(const std::string& csv, const std::string& png, const st
   // One filled rectangle per cell (CSV columns p_lo,p_hi,v_lo,v_hi,learnt,certified,exact): learnt but not
   // certified in orange, certified in green, exact-safe cells the network does not claim in grey.
   draw_png(png, 900, 720,
-           fmt::format("set datafile separator ','\nset title '{0}' noenhanced\nset xlabel 'position p'\n"
+           fmt::format("set datafile separator ','\nstats '{1}' skip 1 using 1:3 nooutput\nxmin = STATS_min_x\n"
+                       "ymin = STATS_min_y\nstats '{1}' skip 1 using 2:4 nooutput\nset xrange [xmin:STATS_max_x]\n"
+                       "set yrange [ymin:STATS_max_y]\nset title '{0}' noenhanced\nset xlabel 'position p'\n"
                        "set ylabel 'velocity v'\nset key outside right top\nset style fill solid 1.0 noborder\n"
                        "plot '{1}' skip 1 using ($7>0 && $5==0 ? ($1+$2)/2 : 1/0):(($3+$4)/2):(($2-$1)/2):(($4-$3)/2) "
                        "with boxxyerror lc rgb '#c8c8c8' title 'exact, not learnt', \\\n"
