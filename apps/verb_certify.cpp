@@ -21,7 +21,7 @@ namespace {
 
 struct CertifyArgs {
   std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
-  int split = 1, arcs = 0, threads = 1;
+  int split = 1, arcs = 0, threads = 1, refine = 0;
   bool plot = true;
 };
 
@@ -64,8 +64,8 @@ int run_certify(const CertifyArgs& args) {
   experiments::CellVerdicts v;
   try {
     v = experiments::certify(domain, critic,
-                             {args.split, args.threads,
-                              args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
+                             {.split = args.split, .threads = args.threads, .refine = args.refine,
+                              .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
   } catch (const std::invalid_argument& e) {
     throw InputError(args.run_dir, "", e.what());
   }
@@ -115,6 +115,10 @@ Runner register_certify(CLI::App& verb) {
       ->capture_default_str();
   verb.add_option("--arcs", args->arcs, "Arcs each cell's phase range is split into for the bounds (default 1 tracked, 8 any)")
       ->check(CLI::Range(1, 4096));
+  verb.add_option("--refine", args->refine,
+                  "Halve a box that leaves several candidates pickable, up to this many times")
+      ->check(CLI::Range(0, 16))
+      ->capture_default_str();
   verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))

@@ -50,6 +50,52 @@ struct CellBounds {
   std::size_t boxes = 0;
 };
 
+// Per raw observation box, the candidates the argmin can pick there (bit j); `claimed`, when given,
+// says whether the smallest upper bound of the candidates' Q_h is <= 0 on every box.
+std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, const Eigen::MatrixXf& candidates,
+                                             const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, neural::BoundMethod method,
+                                             bool* claimed) {
+  const auto k = std::size_t(candidates.cols());
+  const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
+  const Eigen::Index nb = lo.cols();
+  std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
+  for (std::size_t j = 0; j < k; ++j)
+    candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), neural::BoundMethod::interval, c_lo[j], c_hi[j]);
+  Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
+  if (claimed) *claimed = (min_hi.array() <= 0).all();
+  // Candidate j is never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with
+  // ensembles, max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest
+  // lower bound of the difference decides. Also dominated: an interval lower bound above the smallest
+  // interval upper bound.
+  std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));
+  for (std::size_t j = 0; j < k; ++j)
+    for (Eigen::Index b = 0; b < nb; ++b)
+      if (c_lo[j](b) > min_hi(b)) dominated[j](b) = 1;
+  Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
+  for (std::size_t j = 0; j < k; ++j)
+    for (std::size_t l = j + 1; l < k; ++l) {
+      worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+      worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
+      for (const auto* member : critic.members) {
+        neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
+                                  candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, method);
+        worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
+        worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
+      }
+      for (Eigen::Index b = 0; b < nb; ++b) {
+        if (worst_lo(b) > 0) dominated[j](b) = 1;
+        if (-worst_hi(b) > 0) dominated[l](b) = 1;
+      }
+    }
+  // NaN-proof: whatever is not provably dominated counts as choosable.
+  std::vector<std::uint32_t> masks(std::size_t(nb), 0);
+  for (std::size_t j = 0; j < k; ++j)
+    for (Eigen::Index b = 0; b < nb; ++b)
+      if (!(dominated[j](b) > 0)) masks[std::size_t(b)] |= 1u << j;
+  return masks;
+}
+
 // Which candidates the argmin can pick in one cell, and the network's claims there.
 CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options,
                       SafetyPolicy& point, std::size_t cell) {
@@ -64,43 +110,62 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   r.learnt = (best.array() <= 0).all();
   if (!r.learnt) return r;  // never certified: no bounds needed
   domain.observation_boxes(cell, options.split, lo, hi);
-  const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
   r.boxes = std::size_t(lo.cols());
-  const Eigen::Index nb = lo.cols();
-  // Claimed safe on the whole cell when the smallest upper bound of the candidates' Q_h is <= 0 (intervals).
-  std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
-  for (std::size_t j = 0; j < k; ++j)
-    candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), neural::BoundMethod::interval, c_lo[j], c_hi[j]);
-  Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-  for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
-  r.claimed = (min_hi.array() <= 0).all();
-  // Candidate j is never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with
-  // ensembles, max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest
-  // lower bound of the difference decides. Intervals first; linear bounds only where they did not.
-  std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));
-  for (std::size_t j = 0; j < k; ++j)
-    for (Eigen::Index b = 0; b < nb; ++b)
-      if (c_lo[j](b) > min_hi(b)) dominated[j](b) = 1;
-  Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
-  for (std::size_t j = 0; j < k; ++j)
-    for (std::size_t l = j + 1; l < k; ++l) {
-      worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-      worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
-      for (const auto* member : critic.members) {
-        neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
-                                  candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, options.bounds);
-        worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
-        worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
+  std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, &r.claimed);
+  // Refinement: a box that leaves more than one candidate pickable is halved along its widest side (in
+  // the network's normalised units) and both halves bounded again, up to `refine` times; the halves
+  // cover the box, so the union of their masks is still sound.
+  for (int level = 0; level < options.refine; ++level) {
+    std::vector<Eigen::Index> open;
+    for (Eigen::Index b = 0; b < lo.cols(); ++b)
+      if (__builtin_popcount(masks[std::size_t(b)]) > 1) open.push_back(b);
+    if (open.empty()) break;
+    const Eigen::Index m = Eigen::Index(open.size());
+    Eigen::MatrixXd next_lo(lo.rows(), 2 * m), next_hi(lo.rows(), 2 * m);
+    std::vector<std::uint32_t> next_masks;
+    for (Eigen::Index i = 0; i < m; ++i) {
+      const Eigen::Index b = open[std::size_t(i)];
+      Eigen::Index axis = 0;
+      double widest = -1;
+      for (Eigen::Index d = 0; d < lo.rows(); ++d) {
+        const double scale = critic.normalizer.enabled() ? double(critic.normalizer.std(d)) : 1.0;
+        const double width = (hi(d, b) - lo(d, b)) / scale;
+        if (width > widest) widest = width, axis = d;
       }
-      for (Eigen::Index b = 0; b < nb; ++b) {
-        if (worst_lo(b) > 0) dominated[j](b) = 1;
-        if (-worst_hi(b) > 0) dominated[l](b) = 1;
-      }
+      const double middle = 0.5 * (lo(axis, b) + hi(axis, b));
+      next_lo.col(2 * i) = lo.col(b);
+      next_hi.col(2 * i) = hi.col(b);
+      next_hi(axis, 2 * i) = middle;
+      next_lo.col(2 * i + 1) = lo.col(b);
+      next_hi.col(2 * i + 1) = hi.col(b);
+      next_lo(axis, 2 * i + 1) = middle;
     }
-  // NaN-proof: whatever is not provably dominated counts as choosable.
-  for (std::size_t j = 0; j < k; ++j)
-    for (Eigen::Index b = 0; b < nb; ++b)
-      if (!(dominated[j](b) > 0)) r.choosable |= 1u << j;
+    std::vector<std::uint32_t> halves = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, nullptr);
+    r.boxes += std::size_t(2 * m);
+    // Boxes that were resolved keep their mask; the open ones are replaced by their halves.
+    std::vector<std::uint32_t> kept;
+    Eigen::MatrixXd kept_lo(lo.rows(), lo.cols() - m + 2 * m), kept_hi(lo.rows(), lo.cols() - m + 2 * m);
+    Eigen::Index col = 0;
+    for (Eigen::Index b = 0, o = 0; b < lo.cols(); ++b) {
+      if (o < m && open[std::size_t(o)] == b) {
+        ++o;
+        continue;
+      }
+      kept_lo.col(col) = lo.col(b);
+      kept_hi.col(col) = hi.col(b);
+      kept.push_back(masks[std::size_t(b)]);
+      ++col;
+    }
+    for (Eigen::Index i = 0; i < 2 * m; ++i, ++col) {
+      kept_lo.col(col) = next_lo.col(i);
+      kept_hi.col(col) = next_hi.col(i);
+      kept.push_back(halves[std::size_t(i)]);
+    }
+    lo = std::move(kept_lo);
+    hi = std::move(kept_hi);
+    masks = std::move(kept);
+  }
+  for (const std::uint32_t mask : masks) r.choosable |= mask;
   return r;
 }
 

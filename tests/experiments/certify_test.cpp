@@ -46,7 +46,7 @@ struct Certified {
 
 CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain) {
   SafetyCritic critic{{&net}, neural::Normalizer{}};
-  return certify(domain, critic, {1, 1, neural::BoundMethod::linear});
+  return certify(domain, critic, {.split = 1, .threads = 1, .refine = 2, .bounds = neural::BoundMethod::linear});
 }
 
 }  // namespace

@@ -66,6 +66,7 @@ struct SafetyCritic {
 struct CertifyOptions {
   int split = 1;  // each physical axis of a cell split this many ways for the network bounds
   int threads = 1;  // cells in parallel (results do not depend on it)
+  int refine = 0;   // halve a box that leaves several candidates pickable, up to this many times
   neural::BoundMethod bounds = neural::BoundMethod::linear;
 };
 
