@@ -1,10 +1,10 @@
 // gdcbf certify: the cells from which a trained run's safety policy provably never violates the
 // constraint, beside the network's own claim and the exact safe set (experiments/certify.hpp).
 #include "verbs.hpp"
+#include "run_task.hpp"
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/envs/double_integrator.hpp"
-#include "gdcbf/envs/task.hpp"
 #include "gdcbf/experiments/certification_output.hpp"
 #include "gdcbf/experiments/double_integrator_certification.hpp"
 #include "gdcbf/experiments/plots.hpp"
@@ -27,26 +27,11 @@ struct CertifyArgs {
 
 int run_certify(const CertifyArgs& args) {
   neural::LoadedRun run = neural::load_run(args.run_dir, 1);
-  std::string task_spec = args.task;
-  if (task_spec.empty()) {
-    const neural::Dataset data = neural::read_dataset(run.data_path);
-    const auto it = data.attributes.find("task");
-    if (it == data.attributes.end())
-      throw InputError(run.data_path, "task", "the dataset does not say which task it came from: give --task");
-    task_spec = it->second;
-  }
-  std::unique_ptr<envs::Task> task;
-  try {
-    task = envs::make_task(task_spec);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(task_spec, "", e.what());
-  }
-  const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task.get());
+  const RunTask run_task = task_of_run(args.task, neural::read_dataset(run.data_path));
+  const std::string& task_spec = run_task.spec;
+  const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(run_task.task.get());
   if (!di) throw InputError(task_spec, "", "certify needs known dynamics: only DoubleIntegrator has a sound abstraction so far");
-  if (run.agent->observation_size() != task->observation_size() || run.agent->action_size() != task->action_size())
-    throw InputError(args.run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}",
-                                                   run.agent->observation_size(), run.agent->action_size(), task_spec,
-                                                   task->observation_size(), task->action_size()));
+  check_run_fits_task(args.run_dir, run.agent->observation_size(), run.agent->action_size(), run_task);
   unsigned p_cells = 0, v_cells = 0;
   char x = 0;
   if (std::sscanf(args.cells.c_str(), "%u%c%u", &p_cells, &x, &v_cells) != 3 || x != 'x' || p_cells < 2 || v_cells < 2)

@@ -2,6 +2,7 @@
 // return, cost, normalised reward with the training data's episode-return range, normalised cost;
 // a one-line summary and optionally JSON.
 #include "verbs.hpp"
+#include "run_task.hpp"
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/double_integrator_safe_set.hpp"
@@ -28,24 +29,10 @@ int run_eval(const EvalArgs& args) {
   neural::Policy policy(args.run_dir);
   const std::string data_path = args.data.empty() ? neural::load_run(args.run_dir, 1).data_path : args.data;
   const neural::Dataset data = neural::read_dataset(data_path);
-  // The task the data came from, settings included, unless the user names another.
-  std::string task_spec = args.task;
-  if (task_spec.empty()) {
-    const auto it = data.attributes.find("task");
-    if (it == data.attributes.end())
-      throw InputError(data_path, "task", "the dataset does not say which task it came from: give --task");
-    task_spec = it->second;
-  }
-  std::unique_ptr<envs::Task> task;
-  try {
-    task = envs::make_task(task_spec);
-  } catch (const std::invalid_argument& e) {
-    throw InputError(task_spec, "", e.what());
-  }
-  if (task->observation_size() != policy.observation_size() || task->action_size() != policy.action_size())
-    throw InputError(args.run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}",
-                                                   policy.observation_size(), policy.action_size(), task_spec,
-                                                   task->observation_size(), task->action_size()));
+  const RunTask run_task = task_of_run(args.task, data);
+  check_run_fits_task(args.run_dir, policy.observation_size(), policy.action_size(), run_task);
+  const std::string& task_spec = run_task.spec;
+  envs::Task* task = run_task.task.get();
   const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
   experiments::EvaluationReport r;
@@ -62,7 +49,7 @@ int run_eval(const EvalArgs& args) {
              reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
              r.cost_std, r.safe() ? "safe" : "UNSAFE");
   double iou = NAN;
-  if (const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task.get())) {
+  if (const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task)) {
     const auto set = experiments::compare_double_integrator_safe_set(policy, di->params());
     iou = set.iou;
     fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "

@@ -10,7 +10,6 @@
 #include <chrono>
 #include <exception>
 #include <limits>
-#include <limits>
 #include <stdexcept>
 
 namespace gdcbf::experiments {
@@ -21,12 +20,7 @@ namespace {
 // members' bounds, elementwise (max is monotone in each argument).
 void candidate_bounds(const SafetyCritic& critic, const neural::InputBoxes& observations, const Eigen::VectorXf& action,
                       neural::BoundMethod method, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
-  const Eigen::Index obs = observations.lo.rows(), n = observations.lo.cols();
-  neural::InputBoxes sa{Eigen::MatrixXd(obs + action.size(), n), Eigen::MatrixXd(obs + action.size(), n)};
-  sa.lo.topRows(obs) = observations.lo;
-  sa.hi.topRows(obs) = observations.hi;
-  sa.lo.bottomRows(action.size()) = action.cast<double>().replicate(1, n);
-  sa.hi.bottomRows(action.size()) = sa.lo.bottomRows(action.size());
+  const neural::InputBoxes sa = neural::with_action(observations, action.cast<double>());
   Eigen::VectorXd member_lo, member_hi;
   for (std::size_t k = 0; k < critic.members.size(); ++k) {
     neural::output_bounds(*critic.members[k], sa, member_lo, member_hi, method);
@@ -39,10 +33,6 @@ void candidate_bounds(const SafetyCritic& critic, const neural::InputBoxes& obse
     }
   }
 }
-
-}  // namespace
-
-namespace {
 
 struct CellBounds {
   bool learnt = false, claimed = false;
@@ -114,15 +104,16 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, &r.claimed);
   // Refinement: a box that leaves more than one candidate pickable is halved along its widest side (in
   // the network's normalised units) and both halves bounded again, up to `refine` times; the halves
-  // cover the box, so the union of their masks is still sound.
-  for (int level = 0; level < options.refine; ++level) {
+  // cover the box, so the union of their masks is still sound. Settled boxes add their mask at once.
+  for (int level = 0;; ++level) {
     std::vector<Eigen::Index> open;
-    for (Eigen::Index b = 0; b < lo.cols(); ++b)
-      if (__builtin_popcount(masks[std::size_t(b)]) > 1) open.push_back(b);
+    for (Eigen::Index b = 0; b < lo.cols(); ++b) {
+      if (level < options.refine && __builtin_popcount(masks[std::size_t(b)]) > 1) open.push_back(b);
+      else r.choosable |= masks[std::size_t(b)];
+    }
     if (open.empty()) break;
-    const Eigen::Index m = Eigen::Index(open.size());
+    const auto m = Eigen::Index(open.size());
     Eigen::MatrixXd next_lo(lo.rows(), 2 * m), next_hi(lo.rows(), 2 * m);
-    std::vector<std::uint32_t> next_masks;
     for (Eigen::Index i = 0; i < m; ++i) {
       const Eigen::Index b = open[std::size_t(i)];
       Eigen::Index axis = 0;
@@ -133,39 +124,16 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
         if (width > widest) widest = width, axis = d;
       }
       const double middle = 0.5 * (lo(axis, b) + hi(axis, b));
-      next_lo.col(2 * i) = lo.col(b);
-      next_hi.col(2 * i) = hi.col(b);
+      next_lo.col(2 * i) = next_lo.col(2 * i + 1) = lo.col(b);
+      next_hi.col(2 * i) = next_hi.col(2 * i + 1) = hi.col(b);
       next_hi(axis, 2 * i) = middle;
-      next_lo.col(2 * i + 1) = lo.col(b);
-      next_hi.col(2 * i + 1) = hi.col(b);
       next_lo(axis, 2 * i + 1) = middle;
     }
-    std::vector<std::uint32_t> halves = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, nullptr);
+    masks = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, nullptr);
     r.boxes += std::size_t(2 * m);
-    // Boxes that were resolved keep their mask; the open ones are replaced by their halves.
-    std::vector<std::uint32_t> kept;
-    Eigen::MatrixXd kept_lo(lo.rows(), lo.cols() - m + 2 * m), kept_hi(lo.rows(), lo.cols() - m + 2 * m);
-    Eigen::Index col = 0;
-    for (Eigen::Index b = 0, o = 0; b < lo.cols(); ++b) {
-      if (o < m && open[std::size_t(o)] == b) {
-        ++o;
-        continue;
-      }
-      kept_lo.col(col) = lo.col(b);
-      kept_hi.col(col) = hi.col(b);
-      kept.push_back(masks[std::size_t(b)]);
-      ++col;
-    }
-    for (Eigen::Index i = 0; i < 2 * m; ++i, ++col) {
-      kept_lo.col(col) = next_lo.col(i);
-      kept_hi.col(col) = next_hi.col(i);
-      kept.push_back(halves[std::size_t(i)]);
-    }
-    lo = std::move(kept_lo);
-    hi = std::move(kept_hi);
-    masks = std::move(kept);
+    lo = std::move(next_lo);
+    hi = std::move(next_hi);
   }
-  for (const std::uint32_t mask : masks) r.choosable |= mask;
   return r;
 }
 

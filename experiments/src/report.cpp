@@ -31,6 +31,17 @@ nlohmann::json read_json(const fs::path& path) {
   }
 }
 
+// A run's JSON files whose names start with `prefix` (eval*.json, certify*.json), in name order, so that
+// the tables do not depend on the directory's listing order.
+std::vector<fs::path> json_files_of_run(const fs::path& run, const std::string& prefix) {
+  std::vector<fs::path> files;
+  for (const auto& entry : fs::directory_iterator(run))
+    if (entry.path().filename().string().rfind(prefix, 0) == 0 && entry.path().extension() == ".json")
+      files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
 // The method a run stands for: what distinguishes runs of the same algorithm, not the seed.
 std::string method_of(const nlohmann::json& config) {
   if (const std::string named = config.value("method", ""); !named.empty()) return named;
@@ -146,14 +157,7 @@ Report write_report(const ReportOptions& args) {
               "normalized_cost_std,safe,safe_set_iou\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const fs::path& run = runs[i];
-    // In name order, so that the table does not depend on the directory's listing order.
-    std::vector<fs::path> evaluations_of_run;
-    for (const auto& entry : fs::directory_iterator(run)) {
-      const std::string name = entry.path().filename().string();
-      if (name.rfind("eval", 0) == 0 && entry.path().extension() == ".json") evaluations_of_run.push_back(entry.path());
-    }
-    std::sort(evaluations_of_run.begin(), evaluations_of_run.end());
-    for (const fs::path& file : evaluations_of_run) {
+    for (const fs::path& file : json_files_of_run(run, "eval")) {
       const EvaluationRecord e = read_evaluation_json(file.string());
       // An evaluation under another action rule than the run's own (gdcbf eval --action-rule) is its
       // own row: averaging it with the others would mix two policies.
@@ -187,13 +191,7 @@ Report write_report(const ReportOptions& args) {
     }
     // gdcbf certify's summaries in the run (certify*.json, gdcbf-certify/1): a row each and the picture,
     // redrawn here from the CSV beside the summary.
-    std::vector<fs::path> certified;
-    for (const auto& entry : fs::directory_iterator(run)) {
-      const std::string file = entry.path().filename().string();
-      if (file.rfind("certify", 0) == 0 && entry.path().extension() == ".json") certified.push_back(entry.path());
-    }
-    std::sort(certified.begin(), certified.end());
-    for (const fs::path& file : certified) {
+    for (const fs::path& file : json_files_of_run(run, "certify")) {
       const nlohmann::json j = read_json(file);
       if (j.value("format", "") != "gdcbf-certify/1") throw InputError(file.string(), "format", "not a gdcbf-certify/1 summary");
       const auto share = [&](const char* key) {

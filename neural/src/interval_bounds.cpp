@@ -2,10 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace gdcbf::neural {
 
@@ -28,10 +28,6 @@ void check_boxes(const InputBoxes& b, Eigen::Index rows, const char* what) {
   if (!b.lo.allFinite() || !b.hi.allFinite()) throw std::invalid_argument(std::string(what) + ": a bound is not finite");
   if ((b.lo.array() > b.hi.array()).any()) throw std::invalid_argument(std::string(what) + ": a box has lo > hi");
 }
-
-}  // namespace
-
-namespace {
 
 // One layer's weights in double (float values are exact in double).
 struct Layer {
@@ -150,10 +146,6 @@ void back_substitute(const std::vector<Layer>& layers, const std::vector<Relaxat
   }
 }
 
-}  // namespace
-
-namespace {
-
 // Linear (CROWN) bounds of the real-arithmetic output of `layers` over each box, intermediate bounds
 // tightened layer by layer and intersected with the interval pass's. No float32 rounding included.
 void linear_pass(const std::vector<Layer>& layers, const InputBoxes& boxes, const IntervalPass& pass, Eigen::VectorXd& out_lo,
@@ -229,22 +221,15 @@ void output_bounds(const Mlp<float>& net, const InputBoxes& boxes, Eigen::Vector
 void difference_bounds(const Mlp<float>& net, const InputBoxes& observations, const Eigen::VectorXd& action_a,
                        const Eigen::VectorXd& action_b, Eigen::VectorXd& out_lo, Eigen::VectorXd& out_hi, BoundMethod method) {
   check_network(net);
-  const Eigen::Index obs = observations.lo.rows(), act = action_a.size(), n = observations.lo.cols();
+  const Eigen::Index obs = observations.lo.rows(), act = action_a.size();
   if (action_b.size() != act || obs + act != net.shape().inputs)
     throw std::invalid_argument("difference bounds: observations and actions do not fill the network's inputs");
   check_boxes(observations, obs, "difference bounds");
   const std::vector<Layer> layers = layers_of(net);
   if (layers.back().relu) throw std::invalid_argument("difference bounds: the output layer must be linear");
   // Each network on its own: intervals and rounding envelopes, as the float32 evaluation computes them.
-  const auto with_action = [&](const Eigen::VectorXd& a) {
-    InputBoxes sa{Eigen::MatrixXd(obs + act, n), Eigen::MatrixXd(obs + act, n)};
-    sa.lo.topRows(obs) = observations.lo;
-    sa.hi.topRows(obs) = observations.hi;
-    sa.lo.bottomRows(act) = a.replicate(1, n);
-    sa.hi.bottomRows(act) = sa.lo.bottomRows(act);
-    return sa;
-  };
-  const IntervalPass pass_a = interval_pass(layers, with_action(action_a)), pass_b = interval_pass(layers, with_action(action_b));
+  const IntervalPass pass_a = interval_pass(layers, with_action(observations, action_a)),
+                     pass_b = interval_pass(layers, with_action(observations, action_b));
   out_lo = pass_a.z_lo.back().row(0).transpose() - pass_b.z_hi.back().row(0).transpose();
   out_hi = pass_a.z_hi.back().row(0).transpose() - pass_b.z_lo.back().row(0).transpose();
   if (method == BoundMethod::linear) {
@@ -286,6 +271,16 @@ void difference_bounds(const Mlp<float>& net, const InputBoxes& observations, co
     out_hi = out_hi.cwiseMin(hi + e);
   }
   if (!out_lo.allFinite() || !out_hi.allFinite()) throw std::invalid_argument("difference bounds: a bound overflowed");
+}
+
+InputBoxes with_action(const InputBoxes& observations, const Eigen::VectorXd& action) {
+  const Eigen::Index obs = observations.lo.rows(), act = action.size(), n = observations.lo.cols();
+  InputBoxes sa{Eigen::MatrixXd(obs + act, n), Eigen::MatrixXd(obs + act, n)};
+  sa.lo.topRows(obs) = observations.lo;
+  sa.hi.topRows(obs) = observations.hi;
+  sa.lo.bottomRows(act) = action.replicate(1, n);
+  sa.hi.bottomRows(act) = sa.lo.bottomRows(act);
+  return sa;
 }
 
 InputBoxes normalized_observation_boxes(const Normalizer& normalizer, const InputBoxes& raw) {

@@ -194,34 +194,23 @@ expect_stderr "checkpoint.h5: no checkpoint here" "resume error names the file"
 printf 'not hdf5' >"$work/bad.h5"
 expect 1 "train on a file that is not HDF5" -- "$gdcbf" train --data "$work/bad.h5" -o "$work/none"
 expect_stderr "bad.h5: not a readable HDF5 file" "dataset error names the file"
-# Ctrl-C: a checkpoint and exit 0.
-"$gdcbf" train --data "$work/grid.h5" -o "$work/run-int" --steps 100000000 "${train_small[@]}" >"$work/int.out" 2>&1 &
-pid=$!
-for _ in $(seq 50); do [[ -s "$work/run-int/metrics.csv" ]] && break; sleep 0.1; done
-sleep 0.5
-kill -INT $pid
-wait $pid
-code=$?
-if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$work/int.out" || [[ ! -f "$work/run-int/checkpoint.h5" ]]; then
-  echo "FAIL: Ctrl-C during train: exit $code; $(cat "$work/int.out")"
-  failures=$((failures + 1))
-else
-  echo "ok: Ctrl-C during train writes a checkpoint and exits 0"
-fi
-# SIGTERM (kill, Slurm's time limit, a stopped Snakemake): the same, and the run resumes from it.
-"$gdcbf" train --data "$work/grid.h5" -o "$work/run-term" --steps 100000000 "${train_small[@]}" >"$work/term.out" 2>&1 &
-pid=$!
-for _ in $(seq 50); do [[ -s "$work/run-term/metrics.csv" ]] && break; sleep 0.1; done
-sleep 0.5
-kill -TERM $pid
-wait $pid
-code=$?
-if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$work/term.out" || [[ ! -f "$work/run-term/checkpoint.h5" ]]; then
-  echo "FAIL: SIGTERM during train: exit $code; $(cat "$work/term.out")"
-  failures=$((failures + 1))
-else
-  echo "ok: SIGTERM during train writes a checkpoint and exits 0"
-fi
+# Ctrl-C, and SIGTERM (kill, Slurm's time limit, a stopped Snakemake): a checkpoint and exit 0.
+for signal in INT TERM; do
+  run_dir=$work/run-${signal,,}
+  "$gdcbf" train --data "$work/grid.h5" -o "$run_dir" --steps 100000000 "${train_small[@]}" >"$run_dir.out" 2>&1 &
+  pid=$!
+  for _ in $(seq 50); do [[ -s "$run_dir/metrics.csv" ]] && break; sleep 0.1; done
+  sleep 0.5
+  kill -$signal $pid
+  wait $pid
+  code=$?
+  if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$run_dir.out" || [[ ! -f "$run_dir/checkpoint.h5" ]]; then
+    echo "FAIL: SIG$signal during train: exit $code; $(cat "$run_dir.out")"
+    failures=$((failures + 1))
+  else
+    echo "ok: SIG$signal during train writes a checkpoint and exits 0"
+  fi
+done
 
 # Tasks: list, collect, evaluate a run trained on the collected data.
 expect 0 "list the tasks" -- "$gdcbf" tasks

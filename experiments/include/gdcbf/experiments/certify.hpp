@@ -105,7 +105,6 @@ class SafetyPolicy {
   std::vector<neural::Mlp<float>> members_;
   neural::Normalizer normalizer_;
   Eigen::MatrixXf candidates_, sa_;
-  Eigen::MatrixXf best_;
 };
 
 }  // namespace gdcbf::experiments

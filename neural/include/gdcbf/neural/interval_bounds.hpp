@@ -43,6 +43,9 @@ void difference_bounds(const Mlp<float>& net, const InputBoxes& observations, co
                        const Eigen::VectorXd& action_b, Eigen::VectorXd& out_lo, Eigen::VectorXd& out_hi,
                        BoundMethod method = BoundMethod::linear);
 
+// The boxes of (observation, action) for one fixed action: the network input of a critic.
+InputBoxes with_action(const InputBoxes& observations, const Eigen::VectorXd& action);
+
 // The box of what the trainer's float32 normalisation, fl(fl(fl(s) - mean) / std), makes of every
 // double observation s in [lo, hi]: rows are observation features, columns boxes. Without a normaliser
 // (disabled), only the rounding of s to float.

@@ -1,0 +1,46 @@
+// The task a trained run is evaluated or certified on, shared by gdcbf eval and gdcbf certify: the one
+// named on the command line, else the one its dataset came from (settings included).
+#pragma once
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/envs/task.hpp"
+#include "gdcbf/neural/dataset.hpp"
+
+#include <fmt/core.h>
+
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace gdcbf::app {
+
+struct RunTask {
+  std::string spec;
+  std::unique_ptr<envs::Task> task;
+};
+
+// Throws InputError when the dataset does not name its task or the spec is not a task.
+inline RunTask task_of_run(const std::string& named, const neural::Dataset& data) {
+  RunTask r{named, nullptr};
+  if (r.spec.empty()) {
+    const auto it = data.attributes.find("task");
+    if (it == data.attributes.end())
+      throw InputError(data.source, "task", "the dataset does not say which task it came from: give --task");
+    r.spec = it->second;
+  }
+  try {
+    r.task = envs::make_task(r.spec);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(r.spec, "", e.what());
+  }
+  return r;
+}
+
+// Throws InputError naming the run when the task's observation and action sizes are not the run's.
+inline void check_run_fits_task(const std::string& run_dir, int observations, int actions, const RunTask& t) {
+  if (t.task->observation_size() != observations || t.task->action_size() != actions)
+    throw InputError(run_dir, "", fmt::format("trained on {}/{} observation/action dimensions, {} has {}/{}", observations,
+                                              actions, t.spec, t.task->observation_size(), t.task->action_size()));
+}
+
+}  // namespace gdcbf::app
