@@ -12,6 +12,7 @@
 #include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <memory>
@@ -21,8 +22,8 @@ namespace {
 
 struct CertifyArgs {
   std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
-  int split = 1, arcs = 0, threads = 1, refine = 0;
-  bool plot = true;
+  int split = 1, arcs = 0, threads = 1, refine = 0, samples = 0, horizon = 1, branches = 16;
+  bool plot = true, sampled_only = false;
 };
 
 int run_certify(const CertifyArgs& args) {
@@ -50,7 +51,11 @@ int run_certify(const CertifyArgs& args) {
   try {
     v = experiments::certify(domain, critic,
                              {.split = args.split, .threads = args.threads, .refine = args.refine,
-                              .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear});
+                              .horizon = args.horizon,
+                              .branches = args.branches,
+                              .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
+                              .samples = args.samples,
+                              .prove = !args.sampled_only});
   } catch (const std::invalid_argument& e) {
     throw InputError(args.run_dir, "", e.what());
   }
@@ -64,6 +69,10 @@ int run_certify(const CertifyArgs& args) {
   fmt::print("learnt-safe cells: {} certified, {} certainly doomed (the network is wrong there), {} not certified "
              "(bounds or abstraction too coarse); certified outside the exact set: {}\n",
              v.certified_cells, v.learnt_doomed, v.learnt_uncertified, v.certified_outside_exact);
+  if (args.samples > 0)
+    fmt::print("sampled diagnostic (not a proof): the policy's choice at {} random states per cell keeps {} learnt-safe cells "
+               "invariant; learnt cells by candidates seen picked (0..{}): {}\n",
+               args.samples, v.sampled_invariant_cells, domain.candidate_actions().cols(), fmt::join(v.sampled_choice_count, " "));
   if (!args.json.empty()) {
     const std::filesystem::path json(args.json);
     const std::string csv = std::filesystem::path(json).replace_extension(".csv").string();
@@ -104,6 +113,22 @@ Runner register_certify(CLI::App& verb) {
                   "Halve a box that leaves several candidates pickable, up to this many times")
       ->check(CLI::Range(0, 16))
       ->capture_default_str();
+  verb.add_option("--horizon", args->horizon,
+                  "Follow the boxes of states the policy's choices reach for up to this many steps before mapping them back "
+                  "to cells (1: cell to cell every step)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
+  verb.add_option("--branches", args->branches, "With --horizon: boxes followed per cell at most")
+      ->check(CLI::Range(1, 4096))
+      ->capture_default_str();
+  CLI::Option* samples = verb.add_option("--samples", args->samples,
+                  "Diagnostic, not a proof: the cells kept invariant by the policy's choices at this many random states per "
+                  "cell (bounds too loose, or the policy the cause?)")
+      ->check(CLI::Range(0, 65536))
+      ->capture_default_str();
+  verb.add_flag("--sampled-only", args->sampled_only,
+                "With --samples: only the diagnostic, no bounds and nothing certified (to see quickly whether a grid can work)")
+      ->needs(samples);
   verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))

@@ -9,10 +9,55 @@
 #include <algorithm>
 #include <chrono>
 #include <exception>
+#include <functional>
 #include <limits>
 #include <stdexcept>
 
 namespace gdcbf::experiments {
+
+void CertificationDomain::observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const {
+  const StateBox whole = cell_state_box(cell);
+  const std::size_t dims = whole.lo.size();
+  std::size_t count = 1;
+  for (std::size_t d = 0; d < dims; ++d) count *= std::size_t(split);
+  std::vector<Eigen::MatrixXd> los, his;
+  Eigen::Index columns = 0;
+  StateBox part = whole;
+  for (std::size_t index = 0; index < count; ++index) {
+    std::size_t rest = index;
+    for (std::size_t d = dims; d-- > 0;) {  // axis 0 outermost
+      const auto i = int(rest % std::size_t(split));
+      rest /= std::size_t(split);
+      // Sub-box ends from the cell's own ends, so the sub-boxes cover the cell despite rounding, then
+      // widened outward by a relative 1e-15 so that rounded interior ends leave no gap.
+      const double l = whole.lo[d], h = whole.hi[d];
+      const double a = i == 0 ? l : l + (h - l) * i / split, b = i + 1 == split ? h : l + (h - l) * (i + 1) / split;
+      part.lo[d] = a - (std::abs(a) * 1e-15 + 1e-300);
+      part.hi[d] = b + (std::abs(b) * 1e-15 + 1e-300);
+    }
+    los.emplace_back();
+    his.emplace_back();
+    box_observations(part, los.back(), his.back());
+    columns += los.back().cols();
+  }
+  lo.resize(los.front().rows(), columns);
+  hi.resize(los.front().rows(), columns);
+  Eigen::Index at = 0;
+  for (std::size_t i = 0; i < los.size(); at += los[i].cols(), ++i) {
+    lo.middleCols(at, los[i].cols()) = los[i];
+    hi.middleCols(at, his[i].cols()) = his[i];
+  }
+}
+
+StateBox CertificationDomain::step_box(const StateBox&, std::size_t) const {
+  throw std::logic_error("certify: this domain has no multi-step successors");
+}
+bool CertificationDomain::box_may_violate(const StateBox&) const {
+  throw std::logic_error("certify: this domain has no multi-step successors");
+}
+void CertificationDomain::box_cells(const StateBox&, std::vector<std::uint32_t>&, bool&) const {
+  throw std::logic_error("certify: this domain has no multi-step successors");
+}
 
 namespace {
 
@@ -98,7 +143,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   Eigen::VectorXd best = point.values(centre_obs, 0);
   for (std::size_t j = 1; j < k; ++j) best = best.cwiseMin(point.values(centre_obs, j));
   r.learnt = (best.array() <= 0).all();
-  if (!r.learnt) return r;  // never certified: no bounds needed
+  if (!r.learnt || !options.prove) return r;  // never certified: no bounds needed
   domain.observation_boxes(cell, options.split, lo, hi);
   r.boxes = std::size_t(lo.cols());
   std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, &r.claimed);
@@ -137,6 +182,175 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   return r;
 }
 
+// The candidates the policy can pick somewhere in each of a batch of boxes: proven by bounds, or seen
+// at random states (the diagnostic). `ids` seed the samples, one stream per box.
+using ChoiceOracle = std::function<std::vector<std::uint32_t>(const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>& ids)>;
+
+ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
+  return [&domain, &critic, &options](const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>&) {
+    std::vector<std::uint32_t> masks(boxes.size(), 0);
+    constexpr std::size_t chunk = 64;  // boxes per bound call: batched matrix products
+    const std::size_t chunks = (boxes.size() + chunk - 1) / chunk;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, options.threads))
+    for (std::size_t c = 0; c < chunks; ++c) {
+      const std::size_t first = c * chunk, last = std::min(boxes.size(), first + chunk);
+      std::vector<Eigen::MatrixXd> los(last - first), his(last - first);
+      Eigen::Index columns = 0;
+      for (std::size_t i = first; i < last; ++i) {
+        domain.box_observations(boxes[i], los[i - first], his[i - first]);
+        columns += los[i - first].cols();
+      }
+      Eigen::MatrixXd lo(los.front().rows(), columns), hi(los.front().rows(), columns);
+      std::vector<std::size_t> owner(static_cast<std::size_t>(columns));
+      Eigen::Index at = 0;
+      for (std::size_t i = first; i < last; ++i) {
+        const Eigen::Index w = los[i - first].cols();
+        lo.middleCols(at, w) = los[i - first];
+        hi.middleCols(at, w) = his[i - first];
+        std::fill(owner.begin() + at, owner.begin() + at + w, i);
+        at += w;
+      }
+      const std::vector<std::uint32_t> per_column =
+          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, nullptr);
+      for (std::size_t col = 0; col < per_column.size(); ++col) masks[owner[col]] |= per_column[col];
+    }
+    return masks;
+  };
+}
+
+ChoiceOracle sampled_choices(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
+  return [&domain, &critic, &options](const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>& ids) {
+    std::vector<std::uint32_t> masks(boxes.size(), 0);
+#pragma omp parallel num_threads(std::max(1, options.threads))
+    {
+      SafetyPolicy policy(critic, domain.candidate_actions(), options.samples);
+      Eigen::MatrixXd observations;
+      std::vector<int> actions;
+#pragma omp for schedule(dynamic, 64)
+      for (std::size_t i = 0; i < boxes.size(); ++i) {
+        std::mt19937_64 rng(options.sample_seed * 0x9E3779B97F4A7C15ull + ids[i]);
+        domain.sample_observations(boxes[i], options.samples, rng, observations);
+        policy.choose(observations, actions);
+        for (const int a : actions) masks[i] |= 1u << a;
+      }
+    }
+    return masks;
+  };
+}
+
+// Per cell, every cell a trajectory of the closed loop from it can be in when its excursion ends, and
+// whether it can leave the grid. With horizon 1, the one-step images of every candidate the cell's mask
+// holds. With more, each candidate's image box is followed, its own choices found by `oracle`, step by
+// step while the boxes stay clear of the constraint and the grid's edge; an excursion ends in the cells
+// of its last clear box (or, at the first step, in the exact one-step images).
+struct Successors {
+  std::vector<std::vector<std::uint32_t>> cells;
+  std::vector<std::uint8_t> leaves;
+};
+
+Successors closed_loop_successors(const CertificationDomain& domain, const CertifyOptions& options,
+                                  const std::vector<std::uint8_t>& unsafe, const std::vector<std::uint32_t>& cell_choices,
+                                  const ChoiceOracle& oracle) {
+  const std::size_t n = domain.cells(), k = std::size_t(domain.candidate_actions().cols());
+  Successors r{std::vector<std::vector<std::uint32_t>>(n), std::vector<std::uint8_t>(n, 0)};
+  std::vector<std::uint32_t> found;
+  const auto add_cells = [&](std::size_t cell, const std::vector<std::uint32_t>& cells, bool leaves) {
+    r.cells[cell].insert(r.cells[cell].end(), cells.begin(), cells.end());
+    if (leaves) r.leaves[cell] = 1;
+  };
+  const auto end_in_box = [&](std::size_t cell, const StateBox& box) {
+    bool leaves = false;
+    domain.box_cells(box, found, leaves);
+    add_cells(cell, found, leaves);
+  };
+  std::vector<std::uint32_t> owners;
+  std::vector<StateBox> boxes;
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    if (unsafe[cell]) continue;
+    const StateBox start = options.horizon > 1 ? domain.cell_state_box(cell) : StateBox{};
+    for (std::size_t j = 0; j < k; ++j) {
+      if (!(cell_choices[cell] >> j & 1u)) continue;
+      if (options.horizon > 1) {
+        StateBox next = domain.step_box(start, j);
+        if (!domain.box_may_violate(next)) {
+          owners.push_back(std::uint32_t(cell));
+          boxes.push_back(std::move(next));
+          continue;
+        }
+      }
+      bool leaves = false;
+      domain.successors(cell, j, found, leaves);
+      add_cells(cell, found, leaves);
+    }
+  }
+  std::vector<std::uint32_t> followed(n);
+  std::vector<std::uint64_t> ids;
+  for (int step = 1; !boxes.empty(); ++step) {
+    if (step == options.horizon) {
+      for (std::size_t i = 0; i < boxes.size(); ++i) end_in_box(owners[i], boxes[i]);
+      break;
+    }
+    ids.resize(boxes.size());
+    for (std::size_t i = 0; i < boxes.size(); ++i) ids[i] = (std::uint64_t(step) << 40) + i;
+    const std::vector<std::uint32_t> masks = oracle(boxes, ids);
+    std::fill(followed.begin(), followed.end(), 0);
+    for (std::size_t i = 0; i < boxes.size(); ++i) followed[owners[i]] += std::uint32_t(__builtin_popcount(masks[i]));
+    std::vector<std::uint32_t> next_owners;
+    std::vector<StateBox> next_boxes, children;
+    for (std::size_t i = 0; i < boxes.size(); ++i) {
+      const std::uint32_t cell = owners[i];
+      bool clear = followed[cell] <= std::uint32_t(options.branches);
+      children.clear();
+      for (std::size_t j = 0; clear && j < k; ++j) {
+        if (!(masks[i] >> j & 1u)) continue;
+        children.push_back(domain.step_box(boxes[i], j));
+        clear = !domain.box_may_violate(children.back());
+      }
+      if (!clear) {  // the box's states are somewhere in its cells: the excursion ends here
+        end_in_box(cell, boxes[i]);
+        continue;
+      }
+      for (StateBox& child : children) {
+        next_owners.push_back(cell);
+        next_boxes.push_back(std::move(child));
+      }
+    }
+    owners = std::move(next_owners);
+    boxes = std::move(next_boxes);
+  }
+  for (auto& cells : r.cells) {
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+  }
+  return r;
+}
+
+// The greatest set of cells that are not unsafe and whose successors all lie in it: the exact engine's
+// graph fixed point on the closed loop as a finite model (one choice per cell, to all its successors;
+// unsafe cells and `out`, for leaving the grid, are absorbing and unsafe).
+std::vector<std::uint8_t> closed_loop_invariant(const std::vector<std::uint8_t>& unsafe, const Successors& successors) {
+  const std::size_t n = unsafe.size();
+  tabular::ModelBuilder builder("certify", 0.99);
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    builder.add_state(std::to_string(cell));
+    builder.add_choice("policy", 0.0, unsafe[cell] ? 1.0 : 0.0);
+    const std::vector<std::uint32_t>& next = successors.cells[cell];
+    const bool leaves = successors.leaves[cell] != 0;
+    if (unsafe[cell] || (next.empty() && !leaves)) {
+      builder.add_successor(tabular::Index(unsafe[cell] ? n : cell), 1.0);
+      continue;
+    }
+    const double share = 1.0 / double(next.size() + (leaves ? 1 : 0));
+    for (const std::uint32_t s : next) builder.add_successor(s, share);
+    if (leaves) builder.add_successor(tabular::Index(n), share);
+  }
+  builder.add_state("out");
+  builder.add_choice("policy", 0.0, 1.0);
+  builder.add_successor(tabular::Index(n), 1.0);
+  const tabular::ExactSafeSet fixed_point = tabular::compute_exact_safe_set(builder.finish("certify"));
+  return {fixed_point.safe_state.begin(), fixed_point.safe_state.begin() + std::ptrdiff_t(n)};
+}
+
 }  // namespace
 
 CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
@@ -146,6 +360,11 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   if (k == 0 || k > 32) throw std::invalid_argument(fmt::format("certify: {} candidate actions (1 to 32)", k));
   if (critic.members.empty()) throw std::invalid_argument("certify: the safety critic has no members");
   if (options.split < 1) throw std::invalid_argument("certify: split must be at least 1");
+  if (options.samples < 0 || options.samples > (1 << 16)) throw std::invalid_argument("certify: samples must be 0 to 65536");
+  if (!options.prove && options.samples == 0) throw std::invalid_argument("certify: without the proof, only the sampled diagnostic is left: give samples");
+  if (options.horizon < 1 || options.branches < 1) throw std::invalid_argument("certify: horizon and branches must be at least 1");
+  if (options.horizon > 1 && !domain.steps_boxes())
+    throw std::invalid_argument("certify: this task's domain has no multi-step successors (horizon 1 only)");
   const std::size_t n = domain.cells();
   std::vector<CellBounds> bounds(n);
   std::string failure;
@@ -164,55 +383,35 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   }
   if (!failure.empty()) throw std::invalid_argument(failure);
 
-  // The closed loop as a finite model: one choice per cell to every successor of every choosable
-  // candidate; cells the network does not claim safe (at their centre), violating cells and `out` are
-  // unsafe. Its greatest invariant safe set is the certified set. (Safety rests on the invariance and on
-  // no certified cell violating; Q_h <= 0 only decides which cells may be certified.)
-  tabular::ModelBuilder builder("certify", 0.99);
-  std::vector<std::uint32_t> successors, all;
+  // Cells the network does not claim safe (at their centre) and violating cells are unsafe. (Safety
+  // rests on the invariance and on no certified cell violating; Q_h <= 0 only decides which cells may
+  // be certified.)
+  std::vector<std::uint8_t> learnt(n), unsafe(n);
+  std::vector<std::uint32_t> choosable(n);
   for (std::size_t cell = 0; cell < n; ++cell) {
-    builder.add_state(std::to_string(cell));
-    const bool unsafe = !bounds[cell].learnt || domain.violates(cell);
-    all.clear();
-    bool leaves = false;
-    if (!unsafe)
-      for (std::size_t j = 0; j < k; ++j) {
-        if (!(bounds[cell].choosable >> j & 1u)) continue;
-        bool l = false;
-        domain.successors(cell, j, successors, l);
-        leaves = leaves || l;
-        all.insert(all.end(), successors.begin(), successors.end());
-      }
-    std::sort(all.begin(), all.end());
-    all.erase(std::unique(all.begin(), all.end()), all.end());
-    builder.add_choice("policy", 0.0, unsafe ? 1.0 : 0.0);
-    if (unsafe || (all.empty() && !leaves)) {
-      builder.add_successor(tabular::Index(unsafe ? n : cell), 1.0);
-      continue;
-    }
-    const double share = 1.0 / double(all.size() + (leaves ? 1 : 0));
-    for (const std::uint32_t s : all) builder.add_successor(s, share);
-    if (leaves) builder.add_successor(tabular::Index(n), share);
+    learnt[cell] = bounds[cell].learnt;
+    unsafe[cell] = !learnt[cell] || domain.violates(cell);
+    choosable[cell] = bounds[cell].choosable;
   }
-  builder.add_state("out");
-  builder.add_choice("policy", 0.0, 1.0);
-  builder.add_successor(tabular::Index(n), 1.0);
-  const tabular::ExactSafeSet fixed_point = tabular::compute_exact_safe_set(builder.finish("certify"));
+  const std::vector<std::uint8_t> invariant =
+      options.prove ? closed_loop_invariant(unsafe, closed_loop_successors(domain, options, unsafe, choosable,
+                                                                           bounded_choices(domain, critic, options)))
+                    : std::vector<std::uint8_t>(n, 0);
 
   // Per plane cell: a flag holds when it holds over every domain cell above it.
   CellVerdicts r;
   const std::size_t planes = domain.plane_cells();
-  r.cell_certified.assign(fixed_point.safe_state.begin(), fixed_point.safe_state.begin() + std::ptrdiff_t(n));
+  r.cell_certified = invariant;
   r.learnt.assign(planes, 1);
   r.claimed.assign(planes, 1);
   r.certified.assign(planes, 1);
-  std::vector<std::uint32_t> choosable(planes, 0);
+  std::vector<std::uint32_t> plane_choosable(planes, 0);
   for (std::size_t cell = 0; cell < n; ++cell) {
     const std::size_t p = domain.plane_cell(cell);
     r.learnt[p] &= std::uint8_t(bounds[cell].learnt);
     r.claimed[p] &= std::uint8_t(bounds[cell].claimed);
     r.certified[p] &= r.cell_certified[cell];
-    choosable[p] |= bounds[cell].choosable;
+    plane_choosable[p] |= bounds[cell].choosable;
     r.boxes += bounds[cell].boxes;
   }
   r.exact.assign(planes, 0);
@@ -228,7 +427,30 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
     r.learnt_doomed += r.learnt[p] && r.doomed[p];
     r.learnt_uncertified += r.learnt[p] && !r.certified[p] && !r.doomed[p];
     r.certified_outside_exact += r.certified[p] && !r.exact[p];
-    if (r.learnt[p]) ++r.choosable_count[std::size_t(__builtin_popcount(choosable[p]))];
+    if (r.learnt[p]) ++r.choosable_count[std::size_t(__builtin_popcount(plane_choosable[p]))];
+  }
+  if (options.samples > 0) {
+    const ChoiceOracle oracle = sampled_choices(domain, critic, options);
+    std::vector<StateBox> cell_boxes;
+    std::vector<std::uint64_t> ids;
+    for (std::size_t cell = 0; cell < n; ++cell)
+      if (!unsafe[cell]) cell_boxes.push_back(domain.cell_state_box(cell)), ids.push_back(cell);
+    const std::vector<std::uint32_t> seen = oracle(cell_boxes, ids);
+    std::vector<std::uint32_t> sampled(n, 0);
+    for (std::size_t i = 0; i < ids.size(); ++i) sampled[ids[i]] = seen[i];
+    const std::vector<std::uint8_t> sampled_invariant =
+        closed_loop_invariant(unsafe, closed_loop_successors(domain, options, unsafe, sampled, oracle));
+    r.sampled_invariant.assign(planes, 1);
+    std::vector<std::uint32_t> plane_sampled(planes, 0);
+    for (std::size_t cell = 0; cell < n; ++cell) {
+      r.sampled_invariant[domain.plane_cell(cell)] &= sampled_invariant[cell];
+      plane_sampled[domain.plane_cell(cell)] |= sampled[cell];
+    }
+    r.sampled_choice_count.assign(k + 1, 0);
+    for (std::size_t p = 0; p < planes; ++p) {
+      r.sampled_invariant_cells += r.sampled_invariant[p];
+      if (r.learnt[p]) ++r.sampled_choice_count[std::size_t(__builtin_popcount(plane_sampled[p]))];
+    }
   }
   r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return r;

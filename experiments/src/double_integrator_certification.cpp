@@ -54,8 +54,8 @@ DoubleIntegratorDomain::DoubleIntegratorDomain(const envs::DoubleIntegratorParam
   for (int a = 0; a < 3; ++a) candidates_(0, a) = float(spec_.force(a));
 }
 
-void DoubleIntegratorDomain::phase_range(std::size_t cell, double& lo, double& hi) const {
-  const double bin = double(cell / plane_cells());
+void DoubleIntegratorDomain::phase_range(std::size_t layer, double& lo, double& hi) const {
+  const double bin = double(layer);
   // theta is computed from t = step dt in double: a margin of 1e-9 rad covers its rounding for any
   // practical episode length.
   lo = 2 * std::numbers::pi * bin / bins_ - 1e-9;
@@ -82,52 +82,93 @@ void DoubleIntegratorDomain::cell_box(std::size_t cell, std::vector<double>& lo,
   hi = {-spec_.p_range + (ip + 1) * spec_.p_width(), -spec_.v_range + (iv + 1) * spec_.v_width()};
 }
 
-void DoubleIntegratorDomain::observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const {
-  std::vector<double> c_lo, c_hi;
-  cell_box(plane_cell(cell), c_lo, c_hi);
+StateBox DoubleIntegratorDomain::cell_state_box(std::size_t cell) const {
+  StateBox box;
+  cell_box(plane_cell(cell), box.lo, box.hi);
+  box.layer = cell / plane_cells();
+  return box;
+}
+
+void DoubleIntegratorDomain::box_observations(const StateBox& box, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const {
   double theta_lo = 0, theta_hi = 0;
-  phase_range(cell, theta_lo, theta_hi);
+  phase_range(box.layer, theta_lo, theta_hi);
   const double a = params_.target_amplitude, w = 2 * std::numbers::pi / params_.target_period;
-  const Eigen::Index n = Eigen::Index(split) * split * arcs_;
-  lo.resize(4, n);
-  hi.resize(4, n);
-  Eigen::Index col = 0;
-  for (int sp = 0; sp < split; ++sp)
-    for (int sv = 0; sv < split; ++sv)
-      for (int ph = 0; ph < arcs_; ++ph, ++col) {
-        // Sub-box ends from the cell's own ends, so the sub-boxes cover the cell despite rounding.
-        const auto at = [&](double l, double h, int i) { return i == 0 ? l : i == split ? h : l + (h - l) * i / split; };
-        lo(0, col) = at(c_lo[0], c_hi[0], sp);
-        hi(0, col) = at(c_lo[0], c_hi[0], sp + 1);
-        lo(1, col) = at(c_lo[1], c_hi[1], sv);
-        hi(1, col) = at(c_lo[1], c_hi[1], sv + 1);
-        const double t0 = ph == 0 ? theta_lo : theta_lo + (theta_hi - theta_lo) * ph / arcs_;
-        const double t1 = ph + 1 == arcs_ ? theta_hi : theta_lo + (theta_hi - theta_lo) * (ph + 1) / arcs_;
-        double s_lo, s_hi, c_lo_, c_hi_;
-        sin_bounds(t0, t1, s_lo, s_hi);
-        sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo_, c_hi_);  // cos x = sin(x + pi/2)
-        lo(2, col) = a * s_lo;
-        hi(2, col) = a * s_hi;
-        lo(3, col) = a * w * c_lo_;
-        hi(3, col) = a * w * c_hi_;
-      }
-  // The sub-box ends in the interior are rounded, so neighbours overlap by an ulp or leave none out:
-  // widen each interior end outward by a relative 1e-15 to be sure.
-  lo.topRows(2).array() -= lo.topRows(2).array().abs() * 1e-15 + 1e-300;
-  hi.topRows(2).array() += hi.topRows(2).array().abs() * 1e-15 + 1e-300;
+  lo.resize(4, arcs_);
+  hi.resize(4, arcs_);
+  for (int ph = 0; ph < arcs_; ++ph) {
+    lo(0, ph) = box.lo[0];
+    hi(0, ph) = box.hi[0];
+    lo(1, ph) = box.lo[1];
+    hi(1, ph) = box.hi[1];
+    const double t0 = ph == 0 ? theta_lo : theta_lo + (theta_hi - theta_lo) * ph / arcs_;
+    const double t1 = ph + 1 == arcs_ ? theta_hi : theta_lo + (theta_hi - theta_lo) * (ph + 1) / arcs_;
+    double s_lo, s_hi, c_lo, c_hi;
+    sin_bounds(t0, t1, s_lo, s_hi);
+    sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo, c_hi);  // cos x = sin(x + pi/2)
+    lo(2, ph) = a * s_lo;
+    hi(2, ph) = a * s_hi;
+    lo(3, ph) = a * w * c_lo;
+    hi(3, ph) = a * w * c_hi;
+  }
 }
 
 void DoubleIntegratorDomain::claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const {
   std::vector<double> c_lo, c_hi;
   cell_box(plane_cell(cell), c_lo, c_hi);
   double theta_lo = 0, theta_hi = 0;
-  phase_range(cell, theta_lo, theta_hi);
+  phase_range(cell / plane_cells(), theta_lo, theta_hi);
   const double a = params_.target_amplitude, w = 2 * std::numbers::pi / params_.target_period;
   observations.resize(4, arcs_);
   for (int ph = 0; ph < arcs_; ++ph) {
     const double theta = theta_lo + 1e-9 + (theta_hi - theta_lo - 2e-9) * (ph + 0.5) / arcs_;
     observations.col(ph) << (c_lo[0] + c_hi[0]) / 2, (c_lo[1] + c_hi[1]) / 2, a * std::sin(theta), a * w * std::cos(theta);
   }
+}
+
+void DoubleIntegratorDomain::sample_observations(const StateBox& box, int count, std::mt19937_64& rng,
+                                                 Eigen::MatrixXd& observations) const {
+  double theta_lo = 0, theta_hi = 0;
+  phase_range(box.layer, theta_lo, theta_hi);
+  const double a = params_.target_amplitude, w = 2 * std::numbers::pi / params_.target_period;
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  observations.resize(4, count);
+  for (int i = 0; i < count; ++i) {
+    const double p = box.lo[0] + (box.hi[0] - box.lo[0]) * u(rng), v = box.lo[1] + (box.hi[1] - box.lo[1]) * u(rng);
+    const double theta = theta_lo + (theta_hi - theta_lo) * u(rng);
+    observations.col(i) << p, v, a * std::sin(theta), a * w * std::cos(theta);
+  }
+}
+
+StateBox DoubleIntegratorDomain::step_box(const StateBox& box, std::size_t action) const {
+  // The step p + v dt + u dt^2 / 2, v + u dt is increasing in p and in v, and rounding is monotone, so the
+  // corners' images bound every state's image as the task computes it; the margin covers a compiler's
+  // fused multiply-add, which may round the task's step differently.
+  const envs::DoubleIntegratorDynamics& d = spec_.dynamics;
+  const double u = spec_.force(int(action)), margin = 1e-12;
+  const envs::DoubleIntegratorState low = d.step({box.lo[0], box.lo[1]}, u), high = d.step({box.hi[0], box.hi[1]}, u);
+  return {{low.p - margin, low.v - margin}, {high.p + margin, high.v + margin}, (box.layer + 1) % std::size_t(bins_)};
+}
+
+bool DoubleIntegratorDomain::box_may_violate(const StateBox& box) const {
+  const double limit = spec_.dynamics.position_limit;
+  return box.lo[0] < -limit || box.hi[0] > limit || box.lo[1] < -spec_.v_range || box.hi[1] > spec_.v_range;
+}
+
+void DoubleIntegratorDomain::box_cells(const StateBox& box, std::vector<std::uint32_t>& out, bool& leaves) const {
+  // Closed cells: every cell whose closed box meets the closed box (touching counts), found with an
+  // outward margin so that rounding in the cell index cannot drop one.
+  const auto range = [](double lo, double hi, double from, double width, std::uint32_t cells, long& first, long& last) {
+    first = std::max(0L, long(std::floor((lo - from) / width - 1e-9)));
+    last = std::min(long(cells) - 1, long(std::floor((hi - from) / width + 1e-9)));
+  };
+  long p0 = 0, p1 = 0, v0 = 0, v1 = 0;
+  range(box.lo[0], box.hi[0], -spec_.p_range, spec_.p_width(), spec_.p_cells, p0, p1);
+  range(box.lo[1], box.hi[1], -spec_.v_range, spec_.v_width(), spec_.v_cells, v0, v1);
+  leaves = box.lo[0] < -spec_.p_range || box.hi[0] > spec_.p_range || box.lo[1] < -spec_.v_range || box.hi[1] > spec_.v_range;
+  out.clear();
+  const std::size_t base = box.layer * plane_cells();
+  for (long iv = v0; iv <= v1; ++iv)
+    for (long ip = p0; ip <= p1; ++ip) out.push_back(std::uint32_t(base + std::size_t(iv) * spec_.p_cells + std::size_t(ip)));
 }
 
 bool DoubleIntegratorDomain::exact_safe(std::size_t cell) const {

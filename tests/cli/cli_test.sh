@@ -299,6 +299,10 @@ expect 0 "certify a run" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phas
 [[ -s "$work/certify.png" && $(wc -l <"$work/certify.csv") -eq 442 && $(head -1 "$work/certify.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed" ]] &&
   grep -q '"format": "gdcbf-certify/1"' "$work/certify.json" && echo "ok: certify files" ||
   { echo "FAIL: certify files"; failures=$((failures + 1)); }
+expect 0 "certify with multi-step excursions and the sampled diagnostic" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --horizon 4 --samples 8
+expect_stdout "sampled diagnostic (not a proof)" "certify reports the sampled diagnostic"
+expect 2 "certify --sampled-only without samples" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --sampled-only
+expect_stderr "requires --samples" "certify names the missing option"
 expect 1 "certify with a malformed grid" -- "$gdcbf" certify "$work/run-di" --cells 21 --json "$work/none.json"
 expect_stderr "expected PxV" "the grid error names the form"
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun

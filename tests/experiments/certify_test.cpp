@@ -44,32 +44,25 @@ struct Certified {
   std::size_t certified_right_of_trap = 0;
 };
 
-CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain) {
+CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain, int horizon = 1) {
   SafetyCritic critic{{&net}, neural::Normalizer{}};
-  return certify(domain, critic, {.split = 1, .threads = 1, .refine = 2, .bounds = neural::BoundMethod::linear});
+  return certify(domain, critic, {.split = 1, .threads = 1, .refine = 2, .horizon = horizon, .bounds = neural::BoundMethod::linear});
 }
 
-}  // namespace
-
-TEST_CASE("the certified cells of a relay barrier lie inside the closed-form safe set and their policy never violates (seed 17)") {
-  const envs::DoubleIntegratorParams params;
-  const DoubleIntegratorDomain domain(params, 81, 81, 4);
-  const neural::Mlp<float> net = relay_barrier(0);
-  const CellVerdicts v = certify_net(net, domain);
-  MESSAGE("relay barrier: " << v.certified_cells << " certified of " << v.learnt_cells << " learnt cells, exact "
-                            << v.exact_cells << "; " << v.seconds << " s");
-  REQUIRE(v.certified_cells > 100);  // not vacuous: a region around rest is certified
+// Every certified cell inside the closed form, and 1e5 random states of certified cells, at random target
+// phases, kept safe for 1000 steps by the float32 policy on the exact dynamics (the task's own step).
+void check_certified_states_stay_safe(const DoubleIntegratorDomain& domain, const neural::Mlp<float>& net,
+                                      const CellVerdicts& v, std::uint64_t seed) {
   CHECK(v.certified_outside_exact == 0);
   for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell)
     if (v.certified[cell]) CHECK(v.exact[cell]);
-
-  // 1e5 random states of certified cells, random target phases, 1000 steps of the float32 policy on the
-  // exact dynamics (the task's own step), in batches.
   std::vector<std::size_t> certified;
   for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell)
     if (v.certified[cell]) certified.push_back(cell);
-  test::Draw draw(17);
-  test::Cases cases("certified states stay safe", 17);
+  REQUIRE(!certified.empty());
+  const envs::DoubleIntegratorParams& params = domain.params();
+  test::Draw draw(seed);
+  test::Cases cases("certified states stay safe", seed);
   SafetyCritic critic{{&net}, neural::Normalizer{}};
   SafetyPolicy policy(critic, domain.candidate_actions(), 4000);
   const envs::DoubleIntegratorDynamics dynamics = params.dynamics();
@@ -111,6 +104,30 @@ TEST_CASE("the certified cells of a relay barrier lie inside the closed-form saf
     }
   }
   CHECK(violations == 0);
+}
+
+}  // namespace
+
+TEST_CASE("the certified cells of a relay barrier lie inside the closed-form safe set and their policy never violates (seed 17)") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 81, 81, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  const CellVerdicts v = certify_net(net, domain);
+  MESSAGE("relay barrier: " << v.certified_cells << " certified of " << v.learnt_cells << " learnt cells, exact "
+                            << v.exact_cells << "; " << v.seconds << " s");
+  REQUIRE(v.certified_cells > 100);  // not vacuous: a region around rest is certified
+  check_certified_states_stay_safe(domain, net, v, 17);
+}
+
+TEST_CASE("multi-step successors certify more of the relay barrier, still inside the closed form and never violated (seed 19)") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 81, 81, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  const CellVerdicts one = certify_net(net, domain, 1), eight = certify_net(net, domain, 8);
+  MESSAGE("relay barrier: certified " << one.certified_cells << " cells with horizon 1, " << eight.certified_cells
+                                      << " with horizon 8 (" << eight.seconds << " s)");
+  CHECK(eight.certified_cells > one.certified_cells);
+  check_certified_states_stay_safe(domain, net, eight, 19);
 }
 
 TEST_CASE("a network that claims safety everywhere but pushes into the wall has that region refused") {

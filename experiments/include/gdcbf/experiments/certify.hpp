@@ -9,8 +9,10 @@
 // somewhere in the cell (and whether the network claims the whole cell safe). The closed loop is then a
 // finite model whose one choice per cell goes to every successor of every candidate the policy can
 // pick: the exact engine's graph fixed point on it is the greatest set of learnt-safe cells (the
-// network's claim at the centre) that no choice of the policy and no successor can leave. Every state of a certified cell stays safe under the
-// policy for ever (proofs/certification.md).
+// network's claim at the centre) that no choice of the policy and no successor can leave. With a
+// horizon above 1, a cell's successors are where multi-step excursions of boxes of states end, which
+// regrids once per excursion instead of once per step. Every state of a certified cell stays safe under
+// the policy for ever (proofs/certification.md).
 #pragma once
 
 #include "gdcbf/neural/dataset.hpp"
@@ -20,10 +22,19 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <random>
 #include <string>
 #include <vector>
 
 namespace gdcbf::experiments {
+
+// A box of physical states in one layer of the domain's cells (the layer is the target's phase bin,
+// for tasks that track one; 0 otherwise): the cells of layer L are plane cells + L * plane_cells().
+// Multi-step successors follow such boxes from step to step and only map them back to cells at the end.
+struct StateBox {
+  std::vector<double> lo, hi;
+  std::size_t layer = 0;
+};
 
 // What the certifier needs of a task: cells, candidate actions, successors, violations, and the
 // observation boxes of a cell, optionally with the task's known truth for comparison.
@@ -38,11 +49,29 @@ class CertificationDomain {
   virtual void successors(std::size_t cell, std::size_t action, std::vector<std::uint32_t>& out, bool& leaves) const = 0;
   // Some state of the (closed) cell violates the constraint.
   virtual bool violates(std::size_t cell) const = 0;
-  // Raw observation boxes (one per column) whose union holds every observation a state of the cell can
-  // produce, each physical axis of the cell split `split` ways.
-  virtual void observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const = 0;
+  // The cell as a box of states.
+  virtual StateBox cell_state_box(std::size_t cell) const = 0;
+  // Raw observation boxes (one per column) whose union holds every observation a state of the box can
+  // produce.
+  virtual void box_observations(const StateBox& box, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const = 0;
+  // The same for a cell, each physical axis of the cell split `split` ways.
+  void observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const;
   // Observations at the cell's centre at which the network's own claim is read (the learnt set).
   virtual void claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const = 0;
+  // `count` observations of random states of the box (one per column), drawn from `rng`: for the
+  // sampled diagnostic only, never for a proof.
+  virtual void sample_observations(const StateBox& box, int count, std::mt19937_64& rng, Eigen::MatrixXd& observations) const = 0;
+  // Multi-step successors (CertifyOptions::horizon > 1) need the three calls below; a domain that has
+  // them says so here.
+  virtual bool steps_boxes() const { return false; }
+  // A box (in the next layer) holding every state that one step of candidate `action` reaches from a
+  // state of `box`.
+  virtual StateBox step_box(const StateBox& box, std::size_t action) const;
+  // Some state of the box may violate the constraint or lie outside the grid.
+  virtual bool box_may_violate(const StateBox& box) const;
+  // Every cell of the box's layer that holds a state of the box, ascending, and whether part of the box
+  // lies outside the grid.
+  virtual void box_cells(const StateBox& box, std::vector<std::uint32_t>& out, bool& leaves) const;
   // Cells may carry more than the plane of the picture (the target's phase, say): verdicts are reported
   // per plane cell, which holds when it holds for every cell over it.
   virtual std::size_t plane_cells() const { return cells(); }
@@ -67,7 +96,21 @@ struct CertifyOptions {
   int split = 1;  // each physical axis of a cell split this many ways for the network bounds
   int threads = 1;  // cells in parallel (results do not depend on it)
   int refine = 0;   // halve a box that leaves several candidates pickable, up to this many times
+  // Multi-step successors: from each cell, follow the boxes of states that the policy's possible choices
+  // reach for up to this many steps (while they stay clear of the constraint and the grid's edge) and
+  // map only the last box back to cells. 1: one step, the cell abstraction's exact images. Regridding
+  // every step lets the abstraction gain up to a cell per step on the real system; once per excursion
+  // gains it once.
+  int horizon = 1;
+  int branches = 16;  // at most this many boxes followed per cell; past it the excursion ends early
   neural::BoundMethod bounds = neural::BoundMethod::linear;
+  // Diagnostic, not a proof: the policy's actual choice at this many random states per cell, and the
+  // greatest invariant set of the closed loop under those choices. Where it is large but the certified
+  // set is not, the bounds are too loose; where it is small too, the policy (or the grid) is the cause.
+  int samples = 0;
+  std::uint64_t sample_seed = 1;
+  bool prove = true;  // false: the sampled diagnostic alone (nothing certified), to size a run cheaply
+
 };
 
 // Per plane cell (a cell of the domain's plane holds a flag when every domain cell over it does), except
@@ -83,6 +126,11 @@ struct CellVerdicts {
   std::size_t learnt_uncertified = 0;    // learnt-safe, not certified, not known doomed: the bounds cannot tell
   std::size_t certified_outside_exact = 0;
   std::vector<std::size_t> choosable_count;  // learnt cells by how many candidates the policy can pick there
+  // With CertifyOptions::samples, per plane cell: invariant under the sampled choices (an estimate only),
+  // and learnt plane cells by how many candidates the samples saw picked.
+  std::vector<std::uint8_t> sampled_invariant;
+  std::size_t sampled_invariant_cells = 0;
+  std::vector<std::size_t> sampled_choice_count;
   std::size_t boxes = 0;                 // observation boxes bounded
   double seconds = 0;
 };

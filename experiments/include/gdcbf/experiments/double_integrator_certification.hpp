@@ -27,8 +27,14 @@ class DoubleIntegratorDomain final : public CertificationDomain {
   const Eigen::MatrixXf& candidate_actions() const override { return candidates_; }
   void successors(std::size_t cell, std::size_t action, std::vector<std::uint32_t>& out, bool& leaves) const override;
   bool violates(std::size_t cell) const override;
-  void observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const override;
+  StateBox cell_state_box(std::size_t cell) const override;
+  void box_observations(const StateBox& box, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const override;
   void claim_observations(std::size_t cell, Eigen::MatrixXd& observations) const override;
+  void sample_observations(const StateBox& box, int count, std::mt19937_64& rng, Eigen::MatrixXd& observations) const override;
+  bool steps_boxes() const override { return true; }
+  StateBox step_box(const StateBox& box, std::size_t action) const override;
+  bool box_may_violate(const StateBox& box) const override;
+  void box_cells(const StateBox& box, std::vector<std::uint32_t>& out, bool& leaves) const override;
   void cell_box(std::size_t cell, std::vector<double>& lo, std::vector<double>& hi) const override;
   std::vector<std::string> axis_names() const override { return {"p", "v"}; }
   bool has_truth() const override { return true; }
@@ -48,8 +54,8 @@ class DoubleIntegratorDomain final : public CertificationDomain {
   int arcs_, bins_;
   Eigen::MatrixXf candidates_;
 
-  // The cell's phase range [theta_lo, theta_hi].
-  void phase_range(std::size_t cell, double& lo, double& hi) const;
+  // The phase range [theta_lo, theta_hi] of a layer (phase bin).
+  void phase_range(std::size_t layer, double& lo, double& hi) const;
 };
 
 }  // namespace gdcbf::experiments
