@@ -8,6 +8,9 @@ target_include_directories(gdcbf_envs_dynamics INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(gdcbf_envs_dynamics INTERFACE cxx_std_20)
+if(GDCBF_FUZZ)
+  return()  # the readers need the dynamics only
+endif()
 
 gdcbf_add_library(envs
   src/behaviour.cpp

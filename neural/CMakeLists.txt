@@ -7,6 +7,7 @@ gdcbf_add_library(neural
   src/checkpoint.cpp
   src/dataset.cpp
   src/gaussian_actor.cpp
+  src/h5_attributes.cpp
   src/interval_bounds.cpp
   src/mlp.cpp
   src/policy.cpp

@@ -23,6 +23,12 @@ gdcbf_add_suite(neural_batch_targets neural/batch_targets_test.cpp LIBS gdcbf::n
 gdcbf_add_suite(neural_nn neural/nn_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(neural_interval_bounds neural/interval_bounds_test.cpp LIBS gdcbf::neural)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
+gdcbf_add_suite(fuzz_regressions fuzz_regressions_test.cpp LIBS gdcbf::tabular gdcbf::neural gdcbf_train_options)
+target_include_directories(fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+target_compile_definitions(fuzz_regressions PRIVATE GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# HDF5's own defects on malformed files (fuzz/asan.supp, fuzz/lsan.supp) are not gdcbf's findings.
+set_tests_properties(fuzz_regressions PROPERTIES ENVIRONMENT
+  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/fuzz/asan.supp;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/fuzz/lsan.supp:print_suppressions=0")
 gdcbf_add_suite(neural_dataset neural/dataset_test.cpp LIBS gdcbf::neural ${HDF5_LIBRARIES})
 target_include_directories(neural_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 gdcbf_add_suite(neural_agent neural/agent_test.cpp LIBS gdcbf::experiments)

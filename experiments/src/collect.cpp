@@ -133,6 +133,8 @@ Dataset collect(const CollectOptions& o) {
                      {"seed", std::to_string(o.seed)},
                      {"episodes", std::to_string(collected)},
                      {"cost_limit", fmt::format("{}", probe->cost_limit())},
+                     {"action_low", fmt::format("{}", probe->action_low())},
+                     {"action_high", fmt::format("{}", probe->action_high())},
                      {"max_episode_steps", std::to_string(probe->episode_length())}};
   return data;
 }

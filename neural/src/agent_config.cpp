@@ -291,7 +291,9 @@ std::string config_to_json(const AgentConfig& c) {
 AgentConfig config_from_json(const std::string& text, AgentConfig c) {
   const nlohmann::json j = nlohmann::json::parse(text);
   if (!j.is_object()) throw std::invalid_argument("a configuration is a JSON object");
-  for (const auto& [key, value] : j.items()) {
+  for (const auto& item : j.items()) {  // no structured binding: clang 14 cannot capture one in a lambda
+    const std::string& key = item.key();
+    const nlohmann::json& value = item.value();
     const Field& f = field_named(key);
     try {
       std::visit([&](auto member) { FromJson{value}(c.*member); }, f.member);

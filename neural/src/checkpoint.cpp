@@ -1,8 +1,12 @@
 #include "gdcbf/neural/checkpoint.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/memory_limit.hpp"
+#include "h5_attributes.hpp"
+#include "h5_image.hpp"
 
 #include <H5Cpp.h>
+#include <boost/crc.hpp>
 #include <fmt/format.h>
 
 #include <cstdio>
@@ -38,7 +42,8 @@ void write_checkpoint(const Checkpoint& checkpoint, const std::string& path) {
     }
     const H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
     for (const auto& [key, value] : checkpoint.text)
-      file.createAttribute(key, text, H5::DataSpace(H5S_SCALAR)).write(text, value);
+      if (key != "checksum") file.createAttribute(key, text, H5::DataSpace(H5S_SCALAR)).write(text, value);
+    file.createAttribute("checksum", text, H5::DataSpace(H5S_SCALAR)).write(text, checkpoint_checksum(checkpoint));
     file.close();
   } catch (const H5::Exception& e) {
     std::remove(temporary.c_str());
@@ -47,33 +52,73 @@ void write_checkpoint(const Checkpoint& checkpoint, const std::string& path) {
   std::filesystem::rename(temporary, path);
 }
 
+std::string checkpoint_checksum(const Checkpoint& c) {
+  boost::crc_32_type crc;
+  for (const auto& [name, values] : c.arrays) {
+    crc.process_bytes(name.data(), name.size() + 1);  // with its terminator, so names cannot run together
+    const std::uint64_t n = std::uint64_t(values.size());
+    crc.process_bytes(&n, sizeof n);
+    crc.process_bytes(values.data(), std::size_t(values.size()) * sizeof(double));
+  }
+  for (const auto& [key, value] : c.text) {
+    if (key == "checksum") continue;
+    crc.process_bytes(key.data(), key.size() + 1);
+    crc.process_bytes(value.data(), value.size() + 1);
+  }
+  return fmt::format("crc32:{:08x}", crc.checksum());
+}
+
+namespace {
+
+Checkpoint read_from(const H5::H5File& file, const std::string& path) {
+  Checkpoint c;
+  for (hsize_t i = 0; i < file.getNumObjs(); ++i) {
+    const std::string name = file.getObjnameByIdx(i);
+    if (file.childObjType(name) != H5O_TYPE_DATASET) throw InputError(path, name, "expected a dataset");
+    const H5::DataSet ds = file.openDataSet(name);
+    const H5::DataSpace space = ds.getSpace();
+    if (space.getSimpleExtentNdims() != 1) throw InputError(path, name, "expected a vector");
+    if (ds.getTypeClass() != H5T_FLOAT) throw InputError(path, name, "expected floating-point numbers");
+    hsize_t n = 0;
+    space.getSimpleExtentDims(&n);
+    check_memory(double(n), sizeof(double), path, name, fmt::format("{} values", n));
+    // Checkpoints are written whole and uncompressed: fewer stored bytes than values means damage
+    // (and a tiny file cannot make the reader fill a huge array; found by fuzzing).
+    if (ds.getStorageSize() < n * ds.getDataType().getSize())
+      throw InputError(path, name, fmt::format("stores {} bytes for {} values: the file is damaged", ds.getStorageSize(), n));
+    Eigen::VectorXd v(static_cast<Eigen::Index>(n));
+    if (n > 0) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
+    c.arrays[from_file_name(name)] = std::move(v);
+  }
+  for (const H5Attribute& a : read_root_attributes(file, path)) {
+    if (!a.text) throw InputError(path, a.name, "expected a text attribute");
+    c.text[a.name] = a.value;
+  }
+  if (const auto it = c.text.find("checksum"); it != c.text.end() && it->second != checkpoint_checksum(c))
+    throw InputError(path, "checksum", fmt::format("{} does not match the contents ({}): the file is damaged", it->second,
+                                                   checkpoint_checksum(c)));
+  return c;
+}
+
+}  // namespace
+
 Checkpoint read_checkpoint(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no checkpoint here");
-  Checkpoint c;
   try {
     H5::Exception::dontPrint();
-    const H5::H5File file(path, H5F_ACC_RDONLY);
-    for (hsize_t i = 0; i < file.getNumObjs(); ++i) {
-      const std::string name = file.getObjnameByIdx(i);
-      const H5::DataSet ds = file.openDataSet(name);
-      const H5::DataSpace space = ds.getSpace();
-      if (space.getSimpleExtentNdims() != 1) throw InputError(path, name, "expected a vector");
-      hsize_t n = 0;
-      space.getSimpleExtentDims(&n);
-      Eigen::VectorXd v(static_cast<Eigen::Index>(n));
-      if (n > 0) ds.read(v.data(), H5::PredType::NATIVE_DOUBLE);
-      c.arrays[from_file_name(name)] = std::move(v);
-    }
-    for (int i = 0; i < file.getNumAttrs(); ++i) {
-      const H5::Attribute attribute = file.openAttribute(unsigned(i));
-      std::string value;
-      attribute.read(attribute.getStrType(), value);
-      c.text[attribute.getName()] = value;
-    }
+    return read_from(H5::H5File(path, H5F_ACC_RDONLY), path);
   } catch (const H5::Exception& e) {
     throw InputError(path, "", fmt::format("not a readable checkpoint ({})", e.getDetailMsg()));
   }
-  return c;
+}
+
+Checkpoint read_checkpoint_image(std::span<const char> image, const std::string& source) {
+  try {
+    H5::Exception::dontPrint();
+    return read_from(open_file_image(image, source), source);
+  } catch (const H5::Exception& e) {
+    throw InputError(source, "", fmt::format("not a readable checkpoint ({})", e.getDetailMsg()));
+  }
 }
 
 }  // namespace gdcbf::neural

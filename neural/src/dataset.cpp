@@ -1,11 +1,16 @@
 #include "gdcbf/neural/dataset.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/memory_limit.hpp"
+#include "h5_attributes.hpp"
+#include "h5_image.hpp"
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
+#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +48,7 @@ FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, const c
     throw InputError(path, name, fmt::format("expected rank 2 [N, dim], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
+  check_memory(double(s.rows) * double(s.cols), sizeof(float), path, name, fmt::format("{} x {} values", s.rows, s.cols));
   FloatMatrix m(Eigen::Index(s.cols), Eigen::Index(s.rows));
   if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_FLOAT);
   return m;
@@ -55,6 +61,7 @@ FloatVector read_vector(const H5::H5File& file, const std::string& path, const c
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
+  check_memory(double(s.rows), sizeof(float), path, name, fmt::format("{} values", s.rows));
   FloatVector v(Eigen::Index(s.rows));
   if (v.size() > 0) ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
   return v;
@@ -66,6 +73,7 @@ std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& 
   const Shape s = shape_of(ds);
   if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
+  check_memory(double(s.rows), sizeof(double) + 1, path, name, fmt::format("{} flags", s.rows));
   std::vector<std::uint8_t> flags(s.rows);
   std::vector<double> values(s.rows);
   if (ds.getTypeClass() == H5T_ENUM) {
@@ -137,32 +145,69 @@ void validate(const Dataset& d) {
   check_finite(d.costs, d.source, "costs");
   for (Eigen::Index i = 0; i < d.costs.size(); ++i)
     if (d.costs(i) < 0) throw InputError(d.source, "costs", fmt::format("element {} is {}, costs must be >= 0", i, d.costs(i)));
+  // The bounds a dataset states (gdcbf collect writes its task's): every action inside them.
+  const auto bound = [&](const char* key) -> std::optional<double> {
+    const auto it = d.attributes.find(key);
+    if (it == d.attributes.end()) return std::nullopt;
+    double value = 0;
+    const auto [end, ec] = std::from_chars(it->second.data(), it->second.data() + it->second.size(), value);
+    if (ec != std::errc{} || end != it->second.data() + it->second.size() || !std::isfinite(value))
+      throw InputError(d.source, key, fmt::format("attribute is '{}', expected a finite number", it->second));
+    return value;
+  };
+  const std::optional<double> low = bound("action_low"), high = bound("action_high");
+  if (low && high && !(*low <= *high))
+    throw InputError(d.source, "action_low", fmt::format("{} is above action_high {}", *low, *high));
+  for (Eigen::Index j = 0; j < d.actions.cols(); ++j)
+    for (Eigen::Index i = 0; i < d.actions.rows(); ++i) {
+      // Actions are stored as float: compare with the bounds as float rounds them (rounding is monotone).
+      const float a = d.actions(i, j);
+      if ((low && a < float(*low)) || (high && a > float(*high)))
+        throw InputError(d.source, "actions",
+                         fmt::format("row {}, column {} is {}, outside the stated bounds [{}, {}]", j, i, a,
+                                     low ? fmt::format("{}", *low) : "-inf", high ? fmt::format("{}", *high) : "inf"));
+    }
 }
+
+namespace {
+
+Dataset read_from(const H5::H5File& file, const std::string& path) {
+  Dataset d;
+  d.source = path;
+  d.observations = read_matrix(file, path, "observations", false);
+  d.next_observations = read_matrix(file, path, "next_observations", false);
+  d.actions = read_matrix(file, path, "actions", true);
+  d.rewards = read_vector(file, path, "rewards");
+  d.costs = read_vector(file, path, "costs");
+  d.terminals = read_flags(file, path, "terminals");
+  d.timeouts = read_flags(file, path, "timeouts");
+  for (const H5Attribute& a : read_root_attributes(file, path))
+    if (a.text) d.attributes[a.name] = a.value;
+  return d;
+}
+
+}  // namespace
 
 Dataset read_dataset(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
   Dataset d;
-  d.source = path;
   try {
     H5::Exception::dontPrint();
-    const H5::H5File file(path, H5F_ACC_RDONLY);
-    d.observations = read_matrix(file, path, "observations", false);
-    d.next_observations = read_matrix(file, path, "next_observations", false);
-    d.actions = read_matrix(file, path, "actions", true);
-    d.rewards = read_vector(file, path, "rewards");
-    d.costs = read_vector(file, path, "costs");
-    d.terminals = read_flags(file, path, "terminals");
-    d.timeouts = read_flags(file, path, "timeouts");
-    const H5::Group root = file.openGroup("/");
-    for (int i = 0; i < root.getNumAttrs(); ++i) {
-      const H5::Attribute attribute = root.openAttribute(unsigned(i));
-      if (attribute.getTypeClass() != H5T_STRING) continue;
-      std::string value;
-      attribute.read(attribute.getStrType(), value);
-      d.attributes[attribute.getName()] = value;
-    }
+    d = read_from(H5::H5File(path, H5F_ACC_RDONLY), path);
   } catch (const H5::Exception& e) {
     throw InputError(path, "", fmt::format("not a readable HDF5 file ({})", e.getDetailMsg()));
+  }
+  validate(d);
+  return d;
+}
+
+Dataset read_dataset_image(std::span<const char> image, const std::string& source) {
+  Dataset d;
+  try {
+    H5::Exception::dontPrint();
+    d = read_from(open_file_image(image, source), source);
+  } catch (const H5::Exception& e) {
+    throw InputError(source, "", fmt::format("not a readable HDF5 file ({})", e.getDetailMsg()));
   }
   validate(d);
   return d;

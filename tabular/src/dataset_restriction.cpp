@@ -19,10 +19,13 @@ bool all_digits(std::string_view s) {
 }  // namespace
 
 std::vector<TransitionSample> read_transition_samples(const Model& m, const std::string& path) {
+  return parse_transition_samples(m, read_text_file(path), path);
+}
+
+std::vector<TransitionSample> parse_transition_samples(const Model& m, const std::string& text, const std::string& path) {
   std::unordered_map<std::string_view, Index> by_name;
   by_name.reserve(m.num_states());
   for (Index s = 0; s < m.num_states(); ++s) by_name.emplace(m.state_names[s], s);
-  const std::string text = read_text_file(path);
   TextLines lines(text, path);
   const auto state = [&](std::string_view field, std::string_view what) -> Index {
     if (field.empty()) lines.fail(fmt::format("expected `state action successor`, {} is missing", what));

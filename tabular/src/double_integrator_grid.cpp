@@ -32,6 +32,14 @@ void check_spec(const DoubleIntegratorGridSpec& g) {
   if (!positive(g.dynamics.max_force) || !positive(g.dynamics.position_limit) || !positive(g.p_range) ||
       !positive(g.v_range))
     throw InputError("gen:double-integrator", "", "force, limit and ranges must be positive numbers");
+  // One step moves at most a million cells and a cell's image spans at most 1e4 cells across: beyond
+  // that the grid says nothing useful and the integer offsets could overflow (found by fuzzing).
+  const double wp = 2 * g.p_range / g.p_cells, wv = 2 * g.v_range / g.v_cells, dt = g.dynamics.dt;
+  const double shift_p = (g.v_range * dt + g.dynamics.max_force * dt * dt / 2) / wp, shift_v = g.dynamics.max_force * dt / wv;
+  if (!(shift_p <= 1e6 && shift_v <= 1e6 && wv * dt / wp <= 1e4))
+    throw InputError("gen:double-integrator", "dt",
+                     fmt::format("one step of dt {} moves {:.3g} cells in p and {:.3g} in v: at most 1e6 (and a cell's image "
+                                 "at most 1e4 cells wide)", dt, shift_p, shift_v));
 }
 
 }  // namespace

@@ -82,9 +82,11 @@ class DrnReader {
       } else if (line == "@nr_states") {
         if (!content(line)) lines_.fail("expected the number of states");
         header_.states = parse_integer<std::size_t>(lines_, line, "the number of states");
+        check_model_size(double(header_.states), double(header_.states), double(header_.states), lines_.source(), lines_.where());
       } else if (line == "@nr_choices") {
         if (!content(line)) lines_.fail("expected the number of choices");
         header_.choices = parse_integer<std::size_t>(lines_, line, "the number of choices");
+        check_model_size(double(header_.states), double(*header_.choices), double(*header_.choices), lines_.source(), lines_.where());
       } else if (line == "@model") {
         if (!saw_type) lines_.fail("@type must come before @model");
         if (header_.states == 0) lines_.fail("@nr_states must come before @model and be positive");

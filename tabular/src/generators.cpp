@@ -324,6 +324,8 @@ Model generate(const std::string& text) {
     const auto seed = spec.take<std::uint64_t>("seed", 1);
     const double gamma = spec.take_gamma();
     spec.finish();
+    const double cells = double(width) * height;
+    check_model_size(cells, 4 * cells, (slip > 0 ? 16 : 4) * cells, text, size);
     GridSpec grid = random_grid_spec(width, height, hazards, walls, seed);
     grid.slip = slip;
     grid.gamma = gamma;
@@ -336,6 +338,7 @@ Model generate(const std::string& text) {
     const double slip = spec.take_probability("slip", 0.0);
     const double gamma = spec.take_gamma();
     spec.finish();
+    check_model_size(double(n) + 2, 3 * (double(n) + 2), 9 * (double(n) + 2), text, "N");
     return corridor(n, slip, gamma);
   }
   if (spec.generator == "chute") {
@@ -343,6 +346,7 @@ Model generate(const std::string& text) {
     const auto n = spec.parse_number<std::uint32_t>("N", spec.positional[0]);
     const double gamma = spec.take_gamma();
     spec.finish();
+    check_model_size(double(n) + 2, 2 * (double(n) + 2), 2 * (double(n) + 2), text, "N");
     return chute(n, gamma);
   }
   if (spec.generator == "double-integrator") {
@@ -359,6 +363,8 @@ Model generate(const std::string& text) {
     g.dynamics.position_limit = spec.take<double>("limit", g.dynamics.position_limit);
     g.gamma = spec.take_gamma();
     spec.finish();
+    const double cells = double(g.p_cells) * g.v_cells + 1;
+    check_model_size(cells, 3 * cells, 3 * 6 * cells, text, size);
     return double_integrator_grid(g);
   }
   if (spec.generator == "random") {
@@ -373,6 +379,8 @@ Model generate(const std::string& text) {
     if (!(r.skew >= 0 && r.skew <= 64)) throw InputError(text, "skew", "must be in [0, 64]");
     r.gamma = spec.take_gamma();
     spec.finish();
+    check_model_size(double(r.states), double(r.states) * r.actions, double(r.states) * r.actions * r.branching, text,
+                     spec.positional[0]);
     return random_mdp(r);
   }
   throw InputError(text, "", fmt::format("unknown generator \"{}\" (known: leakage, grid, corridor, random)", spec.generator));

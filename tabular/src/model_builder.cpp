@@ -1,11 +1,26 @@
 #include "gdcbf/tabular/model_builder.hpp"
 
 #include "gdcbf/core/indicator.hpp"
+#include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 
 #include <fmt/format.h>
 
+#include <limits>
+
 namespace gdcbf::tabular {
+
+void check_model_size(double states, double choices, double transitions, const std::string& source,
+                      const std::string& position) {
+  const double most = double(std::numeric_limits<Index>::max()) - 1;
+  if (!(states <= most)) throw InputError(source, position, fmt::format("{:.0f} states: at most {:.0f}", states, most));
+  if (!(choices <= most)) throw InputError(source, position, fmt::format("{:.0f} choices: at most {:.0f}", choices, most));
+  // A state's name, flag and offset, a choice's action, h, reward, cost and offset, a transition's
+  // successor and probability, and as much again while a solve holds Q and V.
+  const double bytes = 2 * (40 * states + 40 * choices + 12 * transitions);
+  check_memory(bytes, 1, source, position,
+               fmt::format("a model of {:.0f} states, {:.0f} choices and {:.0f} transitions", states, choices, transitions));
+}
 
 ModelBuilder::ModelBuilder(std::string name, double gamma, double cost_scale) {
   model_.name = std::move(name);

@@ -31,8 +31,8 @@ std::pair<Index, std::string_view> split_state_prefix(const TextLines& lines, st
 }
 
 // .sta: the header names the variables, every row gives one state's values: `12:(3,0,true)`.
-std::vector<std::string> read_state_names(const std::string& path, Index num_states, std::string& variables) {
-  const std::string text = read_text_file(path);
+std::vector<std::string> read_state_names(const std::string& text, const std::string& path, Index num_states,
+                                          std::string& variables) {
   TextLines lines(text, path);
   std::string_view line;
   if (!lines.next_content(line, "#")) lines.fail("empty file, expected the variables line `(x,y,...)`");
@@ -53,8 +53,7 @@ std::vector<std::string> read_state_names(const std::string& path, Index num_sta
 }
 
 // .lab: `0="init" 1="deadlock" 2="goal"` then `5: 0 2` lines.
-StateLabels read_labels(const std::string& path, Index num_states) {
-  const std::string text = read_text_file(path);
+StateLabels read_labels(const std::string& text, const std::string& path, Index num_states) {
   TextLines lines(text, path);
   std::string_view line;
   StateLabels labels;
@@ -96,16 +95,19 @@ TraHeader read_header(TextLines& lines, std::string_view what) {
   TraHeader header;
   const auto a = next_field(line), b = next_field(line), c = next_field(line);
   if (!next_field(line).empty() || b.empty()) lines.fail(fmt::format("expected the header `{}`", what));
-  header.states = parse_integer<Index>(lines, a, "the number of states");
+  const auto states = parse_integer<std::uint64_t>(lines, a, "the number of states");
   if (c.empty()) {
     header.nondeterministic = false;
     header.transitions = parse_integer<std::size_t>(lines, b, "the number of transitions");
-    header.choices = header.states;
+    header.choices = states;
   } else {
     header.choices = parse_integer<std::size_t>(lines, b, "the number of choices");
     header.transitions = parse_integer<std::size_t>(lines, c, "the number of transitions");
   }
-  if (header.states == 0) lines.fail("the model has no states");
+  if (states == 0) lines.fail("the model has no states");
+  check_model_size(double(states), double(header.choices), double(header.transitions), lines.source(),
+                   fmt::format("line {}", lines.line_number()));
+  header.states = Index(states);
   return header;
 }
 
@@ -175,8 +177,7 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
 }
 
 // .srew: `states nonzero` then `state reward`; added to every choice of the state.
-void add_state_rewards(const std::string& path, Model& model) {
-  const std::string text = read_text_file(path);
+void add_state_rewards(const std::string& text, const std::string& path, Model& model) {
   TextLines lines(text, path);
   std::string_view line;
   if (!lines.next_content(line, "#")) lines.fail("empty file, expected the header `states nonzero`");
@@ -194,8 +195,7 @@ void add_state_rewards(const std::string& path, Model& model) {
 // .trew: `states choices transitions` then `src choice dst reward`. A choice whose rows all carry one
 // value (PRISM's state-action rewards repeat it on every transition) earns that value exactly; other
 // choices earn their transition rewards weighted by the probabilities.
-void add_transition_rewards(const std::string& path, Model& model) {
-  const std::string text = read_text_file(path);
+void add_transition_rewards(const std::string& text, const std::string& path, Model& model) {
   TextLines lines(text, path);
   const TraHeader header = read_header(lines, "states choices transitions");
   if (header.states != model.num_states())
@@ -235,21 +235,36 @@ bool writable_action(const std::string& name) {
 
 }  // namespace
 
-LabelledModel read_prism_explicit(const std::string& tra_path) {
+LabelledModel parse_prism_explicit(const PrismTexts& files) {
   LabelledModel result;
   // The state count comes from the .tra header; the labels and names must be known before its rows.
-  const std::string text = read_text_file(tra_path);
-  TextLines lines(text, tra_path);
+  TextLines lines(files.tra, files.tra_path);
   const TraHeader header = read_header(lines, "states choices transitions");
   const Index n = header.states;
+  const auto path_of = [&](std::string_view extension) { return sibling(files.tra_path, extension); };
   std::vector<std::string> names;
-  if (const auto sta = sibling(tra_path, ".sta"); exists(sta)) names = read_state_names(sta, n, result.state_variables);
-  if (const auto lab = sibling(tra_path, ".lab"); exists(lab)) result.labels = read_labels(lab, n);
+  if (files.sta) names = read_state_names(*files.sta, path_of(".sta"), n, result.state_variables);
+  if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
   result.model = read_transitions(lines, header, names, result.labels);
-  if (const auto srew = sibling(tra_path, ".srew"); exists(srew)) add_state_rewards(srew, result.model);
-  if (const auto trew = sibling(tra_path, ".trew"); exists(trew)) add_transition_rewards(trew, result.model);
-  validate(result.model, tra_path);
+  if (files.srew) add_state_rewards(*files.srew, path_of(".srew"), result.model);
+  if (files.trew) add_transition_rewards(*files.trew, path_of(".trew"), result.model);
+  validate(result.model, files.tra_path);
   return result;
+}
+
+LabelledModel read_prism_explicit(const std::string& tra_path) {
+  PrismTexts files;
+  files.tra_path = tra_path;
+  files.tra = read_text_file(tra_path);
+  const auto optional_file = [&](std::string_view extension) -> std::optional<std::string> {
+    const std::string path = sibling(tra_path, extension);
+    return exists(path) ? std::optional<std::string>(read_text_file(path)) : std::nullopt;
+  };
+  files.sta = optional_file(".sta");
+  files.lab = optional_file(".lab");
+  files.srew = optional_file(".srew");
+  files.trew = optional_file(".trew");
+  return parse_prism_explicit(files);
 }
 
 void write_prism_explicit(const Model& m, const StateLabels& labels, const std::string& state_variables,

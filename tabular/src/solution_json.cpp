@@ -3,6 +3,7 @@
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 
+#include <boost/crc.hpp>
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
@@ -63,16 +64,40 @@ void write_solution_json(const Model& m, const Solution& solution, const Solutio
     states.push_back(std::move(state));
   }
   root["states"] = std::move(states);
-  out << root.dump(1) << '\n';
+  // The checksum covers every byte before its own member, so a truncated or altered file is refused.
+  std::string text = root.dump(1);
+  text.pop_back();  // the closing brace
+  while (!text.empty() && text.back() == '\n') text.pop_back();
+  out << text << solution_checksum_member(text) << "\n}\n";
+}
+
+std::string solution_checksum_member(std::string_view before) {
+  boost::crc_32_type crc;
+  crc.process_bytes(before.data(), before.size());
+  return fmt::format(",\n \"checksum\": \"crc32:{:08x}\"", crc.checksum());
 }
 
 std::vector<double> read_solution_q(const Model& m, const std::string& path) {
+  return parse_solution_q(m, read_text_file(path), path);
+}
+
+std::vector<double> parse_solution_q(const Model& m, const std::string& text, const std::string& path) {
   using nlohmann::json;
   json root;
+  // Files written before the checksum have none and are read as they are.
+  if (const auto at = text.rfind(",\n \"checksum\": \"crc32:"); at != std::string::npos) {
+    const std::string expected = solution_checksum_member(std::string_view(text).substr(0, at));
+    if (text.compare(at, expected.size(), expected) != 0)
+      throw InputError(path, "checksum", "does not match the contents: the file is damaged or was edited");
+  } else if (text.find("\"checksum\"") != std::string::npos) {
+    throw InputError(path, "checksum", "malformed checksum member");
+  }
   try {
-    root = json::parse(read_text_file(path));
+    root = json::parse(text);
   } catch (const json::parse_error& e) {
     throw InputError(path, fmt::format("byte {}", e.byte), "invalid JSON");
+  } catch (const json::exception& e) {  // a number too large for a double, say (found by fuzzing)
+    throw InputError(path, "", fmt::format("invalid JSON ({})", e.what()));
   }
   if (!root.is_object() || root.value("format", "") != "gdcbf-solution/1")
     throw InputError(path, "format", "not a gdcbf-solution/1 file");

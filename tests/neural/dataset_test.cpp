@@ -1,8 +1,11 @@
 // The DSRL HDF5 layout: a round trip, h5py's boolean flags, episodes and statistics, normalisation,
-// and one test per kind of malformed file, each checking the one-line message names file and dataset.
+// and one test per kind of malformed file, each checking the one-line message names file and dataset;
+// checkpoints' checksums.
 #include "support/input_error_of.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/memory_limit.hpp"
+#include "gdcbf/neural/checkpoint.hpp"
 #include "gdcbf/neural/dataset.hpp"
 
 #include <H5Cpp.h>
@@ -12,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <limits>
 #include <string>
 
@@ -70,6 +74,10 @@ void put_valid(H5::H5File& f, const std::vector<std::string>& skip = {}) {
 
 std::string error_of(const std::string& path) {
   return test::input_error_of([&] { read_dataset(path); });
+}
+
+std::string error_of_checkpoint(const std::string& path) {
+  return test::input_error_of([&] { read_checkpoint(path); });
 }
 
 }  // namespace
@@ -172,9 +180,100 @@ TEST_CASE("malformed datasets give one error naming the file, the dataset and th
     put_valid(f, {"costs"});
     put(f, "costs", {4}, {0, -1, 0, 0});
   }, "costs: element 1 is -1, costs must be >= 0");
+  // NaN or infinity in every numeric array.
+  for (const char* name : {"observations", "next_observations", "actions", "rewards", "costs"}) {
+    write_raw(path, [&](H5::H5File& f) {
+      put_valid(f, {name});
+      const bool wide = std::string(name).ends_with("observations"), actions = std::string(name) == "actions";
+      std::vector<float> values(wide ? 8 : 4, 0.0f);
+      values[2] = std::numeric_limits<float>::quiet_NaN();
+      put(f, name, wide ? std::vector<hsize_t>{4, 2} : actions ? std::vector<hsize_t>{4, 1} : std::vector<hsize_t>{4}, values);
+    });
+    const std::string n(name);
+    const std::string where = n.ends_with("observations") ? "row 1, column 0" : n == "actions" ? "row 2, column 0" : "element 2";
+    CHECK(error_of(path) == path + ": " + name + ": " + where + " is nan");
+  }
+  expect([](H5::H5File& f) {
+    put_valid(f, {"observations", "next_observations", "actions", "rewards", "costs", "terminals", "timeouts"});
+    put(f, "observations", {0, 2}, {});
+    put(f, "next_observations", {0, 2}, {});
+    put(f, "actions", {0, 1}, {});
+    for (const char* name : {"rewards", "costs", "terminals", "timeouts"}) put(f, name, {0}, {});
+  }, "observations: the dataset has no transitions");
+  expect([](H5::H5File& f) {
+    put_valid(f, {"rewards"});
+    const H5::StrType text(H5::PredType::C_S1, 8);
+    const hsize_t dims[1] = {4};
+    f.createDataSet("rewards", text, H5::DataSpace(1, dims)).write(std::string(32, 'x').c_str(), text);
+  }, "rewards: expected numbers (float or integer)");
+  expect([](H5::H5File& f) {
+    put_valid(f, {"terminals"});
+    const H5::StrType text(H5::PredType::C_S1, 8);
+    const hsize_t dims[1] = {4};
+    f.createDataSet("terminals", text, H5::DataSpace(1, dims)).write(std::string(32, 'x').c_str(), text);
+  }, "terminals: expected 0/1 flags");
+  // Actions outside the bounds the file states; a bound that is not a number.
+  const auto with_bounds = [](const std::string& low, const std::string& high) {
+    return [low, high](H5::H5File& f) {
+      put_valid(f);
+      const H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
+      const H5::DataSpace scalar(H5S_SCALAR);
+      f.createAttribute("action_low", text, scalar).write(text, low);
+      f.createAttribute("action_high", text, scalar).write(text, high);
+    };
+  };
+  expect(with_bounds("-0.25", "0.25"), "actions: row 2, column 0 is 0.3, outside the stated bounds [-0.25, 0.25]");
+  expect(with_bounds("-1", "one"), "action_high: attribute is 'one', expected a finite number");
+  write_raw(path, with_bounds("-0.4", "0.4"));
+  CHECK(read_dataset(path).size() == 4);
+  // A dataset whose shape claims 1e12 rows (chunked, nothing stored: the file is small) is refused
+  // before anything is allocated.
+  expect([](H5::H5File& f) {
+    put_valid(f, {"observations"});
+    const hsize_t dims[2] = {1'000'000'000'000ull, 2}, chunk[2] = {1024, 2};
+    H5::DSetCreatPropList plist;
+    plist.setChunk(2, chunk);
+    f.createDataSet("observations", H5::PredType::IEEE_F32LE, H5::DataSpace(2, dims), plist);
+  }, "observations: 1000000000000 x 2 values would need 7.3 TiB, more than the memory limit of " +
+         memory_text(double(memory_limit())) + " (set GDCBF_MAX_MEMORY to change it)");
   std::filesystem::remove(path);
   { std::ofstream(path) << "not hdf5"; }
   CHECK(error_of(path).rfind(path + ": not a readable HDF5 file", 0) == 0);
   std::filesystem::remove(path);
   CHECK(error_of(path) == path + ": no such file");
+}
+
+TEST_CASE("a checkpoint whose bytes changed is refused by its checksum; one without a checksum still reads") {
+  const std::string path = temp_path("checkpoint.h5");
+  Checkpoint c;
+  c.arrays["net/weights"] = Eigen::VectorXd::LinSpaced(64, -1.0, 3.25);
+  c.text["config"] = "{}";
+  write_checkpoint(c, path);
+  const Checkpoint back = read_checkpoint(path);
+  CHECK(back.arrays.at("net/weights") == c.arrays.at("net/weights"));
+  CHECK(back.text.at("checksum") == checkpoint_checksum(c));
+  // Flip one bit of the last value's bytes in the file: HDF5 reads it without complaint, the checksum
+  // does not match.
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const double last = 3.25;
+  const std::size_t at = bytes.find(std::string(reinterpret_cast<const char*>(&last), sizeof last));
+  REQUIRE(at != std::string::npos);
+  bytes[at] ^= 1;
+  { std::ofstream(path, std::ios::binary) << bytes; }
+  const std::string error = error_of_checkpoint(path);
+  CHECK(error.rfind(path + ": checksum: " + checkpoint_checksum(c) + " does not match the contents", 0) == 0);
+  // Cut in half: HDF5 cannot open it.
+  { std::ofstream(path, std::ios::binary) << bytes.substr(0, bytes.size() / 2); }
+  CHECK(error_of_checkpoint(path).rfind(path + ": not a readable checkpoint", 0) == 0);
+  // Written before checksums: read as it is.
+  {
+    H5::H5File file(path, H5F_ACC_TRUNC);
+    put(file, "weights", {2}, {1, 2});
+  }
+  CHECK(read_checkpoint(path).arrays.at("weights").size() == 2);
+  std::filesystem::remove(path);
 }

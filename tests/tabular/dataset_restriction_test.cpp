@@ -168,11 +168,23 @@ TEST_CASE("a warm start from a written solution converges at once; mismatched fi
 
   const Model other = generate("gen:grid:4x4:slip=0.1:hazards=0.2:seed=2");
   CHECK(test::input_error_of([&] { read_solution_q(other, path); }) == path + ": states: has 25 states, the model 16");
+  // One digit changed: the checksum refuses the file. Without a checksum (files from before it), the
+  // same file is read as it is, and a Q that is not a number is named.
   std::string text = json.str();
+  const std::size_t digit = text.find_first_of("123456789", text.find("\"Q\": "));
+  text[digit] = text[digit] == '9' ? '8' : char(text[digit] + 1);
+  const auto edited = temp_file("edited.json", text);
+  CHECK(test::input_error_of([&] { read_solution_q(m, edited); }) ==
+        edited + ": checksum: does not match the contents: the file is damaged or was edited");
+  const auto truncated = temp_file("truncated.json", json.str().substr(0, json.str().size() / 2));
+  CHECK(test::input_error_of([&] { read_solution_q(m, truncated); }).rfind(truncated + ": byte ", 0) == 0);
+  text = json.str();
+  text.erase(text.rfind(",\n \"checksum\""), text.rfind('}') - text.rfind(",\n \"checksum\"") - 1);
+  CHECK(read_solution_q(m, temp_file("legacy.json", text)) == first.q);
   text.replace(text.find("\"Q\": "), 5, "\"Q\": \"x\", \"was\": ");
   const auto broken = temp_file("broken.json", text);
   CHECK(test::input_error_of([&] { read_solution_q(m, broken); }) == broken + ": states[0].choices[0].Q: expected a number");
   const auto not_solution = temp_file("model.json", "{\"format\": \"gdcbf-mdp/1\"}");
   CHECK(test::input_error_of([&] { read_solution_q(m, not_solution); }) == not_solution + ": format: not a gdcbf-solution/1 file");
-  for (const auto& p : {path, broken, not_solution}) std::filesystem::remove(p);
+  for (const auto& p : {path, edited, truncated, broken, not_solution}) std::filesystem::remove(p);
 }

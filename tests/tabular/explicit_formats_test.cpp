@@ -1,5 +1,6 @@
 // PRISM explicit files and Storm DRN: reading what the tools export, round trips through gdcbf's
 // writers (bit-exact), and one test per kind of malformed input, each naming the file and line.
+#include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/tabular/drn.hpp"
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/input_error.hpp"
@@ -250,4 +251,32 @@ TEST_CASE("malformed DRN files get one error naming the file and the line") {
   CHECK(drn_error(head + "state 0\n\taction a\n\t\t1 : 1\nstate 1\n\taction a\n\t\t1 : 1\n\taction b\n\t\t0 : 1\n") ==
         "x.drn: @nr_choices says 2 choices, the model lists 3");
   CHECK(drn_error(head + "state 0 !3\n") == "x.drn: line 11: exit rates belong to continuous-time models, which gdcbf does not read");
+}
+
+TEST_CASE("sizes that a header or spec claims beyond the index type or the memory limit are refused before allocating") {
+  Scratch dir;
+  const auto tra = dir.write("huge.tra", "1000000000000 1 1\n0 0 0 1\n");
+  CHECK(test::input_error_of([&] { read_prism_explicit(tra); }) == tra + ": line 1: 1000000000000 states: at most 4294967294");
+  const auto big = dir.write("big.tra", "100000000 100000000 4000000000\n0 0 0 1\n");
+  setenv("GDCBF_MAX_MEMORY", "1G", 1);
+  CHECK(test::input_error_of([&] { read_prism_explicit(big); }) ==
+        big + ": line 1: a model of 100000000 states, 100000000 choices and 4000000000 transitions would need 104.3 GiB, "
+              "more than the memory limit of 1.0 GiB (set GDCBF_MAX_MEMORY to change it)");
+  const auto drn = dir.write("huge.drn", "@type: MDP\n@nr_states\n1000000000000\n@model\n");
+  CHECK(test::input_error_of([&] { read_drn(drn); }) == drn + ": line 3: 1000000000000 states: at most 4294967294");
+  CHECK(test::input_error_of([&] { generate("gen:grid:100000000x100000000"); }) ==
+        "gen:grid:100000000x100000000: 100000000x100000000: the grid must have between 1 and 1e8 cells");
+  CHECK(test::input_error_of([&] { generate("gen:grid:10000x10000"); }).find("more than the memory limit of 1.0 GiB") !=
+        std::string::npos);
+  CHECK(test::input_error_of([&] { generate("gen:random:4000000000:actions=1000"); }) ==
+        "gen:random:4000000000:actions=1000: 4000000000: 4000000000000 choices: at most 4294967294");
+  setenv("GDCBF_MAX_MEMORY", "lots", 1);
+  CHECK(test::input_error_of([&] { generate("gen:grid:3x3"); }) ==
+        "GDCBF_MAX_MEMORY: lots: expected a size in bytes, optionally with K, M, G or T (such as 4G)");
+  unsetenv("GDCBF_MAX_MEMORY");
+  CHECK(generate("gen:grid:3x3").num_states() == 9);
+  CHECK(parse_memory_size("4G") == (std::uint64_t(4) << 30));
+  CHECK(parse_memory_size("512") == 512);
+  CHECK(parse_memory_size("1.5G") == 0);
+  CHECK(parse_memory_size("99999999999999999999") == 0);
 }

@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <map>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,8 @@ struct Dataset {
 // Reads and checks a dataset; throws InputError "FILE: DATASET: problem" for a missing key, a wrong rank,
 // mismatched lengths, a non-finite value (with its index) or a terminal/timeout outside {0, 1}.
 Dataset read_dataset(const std::string& path);
+// The same from an HDF5 file image in memory (`source` names it in errors).
+Dataset read_dataset_image(std::span<const char> image, const std::string& source);
 // Writes the same layout (float32, terminals/timeouts as uint8) with the attributes, atomically.
 void write_dataset(const Dataset& data, const std::string& path);
 // The structural checks read_dataset applies, for datasets built in memory.

@@ -30,6 +30,8 @@ struct TransitionSample {
 // Reads `s a s'` lines (`#` comments): states by name or index, actions by name or by their index
 // among the state's choices. A triple the model cannot produce is an error naming the file and line.
 std::vector<TransitionSample> read_transition_samples(const Model& model, const std::string& path);
+// The same from the file's text (`source` names it in errors).
+std::vector<TransitionSample> parse_transition_samples(const Model& model, const std::string& text, const std::string& source);
 
 struct RestrictedModel {
   Model model;                     // M_D

@@ -11,6 +11,12 @@
 
 namespace gdcbf::tabular {
 
+// Refuses, with an InputError naming `source` and `position`, a model of these claimed sizes that does
+// not fit the index type or would need more than the memory limit (core/memory_limit.hpp); readers
+// and generators call it before allocating.
+void check_model_size(double states, double choices, double transitions, const std::string& source,
+                      const std::string& position);
+
 class ModelBuilder {
  public:
   explicit ModelBuilder(std::string name = {}, double gamma = 0.99, double cost_scale = 1.0);

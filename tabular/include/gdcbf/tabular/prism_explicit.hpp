@@ -9,9 +9,17 @@
 
 #include "gdcbf/tabular/state_labels.hpp"
 
+#include <optional>
 #include <string>
 
 namespace gdcbf::tabular {
+
+// The texts of one model's files; errors name tra_path and its siblings (stem.lab, ...).
+struct PrismTexts {
+  std::string tra_path, tra;
+  std::optional<std::string> sta, lab, srew, trew;
+};
+LabelledModel parse_prism_explicit(const PrismTexts& files);
 
 // Reads `tra_path` and the .lab, .sta, .srew and .trew files of the same stem beside it, where present.
 LabelledModel read_prism_explicit(const std::string& tra_path);

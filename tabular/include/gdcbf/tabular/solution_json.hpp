@@ -22,10 +22,17 @@ struct SolutionHeader {
   const std::vector<std::uint8_t>* seen = nullptr;  // dataset-restricted solves: per choice, "in_data"
 };
 
+// The document ends with a "checksum" member, the CRC-32 of every byte before it.
 void write_solution_json(const Model& model, const Solution& solution, const SolutionHeader& header, std::ostream& out);
+
+// `,\n "checksum": "crc32:XXXXXXXX"`: the member that follows the document text `before`.
+std::string solution_checksum_member(std::string_view before);
 
 // The Q of every choice from a gdcbf-solution/1 file written for `model` (a warm start, `--q0`). The
 // file must list the model's states and choices in order, by name; errors name the file and JSON path.
+// A file whose checksum does not match its bytes is refused (files from before the checksum have none).
 std::vector<double> read_solution_q(const Model& model, const std::string& path);
+// The same from the file's text (`source` names it in errors).
+std::vector<double> parse_solution_q(const Model& model, const std::string& text, const std::string& source);
 
 }  // namespace gdcbf::tabular

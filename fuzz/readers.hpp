@@ -1,0 +1,128 @@
+// The readers as the fuzz targets drive them, one function per target: bytes in, the reader's one
+// clean failure (InputError, and CLI11's usage errors for config files) accepted, anything else
+// escaping. Shared by the libFuzzer programs (fuzz/*.cpp) and the regression suite that replays every
+// finding in the normal builds (tests/fuzz_regressions_test.cpp).
+#pragma once
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/neural/checkpoint.hpp"
+#include "gdcbf/neural/dataset.hpp"
+#include "gdcbf/tabular/dataset_restriction.hpp"
+#include "gdcbf/tabular/drn.hpp"
+#include "gdcbf/tabular/generators.hpp"
+#include "gdcbf/tabular/mdp_json.hpp"
+#include "gdcbf/tabular/prism_explicit.hpp"
+#include "gdcbf/tabular/solution_json.hpp"
+#include "train_options.hpp"
+
+#include <cstddef>
+#include <cstdint>
+#include <optional>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace gdcbf::fuzz {
+
+using Bytes = std::span<const std::uint8_t>;
+
+inline std::string text_of(Bytes data) { return std::string(reinterpret_cast<const char*>(data.data()), data.size()); }
+
+// Splits `text` at lines holding only `%%` into `parts` files (the rest empty): one input for readers
+// of several files.
+inline std::vector<std::string> split_files(const std::string& text, std::size_t parts) {
+  std::vector<std::string> files(parts);
+  std::size_t at = 0, part = 0;
+  while (part < parts) {
+    const std::size_t mark = text.find("\n%%\n", at);
+    if (mark == std::string::npos || part + 1 == parts) {
+      files[part] = text.substr(at);
+      break;
+    }
+    files[part++] = text.substr(at, mark + 1 - at);
+    at = mark + 4;
+  }
+  return files;
+}
+
+inline void mdp_json(Bytes data) { tabular::parse_mdp_json(text_of(data), "fuzz.json"); }
+
+// .tra, .sta, .lab, .srew and .trew separated by `%%` lines; an empty part is a file that is not there.
+inline void prism(Bytes data) {
+  const std::vector<std::string> parts = split_files(text_of(data), 5);
+  tabular::PrismTexts files;
+  files.tra_path = "fuzz.tra";
+  files.tra = parts[0];
+  const auto optional = [](const std::string& text) { return text.empty() ? std::nullopt : std::optional<std::string>(text); };
+  files.sta = optional(parts[1]);
+  files.lab = optional(parts[2]);
+  files.srew = optional(parts[3]);
+  files.trew = optional(parts[4]);
+  tabular::parse_prism_explicit(files);
+}
+
+inline void drn(Bytes data) { tabular::parse_drn(text_of(data), "fuzz.drn"); }
+
+inline void grid_map(Bytes data) { tabular::grid_world(tabular::parse_grid_map(text_of(data), "fuzz.map")); }
+
+inline void gen_spec(Bytes data) { tabular::generate("gen:" + text_of(data)); }
+
+inline void dataset_triples(Bytes data) {
+  static const tabular::Model model = tabular::generate("gen:grid:4x3:slip=0.1:hazards=0.2");
+  const auto samples = tabular::parse_transition_samples(model, text_of(data), "fuzz.txt");
+  tabular::restrict_to_dataset(model, samples);
+}
+
+inline void solution(Bytes data) {
+  static const tabular::Model model = tabular::generate("gen:grid:3x2:hazards=0.3");
+  tabular::parse_solution_q(model, text_of(data), "fuzz.json");
+}
+
+// The first byte picks TOML (even) or INI (odd); the configuration is then made and validated as
+// gdcbf train does.
+inline void train_config(Bytes data) {
+  if (data.empty()) return;
+  CLI::App verb;
+  app::TrainArgs args;
+  app::declare_train_options(verb, args);
+  try {
+    const bool ini = (data[0] & 1) != 0;
+    app::apply_option_text(verb, text_of(data.subspan(1)), ini, ini ? "fuzz.ini" : "fuzz.toml");
+    app::configuration(args);
+  } catch (const CLI::Error&) {  // a value an option's check refuses: the verb's usage error
+  }
+}
+
+inline void dataset_h5(Bytes data) {
+  neural::read_dataset_image({reinterpret_cast<const char*>(data.data()), data.size()}, "fuzz.h5");
+}
+
+inline void checkpoint_h5(Bytes data) {
+  neural::read_checkpoint_image({reinterpret_cast<const char*>(data.data()), data.size()}, "fuzz.h5");
+}
+
+struct Reader {
+  std::string_view name;
+  void (*read)(Bytes);
+};
+
+inline const std::vector<Reader>& readers() {
+  static const std::vector<Reader> all = {
+      {"mdp_json", mdp_json},         {"prism", prism},       {"drn", drn},
+      {"grid_map", grid_map},         {"gen_spec", gen_spec}, {"dataset_triples", dataset_triples},
+      {"solution", solution},         {"train_config", train_config},
+      {"dataset_h5", dataset_h5},     {"checkpoint_h5", checkpoint_h5}};
+  return all;
+}
+
+// Runs one input; false when the reader failed any other way than InputError (the exception escapes
+// in the fuzz programs, so that libFuzzer reports it).
+inline void run(const Reader& reader, Bytes data) {
+  try {
+    reader.read(data);
+  } catch (const InputError&) {
+  }
+}
+
+}  // namespace gdcbf::fuzz
