@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <tuple>
 
 namespace gdcbf::neural {
 
@@ -61,6 +62,8 @@ Checkpoint make_checkpoint(const Agent& agent, const AgentConfig& config, const 
   c.text["r_min"] = fmt::format("{:.17g}", agent.r_min());
   c.text["observation_size"] = std::to_string(agent.observation_size());
   c.text["action_size"] = std::to_string(agent.action_size());
+  c.text["observation_size"] = std::to_string(agent.observation_size());
+  c.text["action_size"] = std::to_string(agent.action_size());
   return c;
 }
 
@@ -85,6 +88,11 @@ TrainResult train(const TrainOptions& o) {
     if (data_path.empty()) data_path = text_of(resumed, checkpoint_path, "data");
   }
   const Dataset data = read_dataset(data_path);
+  if (o.resume)  // checkpoints from before these keys say nothing here; their arrays' sizes still decide below
+    for (const auto& [key, name, got] : {std::tuple{"observation_size", "observations", data.observation_size()},
+                                         std::tuple{"action_size", "actions", data.action_size()}})
+      if (const auto it = resumed.text.find(key); it != resumed.text.end() && it->second != std::to_string(got))
+        throw InputError(data_path, name, fmt::format("has {} dimensions, the run in {} was trained on {}", got, o.run_dir, it->second));
   const TrainingData training = prepare_training_data(data, config);
   if (o.threads > 0) omp_set_num_threads(o.threads);
 

@@ -233,6 +233,11 @@ expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" -
 [[ -s "$work/eval.safe-set.csv" ]] && echo "ok: eval writes the safe-set grid beside its JSON" ||
   { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
 # Fair evaluation: two action rules (which draw different numbers of samples) meet the same initial states.
+"$gdcbf" convert gen:grid:3x3 -o "$work/grid-data.h5" >/dev/null
+cp "$work/run-di/checkpoint.h5" "$work/checkpoint-before.h5"
+expect 1 "resume on a dataset of another width" -- "$gdcbf" train -o "$work/run-di" --resume --data "$work/grid-data.h5" --steps 80
+expect_stderr "grid-data.h5: observations: has 9 dimensions, the run in .* was trained on 4" "resume names the dataset, the key and both widths"
+cmp -s "$work/run-di/checkpoint.h5" "$work/checkpoint-before.h5" || { echo "FAIL: a refused resume changed the checkpoint"; failures=$((failures + 1)); }
 expect 0 "evaluate with the actor's mean" -- "$gdcbf" eval "$work/run-di" --episodes 3 --seeds 4,5 --action-rule mean --json "$work/eval-mean.json"
 expect 0 "evaluate with argmin Q_h" -- "$gdcbf" eval "$work/run-di" --episodes 3 --seeds 4,5 --action-rule argmin-qh --json "$work/eval-argmin.json"
 starts() { tr -d ' \n' <"$1" | grep -o '"initial_observation":\[[^]]*\]\|"task_seed":[0-9]*'; }
