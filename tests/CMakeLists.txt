@@ -28,7 +28,7 @@ target_include_directories(fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 target_compile_definitions(fuzz_regressions PRIVATE GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # HDF5's own defects on malformed files (fuzz/asan.supp, fuzz/lsan.supp) are not gdcbf's findings.
 set_tests_properties(fuzz_regressions PROPERTIES ENVIRONMENT
-  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:suppressions=${PROJECT_SOURCE_DIR}/fuzz/asan.supp;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/fuzz/lsan.supp:print_suppressions=0")
+  "ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:allocator_may_return_null=1:suppressions=${PROJECT_SOURCE_DIR}/fuzz/asan.supp;LSAN_OPTIONS=suppressions=${PROJECT_SOURCE_DIR}/fuzz/lsan.supp:print_suppressions=0")
 gdcbf_add_suite(neural_dataset neural/dataset_test.cpp LIBS gdcbf::neural ${HDF5_LIBRARIES})
 target_include_directories(neural_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 gdcbf_add_suite(neural_agent neural/agent_test.cpp LIBS gdcbf::experiments)

@@ -3,9 +3,11 @@
 #include "gdcbf/core/input_error.hpp"
 
 #include <fmt/format.h>
+#include <poll.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstring>
@@ -66,19 +68,31 @@ std::vector<H5Attribute> read_root_attributes(const H5::H5File& file, const std:
     send_attributes(file, pipe_fds[1]);
   }
   ::close(pipe_fds[1]);
+  // HDF5 can also loop for ever on some damaged files (found by fuzzing): the child gets 10 s.
   std::string bytes;
   char buffer[65536];
-  for (ssize_t n; (n = ::read(pipe_fds[0], buffer, sizeof buffer)) != 0;) {
-    if (n < 0) {
-      if (errno == EINTR) continue;
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(10);
+  bool hung = false;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    pollfd readable{pipe_fds[0], POLLIN, 0};
+    const int ready = left.count() > 0 ? ::poll(&readable, 1, int(left.count())) : 0;
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      hung = ready == 0;
       break;
     }
+    const ssize_t n = ::read(pipe_fds[0], buffer, sizeof buffer);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) break;
     bytes.append(buffer, std::size_t(n));
   }
   ::close(pipe_fds[0]);
+  if (hung) ::kill(child, SIGKILL);
   int status = 0;
   while (::waitpid(child, &status, 0) < 0 && errno == EINTR) {
   }
+  if (hung) throw InputError(path, "", "HDF5 did not finish reading the file's attributes in 10 s: the file is damaged");
   if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
     throw InputError(path, "", "HDF5 failed reading the file's attributes: the file is damaged");
   std::vector<H5Attribute> attributes;
