@@ -94,9 +94,10 @@ Checkpoint read_from(const H5::H5File& file, const std::string& path) {
     if (!a.text) throw InputError(path, a.name, "expected a text attribute");
     c.text[a.name] = a.value;
   }
-  if (const auto it = c.text.find("checksum"); it != c.text.end() && it->second != checkpoint_checksum(c))
-    throw InputError(path, "checksum", fmt::format("{} does not match the contents ({}): the file is damaged", it->second,
-                                                   checkpoint_checksum(c)));
+  if (const auto it = c.text.find("checksum"); it != c.text.end())
+    if (const std::string computed = checkpoint_checksum(c); it->second != computed)
+      throw InputError(path, "checksum",
+                       fmt::format("{} does not match the contents ({}): the file is damaged", it->second, computed));
   return c;
 }
 

@@ -200,18 +200,17 @@ TEST_CASE("malformed datasets give one error naming the file, the dataset and th
     put(f, "actions", {0, 1}, {});
     for (const char* name : {"rewards", "costs", "terminals", "timeouts"}) put(f, name, {0}, {});
   }, "observations: the dataset has no transitions");
-  expect([](H5::H5File& f) {
-    put_valid(f, {"rewards"});
-    const H5::StrType text(H5::PredType::C_S1, 8);
-    const hsize_t dims[1] = {4};
-    f.createDataSet("rewards", text, H5::DataSpace(1, dims)).write(std::string(32, 'x').c_str(), text);
-  }, "rewards: expected numbers (float or integer)");
-  expect([](H5::H5File& f) {
-    put_valid(f, {"terminals"});
-    const H5::StrType text(H5::PredType::C_S1, 8);
-    const hsize_t dims[1] = {4};
-    f.createDataSet("terminals", text, H5::DataSpace(1, dims)).write(std::string(32, 'x').c_str(), text);
-  }, "terminals: expected 0/1 flags");
+  // Four 8-character strings where numbers or flags belong.
+  const auto strings_as = [](const char* name) {
+    return [name](H5::H5File& f) {
+      put_valid(f, {name});
+      const H5::StrType text(H5::PredType::C_S1, 8);
+      const hsize_t dims[1] = {4};
+      f.createDataSet(name, text, H5::DataSpace(1, dims)).write(std::string(32, 'x').c_str(), text);
+    };
+  };
+  expect(strings_as("rewards"), "rewards: expected numbers (float or integer)");
+  expect(strings_as("terminals"), "terminals: expected 0/1 flags");
   // Actions outside the bounds the file states; a bound that is not a number.
   const auto with_bounds = [](const std::string& low, const std::string& high) {
     return [low, high](H5::H5File& f) {
