@@ -101,25 +101,26 @@ Checkpoint read_from(const H5::H5File& file, const std::string& path) {
   return c;
 }
 
+// From a file that `open` opens (on disk or in memory), HDF5's errors named after `source`.
+template <class Open>
+Checkpoint read_opened(Open open, const std::string& source) {
+  try {
+    H5::Exception::dontPrint();
+    return read_from(open(), source);
+  } catch (const H5::Exception& e) {
+    throw InputError(source, "", fmt::format("not a readable checkpoint ({})", e.getDetailMsg()));
+  }
+}
+
 }  // namespace
 
 Checkpoint read_checkpoint(const std::string& path) {
   if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no checkpoint here");
-  try {
-    H5::Exception::dontPrint();
-    return read_from(H5::H5File(path, H5F_ACC_RDONLY), path);
-  } catch (const H5::Exception& e) {
-    throw InputError(path, "", fmt::format("not a readable checkpoint ({})", e.getDetailMsg()));
-  }
+  return read_opened([&] { return H5::H5File(path, H5F_ACC_RDONLY); }, path);
 }
 
 Checkpoint read_checkpoint_image(std::span<const char> image, const std::string& source) {
-  try {
-    H5::Exception::dontPrint();
-    return read_from(open_file_image(image, source), source);
-  } catch (const H5::Exception& e) {
-    throw InputError(source, "", fmt::format("not a readable checkpoint ({})", e.getDetailMsg()));
-  }
+  return read_opened([&] { return open_file_image(image, source); }, source);
 }
 
 }  // namespace gdcbf::neural

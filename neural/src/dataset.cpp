@@ -186,31 +186,29 @@ Dataset read_from(const H5::H5File& file, const std::string& path) {
   return d;
 }
 
-}  // namespace
-
-Dataset read_dataset(const std::string& path) {
-  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+// From a file that `open` opens (on disk or in memory), HDF5's errors named after `source`.
+template <class Open>
+Dataset read_opened(Open open, const std::string& source) {
   Dataset d;
   try {
     H5::Exception::dontPrint();
-    d = read_from(H5::H5File(path, H5F_ACC_RDONLY), path);
-  } catch (const H5::Exception& e) {
-    throw InputError(path, "", fmt::format("not a readable HDF5 file ({})", e.getDetailMsg()));
-  }
-  validate(d);
-  return d;
-}
-
-Dataset read_dataset_image(std::span<const char> image, const std::string& source) {
-  Dataset d;
-  try {
-    H5::Exception::dontPrint();
-    d = read_from(open_file_image(image, source), source);
+    d = read_from(open(), source);
   } catch (const H5::Exception& e) {
     throw InputError(source, "", fmt::format("not a readable HDF5 file ({})", e.getDetailMsg()));
   }
   validate(d);
   return d;
+}
+
+}  // namespace
+
+Dataset read_dataset(const std::string& path) {
+  if (!std::filesystem::is_regular_file(path)) throw InputError(path, "", "no such file");
+  return read_opened([&] { return H5::H5File(path, H5F_ACC_RDONLY); }, path);
+}
+
+Dataset read_dataset_image(std::span<const char> image, const std::string& source) {
+  return read_opened([&] { return open_file_image(image, source); }, source);
 }
 
 void write_dataset(const Dataset& d, const std::string& path) {
