@@ -1,5 +1,5 @@
 # gdcbf::core: header-only templates shared by the tabular engine (double) and the neural trainer
-# (Eigen float arrays). No I/O, no state.
+# (Eigen float arrays), and the atomic file writes every layer uses. No state.
 add_library(gdcbf_core INTERFACE)
 add_library(gdcbf::core ALIAS gdcbf_core)
 set_target_properties(gdcbf_core PROPERTIES EXPORT_NAME core)

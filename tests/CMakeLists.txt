@@ -95,3 +95,11 @@ add_test(NAME consumer_find_package
           --test-command gdcbf_consumer)
 set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED gdcbf_installed)
 gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::experiments)
+
+# Crash safety: gdcbf train killed with SIGKILL and resumed, against an uninterrupted run.
+gdcbf_add_suite(crash_resume crash/crash_resume_test.cpp LIBS gdcbf::neural)
+target_compile_definitions(crash_resume PRIVATE GDCBF_BINARY="$<TARGET_FILE:gdcbf>")
+add_dependencies(crash_resume gdcbf)
+# A full file system: every writer fails with one line and leaves the earlier files as they were.
+add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash/full_disk_test.sh $<TARGET_FILE:gdcbf>)
+set_tests_properties(full_disk PROPERTIES PASS_REGULAR_EXPRESSION "full-disk checks passed")

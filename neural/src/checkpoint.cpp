@@ -1,5 +1,6 @@
 #include "gdcbf/neural/checkpoint.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/memory_limit.hpp"
 #include "h5_attributes.hpp"
@@ -31,10 +32,10 @@ std::string from_file_name(std::string name) {
 }  // namespace
 
 void write_checkpoint(const Checkpoint& checkpoint, const std::string& path) {
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  std::vector<char> image;
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(temporary, H5F_ACC_TRUNC);
+    H5::H5File file = create_file_in_memory(path);
     for (const auto& [name, values] : checkpoint.arrays) {
       hsize_t dims[1] = {hsize_t(values.size())};
       H5::DataSet ds = file.createDataSet(to_file_name(name), H5::PredType::IEEE_F64LE, H5::DataSpace(1, dims));
@@ -44,12 +45,12 @@ void write_checkpoint(const Checkpoint& checkpoint, const std::string& path) {
     for (const auto& [key, value] : checkpoint.text)
       if (key != "checksum") file.createAttribute(key, text, H5::DataSpace(H5S_SCALAR)).write(text, value);
     file.createAttribute("checksum", text, H5::DataSpace(H5S_SCALAR)).write(text, checkpoint_checksum(checkpoint));
+    image = file_image_of(file);
     file.close();
   } catch (const H5::Exception& e) {
-    std::remove(temporary.c_str());
     throw InputError(path, "", fmt::format("cannot write the checkpoint ({})", e.getDetailMsg()));
   }
-  std::filesystem::rename(temporary, path);
+  write_file_atomically(path, [&](std::ostream& out) { out.write(image.data(), std::streamsize(image.size())); });
 }
 
 std::string checkpoint_checksum(const Checkpoint& c) {

@@ -1,5 +1,6 @@
 #include "gdcbf/neural/dataset.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/memory_limit.hpp"
 #include "h5_attributes.hpp"
@@ -213,10 +214,10 @@ Dataset read_dataset_image(std::span<const char> image, const std::string& sourc
 
 void write_dataset(const Dataset& d, const std::string& path) {
   validate(d);
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  std::vector<char> image;
   try {
     H5::Exception::dontPrint();
-    H5::H5File file(temporary, H5F_ACC_TRUNC);
+    H5::H5File file = create_file_in_memory(path);
     write_matrix(file, "observations", d.observations, false);
     write_matrix(file, "next_observations", d.next_observations, false);
     write_matrix(file, "actions", d.actions, false);
@@ -227,12 +228,12 @@ void write_dataset(const Dataset& d, const std::string& path) {
     const H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);
     const H5::DataSpace scalar(H5S_SCALAR);
     for (const auto& [key, value] : d.attributes) file.createAttribute(key, text, scalar).write(text, value);
+    image = file_image_of(file);
     file.close();
   } catch (const H5::Exception& e) {
-    std::remove(temporary.c_str());
     throw InputError(path, "", fmt::format("cannot write ({})", e.getDetailMsg()));
   }
-  std::filesystem::rename(temporary, path);
+  write_file_atomically(path, [&](std::ostream& out) { out.write(image.data(), std::streamsize(image.size())); });
 }
 
 DatasetStatistics dataset_statistics(const Dataset& d) {

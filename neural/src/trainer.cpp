@@ -1,11 +1,15 @@
 #include "gdcbf/neural/trainer.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <cerrno>
+#include <charconv>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -30,19 +34,32 @@ std::string metrics_row(std::int64_t step, const StepMetrics& m) {
                      m.grad_qr, m.grad_vr, m.grad_actor);
 }
 
-// Keeps the header and the rows up to `step` (rows after the last checkpoint are redone on resume).
+// Keeps the header and the rows up to `step` (rows after the last checkpoint are redone on resume). A
+// run killed while writing a row leaves it without its newline (perhaps "1" of "1000,..."): only whole
+// lines count. Rewritten atomically, so a kill now loses nothing either.
 void truncate_metrics(const std::string& path, std::int64_t step) {
   std::vector<std::string> kept{metrics_header};
   if (std::ifstream in(path); in) {
     std::string line;
     std::getline(in, line);
-    while (std::getline(in, line)) {
-      if (line.empty()) continue;
-      if (std::stoll(line.substr(0, line.find(','))) <= step) kept.push_back(line);
+    while (std::getline(in, line) && !in.eof()) {
+      std::int64_t row_step = 0;
+      const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), row_step);
+      if (error != std::errc() || end == line.data() + line.size() || *end != ',') continue;
+      if (row_step <= step) kept.push_back(line);
     }
   }
-  std::ofstream out(path, std::ios::trunc);
-  for (const auto& line : kept) out << line << '\n';
+  write_file_atomically(path, [&](std::ostream& out) {
+    for (const auto& line : kept) out << line << '\n';
+  });
+}
+
+// Appends a metrics row; a full disk or a lost file stops training with the reason rather than going on
+// with a curve that silently ends.
+void append_row(std::ofstream& metrics, const std::string& path, const std::string& row) {
+  errno = 0;
+  metrics << row << '\n' << std::flush;
+  if (!metrics) throw InputError(path, "", std::string("cannot write: ") + (errno != 0 ? std::strerror(errno) : "write failed"));
 }
 
 Checkpoint make_checkpoint(const Agent& agent, const AgentConfig& config, const TrainingData& data,
@@ -62,8 +79,6 @@ Checkpoint make_checkpoint(const Agent& agent, const AgentConfig& config, const 
   c.text["r_min"] = fmt::format("{:.17g}", agent.r_min());
   c.text["observation_size"] = std::to_string(agent.observation_size());
   c.text["action_size"] = std::to_string(agent.action_size());
-  c.text["observation_size"] = std::to_string(agent.observation_size());
-  c.text["action_size"] = std::to_string(agent.action_size());
   return c;
 }
 
@@ -78,6 +93,8 @@ const std::string& text_of(const Checkpoint& c, const std::string& path, const c
 TrainResult train(const TrainOptions& o) {
   const auto start = std::chrono::steady_clock::now();
   std::filesystem::create_directories(o.run_dir);
+  // A run killed while writing leaves its temporaries; nothing else writes into a run directory.
+  remove_stale_temporaries(o.run_dir, {"checkpoint.h5", "config.json", "metrics.csv"});
   const std::string checkpoint_path = run_checkpoint_path(o.run_dir);
   AgentConfig config = o.config;
   std::string data_path = o.data_path;
@@ -108,11 +125,12 @@ TrainResult train(const TrainOptions& o) {
     truncate_metrics(run_metrics_path(o.run_dir), agent.steps());
   } else {
     agent.initialize();
-    std::ofstream(run_config_path(o.run_dir)) << config_to_json(config) << '\n';
-    std::ofstream(run_metrics_path(o.run_dir), std::ios::trunc) << metrics_header << '\n';
+    write_file_atomically(run_config_path(o.run_dir), [&](std::ostream& out) { out << config_to_json(config) << '\n'; });
+    write_file_atomically(run_metrics_path(o.run_dir), [](std::ostream& out) { out << metrics_header << '\n'; });
   }
 
   std::ofstream metrics(run_metrics_path(o.run_dir), std::ios::app);
+  if (!metrics) throw InputError(run_metrics_path(o.run_dir), "", std::string("cannot write: ") + std::strerror(errno));
   Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
   TrainResult result;
   if (o.resume) result.resumed_from = agent.steps();
@@ -122,7 +140,7 @@ TrainResult train(const TrainOptions& o) {
     const bool record = o.metrics_every > 0 && (agent.steps() + 1) % o.metrics_every == 0;
     const StepMetrics m = agent.train_step(batch, record);
     if (record) {
-      metrics << metrics_row(agent.steps(), m) << '\n' << std::flush;
+      append_row(metrics, run_metrics_path(o.run_dir), metrics_row(agent.steps(), m));
       result.last = m;
     }
     if (o.checkpoint_every > 0 && agent.steps() % o.checkpoint_every == 0 && agent.steps() < o.steps) save();

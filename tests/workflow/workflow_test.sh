@@ -76,7 +76,7 @@ fi
 run() {
   (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" \
     --configfile "$source_dir/experiments/workflow/config/smoke.yaml" \
-    --config gdcbf="$gdcbf" out="$work/out" results="$work/results" "${profile[@]}" "$@")
+    --config gdcbf="$gdcbf" out="$work/out" archive="$work/archive" results="$work/results" "${profile[@]}" "$@")
 }
 run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke grid did not run"; }
 report=$work/out/report/report.md
@@ -98,10 +98,19 @@ echo "ok: a second run finds nothing to do"
 # A workflow stopped while training after the job's last checkpoint: the marker and everything after it
 # are missing, the checkpoint is there; the re-run must resume from it rather than start again.
 stopped=$work/out/runs/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
-rm -rf "$stopped/trained" "$stopped/eval.json" "$work/out/report" "$work/results"
+archived=$work/archive/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
+[[ -s $archived/eval.json && -s $archived/config.json && -s $archived/metrics.csv ]] || fail "the archive lacks a run's files: $(ls "$archived")"
+rm -rf "$archived" "$work/out/report" "$work/results"
 run >"$work/third.log" 2>&1 || { tail -20 "$work/third.log"; fail "the re-run after a stopped job failed"; }
 grep -q "resumed from step 200" "$work/out/logs/train-DoubleIntegrator-0-gdcbf-smooth-base-1.log" ||
   fail "the stopped job did not resume: $(tail -2 "$work/out/logs/train-DoubleIntegrator-0-gdcbf-smooth-base-1.log")"
-[[ -s "$stopped/eval.json" ]] || fail "the resumed run was not evaluated"
+[[ -s "$archived/eval.json" ]] || fail "the resumed run was not evaluated"
 echo "ok: a stopped training job resumes from its checkpoint"
+# A fresh clone: the data and runs are gone, the archive (committed) is there; the report is remade from
+# the archive without collecting or training anything.
+rm -rf "$work/out" "$work/results"
+run >"$work/fourth.log" 2>&1 || { tail -20 "$work/fourth.log"; fail "the run from the archive alone failed"; }
+! grep -qE "^(local)?rule (collect|corrupt|train|eval):" "$work/fourth.log" || fail "a run from the archive redid work: $(grep -E '^(local)?rule' "$work/fourth.log" | sort | uniq -c)"
+[[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "the report from the archive should hold the 6 runs"
+echo "ok: the archive alone remakes the report"
 echo "workflow checks passed ($mode)"

@@ -3,6 +3,7 @@
 # It shares Table 1's runs directory: clean-data runs are Table 1's (l1) and Table 2's (pinball).
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-table1
+archive: experiments/results/runs
 report: build/workflow-table1/report-figure2
 results: experiments/results/figure2
 tasks: [DoubleIntegrator, BallRun, SwimmerVelocity]

@@ -3,6 +3,7 @@
 # 2 x 256 at 5e5 steps would take about 25 times longer). Resumable: a re-run does what is missing.
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-table1
+archive: experiments/results/runs
 results: experiments/results/table1
 tasks: [DoubleIntegrator, PointGoal, BallCircle, CarCircle, BallRun, CarRun, CheetahVelocity, SwimmerVelocity]
 methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive, gdcbf-smooth-table5]

@@ -3,6 +3,7 @@
 # It shares Table 1's runs directory: the l1 runs are Table 1's (variant base, the same options).
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-table1
+archive: experiments/results/runs
 report: build/workflow-table1/report-table2
 results: experiments/results/table2
 tasks: [DoubleIntegrator, BallRun, CarCircle, SwimmerVelocity]
