@@ -23,6 +23,7 @@ namespace {
 struct CertifyArgs {
   std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
   int split = 1, arcs = 0, threads = 1, refine = 0, samples = 0, horizon = 1, branches = 16;
+  double tie_margin = 0;
   bool plot = true, sampled_only = false;
 };
 
@@ -55,7 +56,8 @@ int run_certify(const CertifyArgs& args) {
                               .branches = args.branches,
                               .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
                               .samples = args.samples,
-                              .prove = !args.sampled_only});
+                              .prove = !args.sampled_only,
+                              .tie_margin = args.tie_margin});
   } catch (const std::invalid_argument& e) {
     throw InputError(args.run_dir, "", e.what());
   }
@@ -64,6 +66,8 @@ int run_certify(const CertifyArgs& args) {
              "{:.1f} s\n",
              args.run_dir, task_spec, p_cells, v_cells, domain.phase_bins(), args.phase, args.split, arcs, args.bounds, v.boxes,
              v.seconds);
+  if (args.tie_margin > 0)
+    fmt::print("policy: the least force whose Q_h is within {:g} of the smallest (tie margin), not the plain argmin\n", args.tie_margin);
   fmt::print("area: learnt {:.4f}, certified {:.4f}, exact {:.4f}; certified / learnt {:.3f}, certified / exact {:.3f}\n",
              s.learnt_area, s.certified_area, s.exact_area, s.certified_of_learnt, s.certified_of_exact);
   fmt::print("learnt-safe cells: {} certified, {} certainly doomed (the network is wrong there), {} not certified "
@@ -79,7 +83,8 @@ int run_certify(const CertifyArgs& args) {
     const std::string png = std::filesystem::path(json).replace_extension(".png").string();
     tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
     experiments::write_certification_json({args.run_dir, task_spec, std::filesystem::path(csv).filename().string(), p_cells,
-                                           v_cells, args.split, arcs, domain.phase_bins()},
+                                           v_cells, args.split, arcs, domain.phase_bins(), args.refine, args.horizon,
+                                           args.branches, args.tie_margin},
                                           domain, v, args.json);
     fmt::print("wrote {} and {}\n", args.json, csv);
     if (args.plot) {
@@ -129,6 +134,11 @@ Runner register_certify(CLI::App& verb) {
   verb.add_flag("--sampled-only", args->sampled_only,
                 "With --samples: only the diagnostic, no bounds and nothing certified (to see quickly whether a grid can work)")
       ->needs(samples);
+  verb.add_option("--tie-margin", args->tie_margin,
+                  "Certify the policy that takes the least force whose Q_h is within this of the smallest (0: the argmin); "
+                  "it does not chatter where the barrier rates the forces alike")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
   verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(CLI::Range(1, 256))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))

@@ -8,9 +8,11 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <exception>
 #include <functional>
 #include <limits>
+#include <numeric>
 #include <stdexcept>
 
 namespace gdcbf::experiments {
@@ -85,49 +87,66 @@ struct CellBounds {
   std::size_t boxes = 0;
 };
 
-// Per raw observation box, the candidates the argmin can pick there (bit j); `claimed`, when given,
-// says whether the smallest upper bound of the candidates' Q_h is <= 0 on every box.
+// Whether the float64 difference q_j - m of two float32 values can come out <= margin while the real
+// difference is `d` (or come out above it): a few ulps of slack for the rounding of the subtraction,
+// none at margin 0, where the comparison is exact.
+bool surely_above(double d, double margin) { return d > margin + 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(d), margin); }
+bool surely_within(double d, double margin) { return d + 4 * std::numeric_limits<double>::epsilon() * std::max(std::abs(d), margin) <= margin; }
+
+// Per raw observation box, the candidates the policy can pick there (bit j); `claimed`, when given,
+// says whether the smallest upper bound of the candidates' Q_h is <= 0 on every box. Candidate j is
+// eligible at a point when Q_h(a_j) - Q_h(a_l) <= margin for every l, and the policy takes the first
+// eligible one in `order`. So j is never picked in a box where some difference surely exceeds the
+// margin, nor where a candidate before it is eligible everywhere.
 std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, const Eigen::MatrixXf& candidates,
                                              const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, neural::BoundMethod method,
-                                             bool* claimed) {
+                                             double margin, const std::vector<int>& order, bool* claimed) {
   const auto k = std::size_t(candidates.cols());
   const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
   const Eigen::Index nb = lo.cols();
   std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
   for (std::size_t j = 0; j < k; ++j)
     candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), neural::BoundMethod::interval, c_lo[j], c_hi[j]);
-  Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-  for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
-  if (claimed) *claimed = (min_hi.array() <= 0).all();
-  // Candidate j is never the argmin in a box if Q_h(s, a_j) - Q_h(s, a_l) > 0 there for some l; with
-  // ensembles, max_m Q_m(a_j) - max_m Q_m(a_l) >= min_m (Q_m(a_j) - Q_m(a_l)), so the members' smallest
-  // lower bound of the difference decides. Also dominated: an interval lower bound above the smallest
-  // interval upper bound.
-  std::vector<Eigen::VectorXd> dominated(k, Eigen::VectorXd::Zero(nb));
-  for (std::size_t j = 0; j < k; ++j)
-    for (Eigen::Index b = 0; b < nb; ++b)
-      if (c_lo[j](b) > min_hi(b)) dominated[j](b) = 1;
-  Eigen::VectorXd d_lo, d_hi, worst_lo, worst_hi;
+  if (claimed) {
+    Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+    for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
+    *claimed = (min_hi.array() <= 0).all();
+  }
+  // Bounds of D_jl = Q_h(a_j) - Q_h(a_l), the tighter of two: the candidates' own intervals, and the
+  // members' bounds of their differences (with ensembles, max_m Q_m(a_j) - max_m Q_m(a_l) lies between
+  // the smallest and the largest of the members' differences).
+  std::vector<Eigen::VectorXd> d_lo(k * k), d_hi(k * k);
+  Eigen::VectorXd m_lo, m_hi;
   for (std::size_t j = 0; j < k; ++j)
     for (std::size_t l = j + 1; l < k; ++l) {
-      worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
-      worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
+      Eigen::VectorXd worst_lo = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
+      Eigen::VectorXd worst_hi = Eigen::VectorXd::Constant(nb, -std::numeric_limits<double>::infinity());
       for (const auto* member : critic.members) {
         neural::difference_bounds(*member, boxes, candidates.col(Eigen::Index(j)).cast<double>(),
-                                  candidates.col(Eigen::Index(l)).cast<double>(), d_lo, d_hi, method);
-        worst_lo = worst_lo.cwiseMin(d_lo);  // of Q(a_j) - Q(a_l)
-        worst_hi = worst_hi.cwiseMax(d_hi);  // so Q(a_l) - Q(a_j) >= -worst_hi
+                                  candidates.col(Eigen::Index(l)).cast<double>(), m_lo, m_hi, method);
+        worst_lo = worst_lo.cwiseMin(m_lo);
+        worst_hi = worst_hi.cwiseMax(m_hi);
       }
-      for (Eigen::Index b = 0; b < nb; ++b) {
-        if (worst_lo(b) > 0) dominated[j](b) = 1;
-        if (-worst_hi(b) > 0) dominated[l](b) = 1;
-      }
+      d_lo[j * k + l] = worst_lo.cwiseMax(c_lo[j] - c_hi[l]);
+      d_hi[j * k + l] = worst_hi.cwiseMin(c_hi[j] - c_lo[l]);
+      d_lo[l * k + j] = -d_hi[j * k + l];
+      d_hi[l * k + j] = -d_lo[j * k + l];
     }
-  // NaN-proof: whatever is not provably dominated counts as choosable.
+  // NaN-proof: a comparison with NaN proves nothing, so whatever is not provably excluded counts.
   std::vector<std::uint32_t> masks(std::size_t(nb), 0);
-  for (std::size_t j = 0; j < k; ++j)
-    for (Eigen::Index b = 0; b < nb; ++b)
-      if (!(dominated[j](b) > 0)) masks[std::size_t(b)] |= 1u << j;
+  for (Eigen::Index b = 0; b < nb; ++b) {
+    for (const int jj : order) {
+      const auto j = std::size_t(jj);
+      bool never = false, always = true;
+      for (std::size_t l = 0; l < k; ++l) {
+        if (l == j) continue;
+        never = never || surely_above(d_lo[j * k + l](b), margin);
+        always = always && surely_within(d_hi[j * k + l](b), margin);
+      }
+      if (!never) masks[std::size_t(b)] |= 1u << j;
+      if (always) break;  // eligible everywhere: nothing after it in the order is ever picked
+    }
+  }
   return masks;
 }
 
@@ -136,6 +155,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
                       SafetyPolicy& point, std::size_t cell) {
   const Eigen::MatrixXf& candidates = domain.candidate_actions();
   const auto k = std::size_t(candidates.cols());
+  const std::vector<int> order = choice_order(candidates);
   CellBounds r;
   Eigen::MatrixXd centre_obs, lo, hi;
   domain.claim_observations(cell, centre_obs);
@@ -146,7 +166,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   if (!r.learnt || !options.prove) return r;  // never certified: no bounds needed
   domain.observation_boxes(cell, options.split, lo, hi);
   r.boxes = std::size_t(lo.cols());
-  std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, &r.claimed);
+  std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, options.tie_margin, order, &r.claimed);
   // Refinement: a box that leaves more than one candidate pickable is halved along its widest side (in
   // the network's normalised units) and both halves bounded again, up to `refine` times; the halves
   // cover the box, so the union of their masks is still sound. Settled boxes add their mask at once.
@@ -174,7 +194,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
       next_hi(axis, 2 * i) = middle;
       next_lo(axis, 2 * i + 1) = middle;
     }
-    masks = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, nullptr);
+    masks = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, options.tie_margin, order, nullptr);
     r.boxes += std::size_t(2 * m);
     lo = std::move(next_lo);
     hi = std::move(next_hi);
@@ -211,7 +231,8 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
         at += w;
       }
       const std::vector<std::uint32_t> per_column =
-          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, nullptr);
+          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, options.tie_margin,
+                            choice_order(domain.candidate_actions()), nullptr);
       for (std::size_t col = 0; col < per_column.size(); ++col) masks[owner[col]] |= per_column[col];
     }
     return masks;
@@ -223,7 +244,7 @@ ChoiceOracle sampled_choices(const CertificationDomain& domain, const SafetyCrit
     std::vector<std::uint32_t> masks(boxes.size(), 0);
 #pragma omp parallel num_threads(std::max(1, options.threads))
     {
-      SafetyPolicy policy(critic, domain.candidate_actions(), options.samples);
+      SafetyPolicy policy(critic, domain.candidate_actions(), options.samples, options.tie_margin);
       Eigen::MatrixXd observations;
       std::vector<int> actions;
 #pragma omp for schedule(dynamic, 64)
@@ -362,6 +383,8 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   if (options.split < 1) throw std::invalid_argument("certify: split must be at least 1");
   if (options.samples < 0 || options.samples > (1 << 16)) throw std::invalid_argument("certify: samples must be 0 to 65536");
   if (!options.prove && options.samples == 0) throw std::invalid_argument("certify: without the proof, only the sampled diagnostic is left: give samples");
+  if (!(options.tie_margin >= 0) || !std::isfinite(options.tie_margin))
+    throw std::invalid_argument(fmt::format("certify: the tie margin must be a finite number >= 0, not {}", options.tie_margin));
   if (options.horizon < 1 || options.branches < 1) throw std::invalid_argument("certify: horizon and branches must be at least 1");
   if (options.horizon > 1 && !domain.steps_boxes())
     throw std::invalid_argument("certify: this task's domain has no multi-step successors (horizon 1 only)");
@@ -456,8 +479,15 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   return r;
 }
 
-SafetyPolicy::SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch)
-    : normalizer_(critic.normalizer), candidates_(candidates) {
+std::vector<int> choice_order(const Eigen::MatrixXf& candidates) {
+  std::vector<int> order(std::size_t(candidates.cols()));
+  std::iota(order.begin(), order.end(), 0);
+  std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return candidates.col(a).norm() < candidates.col(b).norm(); });
+  return order;
+}
+
+SafetyPolicy::SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch, double tie_margin)
+    : normalizer_(critic.normalizer), candidates_(candidates), order_(choice_order(candidates)), tie_margin_(tie_margin) {
   for (const auto* m : critic.members) {
     neural::Mlp<float> copy(m->shape(), max_batch);
     copy.parameters() = m->parameters();
@@ -481,17 +511,20 @@ Eigen::VectorXd SafetyPolicy::values(const Eigen::MatrixXd& observations, std::s
 
 void SafetyPolicy::choose(const Eigen::MatrixXd& observations, std::vector<int>& actions) {
   const Eigen::Index n = observations.cols();
-  actions.assign(std::size_t(n), 0);
-  Eigen::VectorXd best;
-  for (Eigen::Index j = 0; j < candidates_.cols(); ++j) {
-    const Eigen::VectorXd q = values(observations, std::size_t(j));
-    if (j == 0) {
-      best = q;
-      continue;
-    }
-    for (Eigen::Index i = 0; i < n; ++i)
-      if (q(i) < best(i)) best(i) = q(i), actions[std::size_t(i)] = int(j);
+  const auto k = std::size_t(candidates_.cols());
+  std::vector<Eigen::VectorXd> q(k);
+  Eigen::VectorXd smallest = Eigen::VectorXd::Constant(n, std::numeric_limits<double>::infinity());
+  for (std::size_t j = 0; j < k; ++j) {
+    q[j] = values(observations, j);
+    smallest = smallest.cwiseMin(q[j]);
   }
+  actions.assign(std::size_t(n), order_.front());
+  for (Eigen::Index i = 0; i < n; ++i)
+    for (const int j : order_)
+      if (q[std::size_t(j)](i) - smallest(i) <= tie_margin_) {  // exact at margin 0: equal to the minimum
+        actions[std::size_t(i)] = j;
+        break;
+      }
 }
 
 }  // namespace gdcbf::experiments

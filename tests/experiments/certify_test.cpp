@@ -44,15 +44,17 @@ struct Certified {
   std::size_t certified_right_of_trap = 0;
 };
 
-CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain, int horizon = 1) {
+CellVerdicts certify_net(const neural::Mlp<float>& net, const DoubleIntegratorDomain& domain, int horizon = 1,
+                         double tie_margin = 0) {
   SafetyCritic critic{{&net}, neural::Normalizer{}};
-  return certify(domain, critic, {.split = 1, .threads = 1, .refine = 2, .horizon = horizon, .bounds = neural::BoundMethod::linear});
+  return certify(domain, critic, {.split = 1, .threads = 1, .refine = 2, .horizon = horizon, .bounds = neural::BoundMethod::linear,
+                                  .tie_margin = tie_margin});
 }
 
 // Every certified cell inside the closed form, and 1e5 random states of certified cells, at random target
 // phases, kept safe for 1000 steps by the float32 policy on the exact dynamics (the task's own step).
 void check_certified_states_stay_safe(const DoubleIntegratorDomain& domain, const neural::Mlp<float>& net,
-                                      const CellVerdicts& v, std::uint64_t seed) {
+                                      const CellVerdicts& v, std::uint64_t seed, double tie_margin = 0) {
   CHECK(v.certified_outside_exact == 0);
   for (std::size_t cell = 0; cell < domain.plane_cells(); ++cell)
     if (v.certified[cell]) CHECK(v.exact[cell]);
@@ -64,7 +66,7 @@ void check_certified_states_stay_safe(const DoubleIntegratorDomain& domain, cons
   test::Draw draw(seed);
   test::Cases cases("certified states stay safe", seed);
   SafetyCritic critic{{&net}, neural::Normalizer{}};
-  SafetyPolicy policy(critic, domain.candidate_actions(), 4000);
+  SafetyPolicy policy(critic, domain.candidate_actions(), 4000, tie_margin);
   const envs::DoubleIntegratorDynamics dynamics = params.dynamics();
   const double w = 2 * std::numbers::pi / params.target_period;
 #if defined(__SANITIZE_ADDRESS__)
@@ -128,6 +130,37 @@ TEST_CASE("multi-step successors certify more of the relay barrier, still inside
                                       << " with horizon 8 (" << eight.seconds << " s)");
   CHECK(eight.certified_cells > one.certified_cells);
   check_certified_states_stay_safe(domain, net, eight, 19);
+}
+
+// With a tie margin the relay becomes a dead-band controller: it coasts wherever coasting is within the
+// margin of the best force (0.1 |z| against 0.1 |z -+ 1|, z = 2 p + 1.5 v: for |z| up to 0.75 at margin
+// 0.05) and acts only outside that band.
+TEST_CASE("the tie-margin policy of the relay barrier is certified inside the closed form and never violated (seed 23)") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 81, 81, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  const CellVerdicts v = certify_net(net, domain, 8, 0.05);
+  MESSAGE("relay barrier, tie margin 0.05, horizon 8: " << v.certified_cells << " certified of " << v.learnt_cells << " learnt");
+  REQUIRE(v.certified_cells > 100);
+  check_certified_states_stay_safe(domain, net, v, 23, 0.05);
+}
+
+TEST_CASE("with a tie margin above every difference of Q_h, the policy coasts: only one force is ever choosable") {
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 41, 41, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  // Q_h of two forces differ by at most 0.1 |a - a'| <= 0.2 everywhere.
+  const CellVerdicts v = certify_net(net, domain, 1, 0.25);
+  REQUIRE(v.choosable_count.size() == 4);
+  CHECK(v.choosable_count[1] == v.learnt_cells);
+  SafetyCritic critic{{&net}, neural::Normalizer{}};
+  SafetyPolicy policy(critic, domain.candidate_actions(), 16, 0.25);
+  Eigen::MatrixXd obs(4, 3);
+  obs << -0.9, 0, 0.9, 2, 0, -2, 0, 0.1, 0, 0, 0, 0.2;
+  std::vector<int> actions;
+  policy.choose(obs, actions);
+  for (const int a : actions) CHECK(domain.candidate_actions()(0, a) == 0.0f);
+  CHECK_THROWS_AS(certify_net(net, domain, 1, -0.1), std::invalid_argument);
 }
 
 TEST_CASE("a network that claims safety everywhere but pushes into the wall has that region refused") {

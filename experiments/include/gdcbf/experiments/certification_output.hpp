@@ -23,6 +23,8 @@ struct CertificationRecord {
   std::string run, task, csv;
   std::uint32_t p_cells = 0, v_cells = 0;
   int split = 1, arcs = 0, phase_bins = 1;
+  int refine = 0, horizon = 1, branches = 16;
+  double tie_margin = 0;  // the policy certified (CertifyOptions::tie_margin)
 };
 // Written atomically.
 void write_certification_json(const CertificationRecord& record, const CertificationDomain& domain, const CellVerdicts& v,

@@ -1,7 +1,9 @@
 // gdcbf certify: where a learnt barrier's safety policy provably keeps the system safe for ever.
 //
 // The safety policy is pi(s) = argmin over a finite set of candidate actions of Q_h(s, a) (the ensemble's
-// max, in float32, as the trained run computes it). On a grid of cells covering part of the state
+// max, in float32, as the trained run computes it), or, with a tie margin delta, the first candidate in
+// order of effort (smallest |a| first) whose Q_h is within delta of that minimum: a policy that does
+// not chatter between actions the barrier rates alike. On a grid of cells covering part of the state
 // space, a task's CertificationDomain gives the sound one-step successors of every (cell, action), the
 // cells that violate the constraint, and boxes covering every observation a cell's states can produce
 // (the physical state and what the observation holds beside it, such as a moving target). Interval
@@ -110,8 +112,14 @@ struct CertifyOptions {
   int samples = 0;
   std::uint64_t sample_seed = 1;
   bool prove = true;  // false: the sampled diagnostic alone (nothing certified), to size a run cheaply
-
+  // The policy certified: 0, argmin_a Q_h; above, the first candidate in effort order (choice_order)
+  // whose Q_h is within this of the smallest.
+  double tie_margin = 0;
 };
+
+// The order in which the policy prefers candidates among those within the tie margin: smallest
+// Euclidean norm first (the least effort; coasting before braking), ties by index.
+std::vector<int> choice_order(const Eigen::MatrixXf& candidates);
 
 // Per plane cell (a cell of the domain's plane holds a flag when every domain cell over it does), except
 // `cell_certified`, per domain cell.
@@ -140,10 +148,11 @@ struct CellVerdicts {
 CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options);
 
 // The policy being certified, in float32 as the trained run computes it: at each raw observation the
-// candidate with the smallest ensemble-max Q_h (the first on a tie). For simulations: whole batches.
+// first candidate in choice_order whose ensemble-max Q_h is within `tie_margin` of the smallest (with
+// margin 0, the argmin; the least effort on a tie). For simulations: whole batches.
 class SafetyPolicy {
  public:
-  SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch);
+  SafetyPolicy(const SafetyCritic& critic, const Eigen::MatrixXf& candidates, int max_batch, double tie_margin = 0);
   // observations: raw, one per column (at most max_batch); writes the chosen candidate's index.
   void choose(const Eigen::MatrixXd& observations, std::vector<int>& actions);
   // The ensemble-max Q_h of one candidate at each observation, as float32 computes it.
@@ -153,6 +162,8 @@ class SafetyPolicy {
   std::vector<neural::Mlp<float>> members_;
   neural::Normalizer normalizer_;
   Eigen::MatrixXf candidates_, sa_;
+  std::vector<int> order_;
+  double tie_margin_;
 };
 
 }  // namespace gdcbf::experiments
