@@ -60,7 +60,9 @@ int run_train(TrainArgs& args) {
              "Q_h > 0 on {:.1f}% of pairs; Q_r safe {:.4g}, unsafe {:.4g}\n",
              r.last.loss_qh, r.last.loss_vh, r.last.loss_qr, r.last.loss_vr, r.last.loss_actor, r.last.mean_qh,
              100 * r.last.share_qh_positive, r.last.mean_qr_safe, r.last.mean_qr_unsafe);
-  return 0;
+  // Not 0: the run is not finished, and a workflow (`gdcbf train ... && touch trained`) must not take
+  // it for done; the checkpoint is there to resume from.
+  return r.interrupted ? 130 : 0;
 }
 
 }  // namespace

@@ -217,10 +217,17 @@ Report write_report(const ReportOptions& args) {
       plot_learning_curves((run / "metrics.csv").string(), png.string(), name + " (" + labels[i] + ")");
       pictures.push_back(png.string());
     }
-    if (args.scatter_pairs > 0 && fs::exists(run / "checkpoint.h5")) {
-      const fs::path csv = fs::path(args.out) / (name + "-critics.csv"), png = fs::path(args.out) / (name + "-critics.png");
+    // The critics on dataset pairs: sampled into the run beforehand (gdcbf critics; an archived run has
+    // no checkpoint), else sampled here from the checkpoint.
+    const fs::path png = fs::path(args.out) / (name + "-critics.png");
+    const std::string title = name + ": critics on dataset pairs; the safe set is Q_h <= 0";
+    if (fs::exists(run / "critics.csv")) {
+      plot_critics_scatter((run / "critics.csv").string(), png.string(), title);
+      pictures.push_back(png.string());
+    } else if (args.scatter_pairs > 0 && fs::exists(run / "checkpoint.h5")) {
+      const fs::path csv = fs::path(args.out) / (name + "-critics.csv");
       sample_critics(run.string(), CriticsRequest{.data_path = "", .pairs = args.scatter_pairs, .seed = 1, .episode = std::nullopt}, csv.string());
-      plot_critics_scatter(csv.string(), png.string(), name + ": critics on dataset pairs; the safe set is Q_h <= 0");
+      plot_critics_scatter(csv.string(), png.string(), title);
       pictures.push_back(png.string());
     }
   }

@@ -194,7 +194,8 @@ expect_stderr "checkpoint.h5: no checkpoint here" "resume error names the file"
 printf 'not hdf5' >"$work/bad.h5"
 expect 1 "train on a file that is not HDF5" -- "$gdcbf" train --data "$work/bad.h5" -o "$work/none"
 expect_stderr "bad.h5: not a readable HDF5 file" "dataset error names the file"
-# Ctrl-C, and SIGTERM (kill, Slurm's time limit, a stopped Snakemake): a checkpoint and exit 0.
+# Ctrl-C, and SIGTERM (kill, Slurm's time limit, a stopped Snakemake): a checkpoint and exit 130 (not
+# finished, so that a workflow does not mark the run done).
 for signal in INT TERM; do
   run_dir=$work/run-${signal,,}
   "$gdcbf" train --data "$work/grid.h5" -o "$run_dir" --steps 100000000 "${train_small[@]}" >"$run_dir.out" 2>&1 &
@@ -204,11 +205,11 @@ for signal in INT TERM; do
   kill -$signal $pid
   wait $pid
   code=$?
-  if [[ $code -ne 0 ]] || ! grep -q "interrupted at step" "$run_dir.out" || [[ ! -f "$run_dir/checkpoint.h5" ]]; then
+  if [[ $code -ne 130 ]] || ! grep -q "interrupted at step" "$run_dir.out" || [[ ! -f "$run_dir/checkpoint.h5" ]]; then
     echo "FAIL: SIG$signal during train: exit $code; $(cat "$run_dir.out")"
     failures=$((failures + 1))
   else
-    echo "ok: SIG$signal during train writes a checkpoint and exits 0"
+    echo "ok: SIG$signal during train writes a checkpoint and exits 130"
   fi
 done
 

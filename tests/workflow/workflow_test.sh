@@ -100,6 +100,8 @@ echo "ok: a second run finds nothing to do"
 stopped=$work/out/runs/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
 archived=$work/archive/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
 [[ -s $archived/eval.json && -s $archived/config.json && -s $archived/metrics.csv ]] || fail "the archive lacks a run's files: $(ls "$archived")"
+[[ $(($(wc -l <"$archived/critics.csv") - 1)) -eq 100 ]] || fail "the archive lacks the critics sample of a critics_runs run: $(ls "$archived")"
+[[ ! -e $work/archive/DoubleIntegrator/mislabel0/bc-safe/base/seed1/critics.csv ]] || fail "a run not in critics_runs got a critics sample"
 rm -rf "$archived" "$work/out/report" "$work/results"
 run >"$work/third.log" 2>&1 || { tail -20 "$work/third.log"; fail "the re-run after a stopped job failed"; }
 grep -q "resumed from step 200" "$work/out/logs/train-DoubleIntegrator-0-gdcbf-smooth-base-1.log" ||

@@ -15,3 +15,5 @@ train_options: "--hidden 16,16 --batch-size 64 --metrics-every 100 --checkpoint-
 eval_episodes: 2
 eval_seeds: "1,2"
 report_options: "--no-plots"
+critics_runs: [DoubleIntegrator/gdcbf-smooth/base/seed1]
+critics_pairs: 100
