@@ -14,6 +14,16 @@ option(GDCBF_BUILD_EXAMPLES "Build the teaching examples" ON)
 option(GDCBF_PCH "Precompile the heavy third-party headers (CLI11, nlohmann-json, fmt, Eigen) per target" ON)
 option(GDCBF_HUGE_PAGE_NEW "Programs put large allocations on transparent huge pages (off under sanitizers)" ON)
 option(GDCBF_FUZZ "Build only the readers and their libFuzzer targets (the fuzz preset, with clang)" OFF)
+option(GDCBF_PYTHON "Build the gdcbf Python module (pybind11, numpy)" ON)
+if(GDCBF_PYTHON AND NOT GDCBF_FUZZ)
+  # The libraries go into a shared Python module.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  # Debian's interpreter, which has Debian's numpy and pytest, even where another python3 comes first on
+  # PATH (pyenv, a virtualenv without them).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+endif()
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
@@ -66,10 +76,12 @@ add_subdirectory(apps)
 if(GDCBF_BUILD_EXAMPLES)
   add_subdirectory(examples)
 endif()
-
 if(GDCBF_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(GDCBF_PYTHON)
+  add_subdirectory(python)  # after enable_testing(): it adds the package's tests
 endif()
 if(GDCBF_BUILD_BENCH)
   find_package(benchmark QUIET)

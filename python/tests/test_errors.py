@@ -1,0 +1,57 @@
+"""Bad input raises gdcbf.InputError (a ValueError) with the command line's one-line message; never a
+crash."""
+
+import numpy as np
+import pytest
+
+import gdcbf
+
+
+def test_a_missing_file_names_it(tmp_path, gdcbf_cli):
+    missing = tmp_path / "missing.json"
+    with pytest.raises(gdcbf.InputError) as e:
+        gdcbf.load(str(missing))
+    cli = gdcbf_cli("solve", missing, check=False)
+    assert cli.returncode == 1
+    assert str(e.value) in cli.stderr  # the same line: "gdcbf: <message>"
+    assert isinstance(e.value, ValueError)
+
+
+def test_a_malformed_model_file(tmp_path):
+    bad = tmp_path / "bad.json"
+    bad.write_text('{"format": "gdcbf-mdp/1", "states": [')
+    with pytest.raises(gdcbf.InputError, match="bad.json"):
+        gdcbf.solve(str(bad))
+
+
+def test_probabilities_that_do_not_sum_to_one():
+    with pytest.raises(gdcbf.InputError, match="sum"):
+        gdcbf.Model.from_arrays([0, 1], [0, 2], [0, 0], [0.5, 0.4], cost=[0.0])
+
+
+def test_arrays_of_the_wrong_shape_or_values():
+    with pytest.raises(gdcbf.InputError, match="one-dimensional"):
+        gdcbf.Model.from_arrays(np.zeros((2, 2)), [0, 1], [0], [1.0], cost=[0.0])
+    with pytest.raises(gdcbf.InputError, match="not an index"):
+        gdcbf.Model.from_arrays([0, 1], [0, 1], [-1], [1.0], cost=[0.0])
+    with pytest.raises(gdcbf.InputError, match="h or cost"):
+        gdcbf.Model.from_arrays([0, 1], [0, 1], [0], [1.0])
+
+
+def test_unknown_options():
+    with pytest.raises(gdcbf.InputError, match="psi"):
+        gdcbf.solve("gen:corridor:3", psi="nonsense")
+    with pytest.raises(gdcbf.InputError, match="aggregate"):
+        gdcbf.solve("gen:corridor:3", aggregate="mean")
+    with pytest.raises(gdcbf.InputError):
+        gdcbf.solve("gen:nonsense:3")
+    with pytest.raises(TypeError):
+        gdcbf.solve(42)
+
+
+def test_a_failing_python_mixing_function_raises_its_own_error():
+    def psi(h, v):
+        raise RuntimeError("my psi failed")
+
+    with pytest.raises(RuntimeError, match="my psi failed"):
+        gdcbf.solve("gen:corridor:3", psi=psi)
