@@ -31,7 +31,25 @@ install(FILES ${GDCBF_PYTHON_SOURCES} DESTINATION ${GDCBF_PYTHON_INSTALL_DIR})
 
 # The package's tests (pytest), against the command line on the same inputs.
 if(GDCBF_BUILD_TESTS)
+  set(environment "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};GDCBF_BINARY=$<TARGET_FILE:gdcbf>;PYTHONDONTWRITEBYTECODE=1")
+  # A sanitizer build (the debug preset): the module needs the sanitizers' runtimes, which must come
+  # first in an interpreter that was not built with them; the interpreter's own allocations that live
+  # to the end are not leaks of ours.
+  if(CMAKE_CXX_FLAGS MATCHES "-fsanitize=[^ ]*address")
+    target_link_options(gdcbf_python PRIVATE -fsanitize=address,undefined)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE asan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libubsan.so OUTPUT_VARIABLE ubsan OUTPUT_STRIP_TRAILING_WHITESPACE)
+    string(APPEND environment ";LD_PRELOAD=${asan}:${ubsan};ASAN_OPTIONS=detect_leaks=0")
+  endif()
   add_test(NAME python_package COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_package PROPERTIES ENVIRONMENT
-    "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR};GDCBF_BINARY=$<TARGET_FILE:gdcbf>;PYTHONDONTWRITEBYTECODE=1")
+  set_tests_properties(python_package PROPERTIES ENVIRONMENT "${environment}")
+  # The teaching examples run as written (a short training for the second).
+  add_test(NAME example_python_safe_sets COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/safe_sets.py
+           ${PROJECT_SOURCE_DIR}/examples/gridworld/rooms.map ${CMAKE_CURRENT_BINARY_DIR}/rooms-safe-sets.png)
+  add_test(NAME example_python_train COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/train_from_dict.py 300
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(example_python_safe_sets example_python_train PROPERTIES ENVIRONMENT "${environment}")
+  set_tests_properties(example_python_safe_sets PROPERTIES PASS_REGULAR_EXPRESSION
+    "smooth: 42 of 55 states learnt safe; exact 25; learnt safe but doomed 17.*additive: 54 of 55")
+  set_tests_properties(example_python_train PROPERTIES PASS_REGULAR_EXPRESSION "Q_h <= 0 on [0-9.]+% of pairs")
 endif()

@@ -282,6 +282,16 @@ model's own memory.)")
       .def_property_readonly("reward", [](py::object self) { return view_of(self.cast<const Model&>().reward, self); })
       .def_property_readonly("choice_action", [](py::object self) { return view_of(self.cast<const Model&>().choice_action, self); })
       .def_property_readonly("initial", [](py::object self) { return view_of(self.cast<const Model&>().initial, self); })
+      .def_property_readonly(
+          "position",
+          [](py::object self) {
+            const auto& p = self.cast<const Model&>().position;
+            py::array_t<float> a({py::ssize_t(p.size()), py::ssize_t(2)}, {py::ssize_t(sizeof(p[0])), py::ssize_t(sizeof(float))},
+                                 p.empty() ? nullptr : p.front().data(), self);
+            py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
+            return a;
+          },
+          "Drawing positions (column, row) per state, (0, 2) when the model has no layout (gridworlds have one)")
       .def_static("from_arrays", &model_from_arrays, py::arg("choice_begin"), py::arg("transition_begin"), py::arg("successor"),
                   py::arg("probability"), py::kw_only(), py::arg("h") = py::none(), py::arg("cost") = py::none(),
                   py::arg("reward") = py::none(), py::arg("gamma") = 0.99, py::arg("cost_scale") = 1.0,

@@ -69,6 +69,16 @@ std::vector<std::string> temporaries_in(const fs::path& dir) {
   return found;
 }
 
+// The step of a run's last whole metrics row (0 before any).
+double last_step(const fs::path& run) {
+  std::ifstream in(run / "metrics.csv");
+  std::string line, last;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line))
+    if (!in.eof()) last = line;
+  return last.empty() ? 0.0 : std::stod(last.substr(0, last.find(',')));
+}
+
 std::vector<std::string> train_args(const fs::path& data, const fs::path& run, bool resume) {
   std::vector<std::string> a{"train", "--data", data.string(), "-o", run.string(), "--method", "gdcbf-smooth",
                              "--seed", "3", "--steps", "1500", "--hidden", "16,16", "--batch-size", "64",
@@ -91,12 +101,13 @@ TEST_CASE("gdcbf train killed with SIGKILL 20 times and resumed ends bit for bit
   REQUIRE(run_gdcbf(train_args(data, reference, false), work / "reference.log") == 0);
   const double uninterrupted = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
 
-  // Kill moments: two in three uniform over the first half of an uninterrupted run's time (so that runs
-  // make progress between kills, and kills also fall before the first checkpoint), every third the
-  // moment a checkpoint's temporary file appears, so that the kill lands inside the write.
+  // Kill moments: two in three uniform over the first half of the time the run still needs (judged by
+  // the last metrics row; so that runs make progress between kills and are still running when killed,
+  // and kills also fall before the first checkpoint), every third the moment a checkpoint's temporary
+  // file appears, so that the kill lands inside the write.
   const std::uint64_t seed = 2026;
   std::mt19937_64 rng(seed);
-  std::uniform_real_distribution<double> moment(0.0, 0.5 * uninterrupted);
+  std::uniform_real_distribution<double> share(0.0, 0.5);
   const fs::path run = work / "killed";
   int killed_in_write = 0, kills = 0;
   for (int k = 0; k < 20; ++k) {
@@ -110,7 +121,7 @@ TEST_CASE("gdcbf train killed with SIGKILL 20 times and resumed ends bit for bit
       struct stat st{};
       while (::stat(temporary.c_str(), &st) != 0 && std::chrono::steady_clock::now() < give_up) std::this_thread::yield();
     } else {
-      std::this_thread::sleep_for(std::chrono::duration<double>(moment(rng)));
+      std::this_thread::sleep_for(std::chrono::duration<double>(share(rng) * uninterrupted * (1.0 - last_step(run) / 1500.0)));
     }
     ::kill(pid, SIGKILL);
     const int code = wait_exit_code(pid);
@@ -120,7 +131,7 @@ TEST_CASE("gdcbf train killed with SIGKILL 20 times and resumed ends bit for bit
     if (fs::exists(run / "checkpoint.h5")) CHECK_NOTHROW(read_checkpoint((run / "checkpoint.h5").string()));
   }
   MESSAGE(kills << " of 20 kills landed before the run ended, " << killed_in_write << " inside a checkpoint write");
-  CHECK(kills >= 15);
+  CHECK(kills >= 15);  // not vacuous: the runs were killed, and resumed
   CHECK(killed_in_write >= 1);
   REQUIRE_MESSAGE(run_gdcbf(train_args(data, run, fs::exists(run / "checkpoint.h5")), work / "last.log") == 0, slurp(work / "last.log"));
 
