@@ -1,11 +1,10 @@
 """What the Python boundary costs, measured in one run against references in the same process:
 
-- per call: gdcbf.solve on a 2-state corridor from Python, against the same solve timed inside C++
-  (the solution's own sweep count times the C++ sweep, from `gdcbf solve`'s wall time is too coarse,
-  so the reference is a call that does no work: gdcbf.Model.num_states, and np.add on two floats);
+- per call: gdcbf.solve on a 2-state corridor (a model and a gen: spec), against a call that does no
+  work (reading gdcbf.Model.num_states);
 - copy-free results: reading sol.q of the 1e6-state grid (a view) against copying it (np.array) and
   against a numpy pass over it (sum), the memory-bound reference;
-- a Python mixing function against the built-in one on the same model.
+- a Python mixing function against the built-in one on the same model and sweeps.
 
     PYTHONPATH=build/release/python /usr/bin/python3 bench/python_overhead.py
 """
@@ -45,11 +44,13 @@ print(f"1e6-state grid ({big.num_choices} choices): 20 sweeps {solve_big:.2f} s;
       f"np.array(sol.q) copy {copy * 1e3:.2f} ms, sol.q.sum() {summed * 1e3:.2f} ms "
       f"(view / sum {view / summed:.1e}, copy / sum {copy / summed:.2f})")
 
-grid = gdcbf.load("gen:grid:8x8:slip=0.1:hazards=0.1")
+grid = gdcbf.load("gen:grid:100x100:slip=0.1:hazards=0.1")
 gamma = 0.99
-builtin = best_of(lambda: gdcbf.solve(grid, psi="smooth", gamma=gamma, threads=1), number=20)
-user = best_of(lambda: gdcbf.solve(grid, psi=lambda h, v: (1 - gamma) * h + gamma * max(h, v), gamma=gamma, modulus=gamma),
-               repeats=3)
-sweeps = gdcbf.solve(grid, psi="smooth", gamma=gamma).iterations
-print(f"8x8 grid, {sweeps} sweeps: built-in smooth {builtin * 1e3:.2f} ms, Python smooth {user * 1e3:.1f} ms "
-      f"({user / builtin:.0f}x; {user / sweeps * 1e3:.2f} ms per sweep)")
+sweeps = 50  # a fixed number of sweeps, so that both do the same work
+# Maximum converges slowly (its fixed point is approached, not reached), so both really do `sweeps`.
+assert gdcbf.solve(grid, psi="maximum", gamma=gamma, max_iter=sweeps, tol=0).iterations == sweeps
+builtin = best_of(lambda: gdcbf.solve(grid, psi="maximum", gamma=gamma, threads=1, max_iter=sweeps, tol=0), repeats=5)
+user = best_of(lambda: gdcbf.solve(grid, psi=lambda h, v: max(h, gamma * v), gamma=gamma, modulus=gamma,
+                                   max_iter=sweeps, tol=0), repeats=2)
+print(f"100x100 grid ({grid.num_choices} choices), {sweeps} sweeps: built-in maximum {builtin * 1e3:.1f} ms, Python maximum "
+      f"{user * 1e3:.0f} ms ({user / builtin:.0f}x; {user / sweeps / grid.num_choices * 1e9:.0f} ns per choice and sweep)")

@@ -52,4 +52,14 @@ if(GDCBF_BUILD_TESTS)
   set_tests_properties(example_python_safe_sets PROPERTIES PASS_REGULAR_EXPRESSION
     "smooth: 42 of 55 states learnt safe; exact 25; learnt safe but doomed 17.*additive: 54 of 55")
   set_tests_properties(example_python_train PROPERTIES PASS_REGULAR_EXPRESSION "Q_h <= 0 on [0-9.]+% of pairs")
+  # The installed package (tests/'s consumer_install puts the project under consumer-prefix) imports
+  # and solves outside the build tree.
+  add_test(NAME python_installed COMMAND ${Python_EXECUTABLE} -c
+           "import gdcbf, os; assert os.path.dirname(gdcbf.__file__).startswith(os.environ['PREFIX']); print(gdcbf.solve('gen:corridor:4'))"
+           WORKING_DIRECTORY ${CMAKE_BINARY_DIR}/tests)  # not here: the build tree's gdcbf/ would come first
+  string(REPLACE "PYTHONPATH=${CMAKE_CURRENT_BINARY_DIR}" "PYTHONPATH=${CMAKE_BINARY_DIR}/tests/consumer-prefix/${GDCBF_PYTHON_INSTALL_DIR}/.."
+         installed_environment "${environment}")
+  set_tests_properties(python_installed PROPERTIES FIXTURES_REQUIRED gdcbf_installed
+    ENVIRONMENT "${installed_environment};PREFIX=${CMAKE_BINARY_DIR}/tests/consumer-prefix"
+    PASS_REGULAR_EXPRESSION "converged after 2 sweeps")
 endif()
