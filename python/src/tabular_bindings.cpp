@@ -380,7 +380,8 @@ Lipschitz constant in v, for a finite error bound). gamma: default the model's. 
   m.def(
       "verify",
       [](const py::object& model, const std::vector<std::string>& psis, const std::vector<double>& gammas, std::uint64_t seed,
-         bool public_code) {
+         bool public_code, const py::object& psi, std::optional<double> gamma, std::optional<double> modulus,
+         const std::string& psi_name) {
         const std::shared_ptr<const Model> loaded = model_of(model);
         tabular::VerifyOptions options;
         options.psis = psi_kinds(psis);
@@ -388,9 +389,16 @@ Lipschitz constant in v, for a finite error bound). gamma: default the model's. 
         options.seed = seed;
         options.public_code = public_code;
         std::vector<tabular::Check> checks;
-        {
+        if (psi.is_none()) {
           py::gil_scoped_release unlocked;
           checks = tabular::verify_model(*loaded, options);
+        } else {
+          if (!PyCallable_Check(psi.ptr())) throw py::type_error("psi: expected a callable psi(h, v)");
+          PythonPsiFunction f{psi.cast<py::function>()};
+          const std::shared_ptr<bool> failed = f.failed;
+          const tabular::ScalarPsi user{psi_name, gamma.value_or(loaded->gamma), modulus.value_or(1.0), f};
+          checks = tabular::verify_psi(*loaded, user, options);  // the lock stays held: user calls Python
+          if (*failed) throw py::error_already_set();
         }
         py::list out;
         for (const auto& c : checks) out.append(check_to_dict(c));
@@ -398,7 +406,13 @@ Lipschitz constant in v, for a finite error bound). gamma: default the model's. 
       },
       py::arg("model"), py::kw_only(), py::arg("psis") = std::vector<std::string>{"maximum", "smooth", "additive"},
       py::arg("gammas") = std::vector<double>{}, py::arg("seed") = 1, py::arg("public_code") = false,
-      "The paper's statements checked on one model (gdcbf verify): one dict per statement and mixing function.");
+      py::arg("psi") = py::none(), py::arg("gamma") = py::none(), py::arg("modulus") = py::none(), py::arg("psi_name") = "user",
+      R"(The paper's statements checked on one model (gdcbf verify): one dict per statement and mixing function.
+
+With psi=callable psi(h, v), the statements are measured for that mixing function alone (at gamma,
+default the model's; `modulus` its claimed Lipschitz constant in v): whether it is a gamma-contraction,
+monotone, whether its fixed point gives the exact safe set, and so on. The conditions derived for the
+built-ins are not evaluated, and A.4's closed forms (h1-h3) do not apply.)");
 
   m.def(
       "audit",

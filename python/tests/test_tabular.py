@@ -98,3 +98,20 @@ def test_audit_tallies_the_statements():
     assert result["completed"] == 12 and not result["interrupted"]
     cell = next(c for c in result["cells"] if c["id"] == "a" and c["psi"] == "smooth")
     assert cell["holds"] + cell["fails"] + cell["not_applicable"] + cell["undecided"] == 12
+
+
+def test_verify_measures_a_python_mixing_function():
+    gamma = 0.9
+    # The built-in smooth, written in Python: the same verdicts as the built-in's on every statement.
+    mine = gdcbf.verify("gen:chute:6:gamma=0.9", psi=lambda h, v: (1 - gamma) * h + gamma * max(h, v), gamma=gamma,
+                        modulus=gamma, psi_name="my smooth")
+    builtin = {c["id"]: c["verdict"] for c in gdcbf.verify("gen:chute:6:gamma=0.9", psis=["smooth"])}
+    assert all(c["psi"] == "my smooth" for c in mine)
+    for c in mine:
+        if c["id"] in ("h1", "h2", "h3"):
+            assert c["verdict"] == "n/a"
+        else:
+            assert c["verdict"] == builtin[c["id"]], c["id"]
+    # Not a contraction: psi = h + 1.5 v fails statement (a).
+    bad = gdcbf.verify("gen:chute:6:gamma=0.9", psi=lambda h, v: h + 1.5 * v, gamma=gamma)
+    assert next(c for c in bad if c["id"] == "a")["verdict"] == "fails"

@@ -47,7 +47,9 @@ void set_horizon_condition(const CheckContext& ctx, Check& check) {
   std::visit(
       [&](const auto& psi) {
         using P = std::decay_t<decltype(psi)>;
-        if constexpr (std::is_same_v<P, Maximum>) {
+        if constexpr (std::is_same_v<P, ScalarPsi>) {
+          return;  // derived for the built-ins only
+        } else if constexpr (std::is_same_v<P, Maximum>) {
           check.condition = true;
           check.condition_text = "none needed (Q* >= g^k h+ > 0 on doomed pairs)";
         } else if constexpr (std::is_same_v<P, Smooth>) {

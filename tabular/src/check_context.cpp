@@ -8,7 +8,7 @@
 
 namespace gdcbf::tabular::detail {
 
-CheckContext::CheckContext(const Model& m, const BuiltinPsi& p, const VerifyOptions& o)
+CheckContext::CheckContext(const Model& m, const CheckedPsi& p, const VerifyOptions& o)
     : model(m), psi(p), options(o) {
   std::visit(
       [&](const auto& f) {

@@ -30,10 +30,10 @@ struct Iteration {
 
 class CheckContext {
  public:
-  CheckContext(const Model& model, const BuiltinPsi& psi, const VerifyOptions& options);
+  CheckContext(const Model& model, const CheckedPsi& psi, const VerifyOptions& options);
 
   const Model& model;
-  BuiltinPsi psi;
+  CheckedPsi psi;
   const VerifyOptions& options;
   std::string psi_name;
   double gamma;     // the discount of Psi

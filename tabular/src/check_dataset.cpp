@@ -49,6 +49,14 @@ struct ClosedForms {
 
 void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) {
   Check claimed = ctx.check("h1"), discounted = ctx.check("h2"), sign = ctx.check("h3");
+  if (std::holds_alternative<ScalarPsi>(ctx.psi)) {
+    for (Check* check : {&claimed, &discounted, &sign}) {
+      check->verdict = Verdict::not_applicable;
+      check->measure = "A.4's closed forms are for the built-in mixing functions";
+      out.push_back(std::move(*check));
+    }
+    return;
+  }
   const bool smooth = std::holds_alternative<Smooth>(ctx.psi);
   const bool maximum = std::holds_alternative<Maximum>(ctx.psi);
   const bool undiscounted = maximum && !std::get<Maximum>(ctx.psi).discount_inside;

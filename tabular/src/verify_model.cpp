@@ -46,7 +46,9 @@ const Statement& statement(std::string_view id) {
   throw std::out_of_range("unknown statement id");
 }
 
-std::vector<Check> verify_psi(const Model& model, const BuiltinPsi& psi, const VerifyOptions& options) {
+namespace {
+
+std::vector<Check> verify_checked(const Model& model, const CheckedPsi& psi, const VerifyOptions& options) {
   const detail::CheckContext context(model, psi, options);
   std::vector<Check> out;
   detail::check_operator_statements(context, out);
@@ -55,6 +57,16 @@ std::vector<Check> verify_psi(const Model& model, const BuiltinPsi& psi, const V
   detail::check_dataset_statements(context, out);
   detail::check_expectile_statements(context, out);
   return out;
+}
+
+}  // namespace
+
+std::vector<Check> verify_psi(const Model& model, const BuiltinPsi& psi, const VerifyOptions& options) {
+  return verify_checked(model, std::visit([](const auto& p) { return CheckedPsi(p); }, psi), options);
+}
+
+std::vector<Check> verify_psi(const Model& model, const ScalarPsi& psi, const VerifyOptions& options) {
+  return verify_checked(model, psi, options);
 }
 
 std::vector<Check> verify_model(const Model& model, const VerifyOptions& options) {

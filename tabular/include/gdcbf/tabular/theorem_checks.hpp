@@ -17,10 +17,12 @@
 #include "gdcbf/tabular/model.hpp"
 
 #include <cstdint>
+#include <functional>
 #include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <variant>
 #include <vector>
 
 namespace gdcbf::tabular {
@@ -64,12 +66,32 @@ struct VerifyOptions {
   std::size_t max_iter = 1'000'000;
 };
 
+// A mixing function known only by its values on doubles (a user's, from Python say), with the
+// Lipschitz constant in v its author claims (1: none claimed, so no error bound is finite).
+struct ScalarPsi {
+  std::string label = "user";
+  double discount = 0.99;
+  double modulus = 1.0;
+  std::function<double(double, double)> f;
+
+  std::string_view name() const { return label; }
+  double gamma() const { return discount; }
+  double contraction_modulus() const { return modulus; }
+  double operator()(double h, double v) const { return f(h, v); }
+};
+// What the checks run on: a built-in, or one's own.
+using CheckedPsi = std::variant<Maximum, Smooth, Additive, ScalarPsi>;
+
 // Runs every statement for each mixing function and gamma; checks come in statements() order per
 // (psi, gamma). Deterministic for a given seed.
 std::vector<Check> verify_model(const Model& model, const VerifyOptions& options = {});
 
 // The same for one mixing function and the model's own gamma (the audit's unit of work).
 std::vector<Check> verify_psi(const Model& model, const BuiltinPsi& psi, const VerifyOptions& options);
+// The same for a mixing function of one's own: every statement is measured (is it a gamma-contraction,
+// monotone, does its fixed point give the exact safe set, ...); the sufficient conditions derived for
+// the built-ins are not evaluated, and A.4's closed forms (h1-h3) do not apply.
+std::vector<Check> verify_psi(const Model& model, const ScalarPsi& psi, const VerifyOptions& options);
 
 // The model with h recomputed from its costs for cost scale M (explicit h values are replaced).
 Model with_cost_scale(Model model, double cost_scale);
