@@ -98,6 +98,17 @@ std::size_t metric_rows(const fs::path& metrics) {
   return lines > 0 ? lines - 1 : 0;  // without the header
 }
 
+// The step of the last row of a run's metrics.csv (the steps it was trained for), empty without one:
+// runs.csv says how far every evaluated run was trained.
+std::string last_metric_step(const fs::path& metrics) {
+  std::ifstream in(metrics);
+  std::string line, last;
+  std::getline(in, line);  // the header
+  while (std::getline(in, line))
+    if (!line.empty()) last = line;
+  return last.substr(0, last.find(','));
+}
+
 // A row group of the table: runs on different datasets of one task (clean and corrupted data, say)
 // are different groups.
 struct TaskData {
@@ -154,7 +165,7 @@ Report write_report(const ReportOptions& args) {
   // Every evaluation on its own row (what results/ commits; the table above averages them).
   std::ostringstream runs_csv;
   runs_csv << "task,data,method,run,seed,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,"
-              "normalized_cost_std,safe,safe_set_iou\n";
+              "normalized_cost_std,safe,safe_set_iou,steps\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const fs::path& run = runs[i];
     for (const fs::path& file : json_files_of_run(run, "eval")) {
@@ -165,11 +176,12 @@ Report write_report(const ReportOptions& args) {
       const std::string method = e.action_rule.empty() || e.action_rule == configured_rule
                                      ? labels[i]
                                      : labels[i] + " [" + e.action_rule + "]";
-      runs_csv << fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", csv_field(e.task),
+      runs_csv << fmt::format("{},{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{}\n", csv_field(e.task),
                               csv_field(fs::path(e.data).filename().string()), csv_field(method),
                               csv_field(run.string()), configs[i].value("seed", std::uint64_t(0)), e.report.reward_mean,
                               e.report.reward_std, e.report.cost_mean, e.report.cost_std, is_safe(e.report.cost_mean) ? 1 : 0,
-                              std::isnan(e.safe_set_iou) ? std::string() : fmt::format("{:.6g}", e.safe_set_iou));
+                              std::isnan(e.safe_set_iou) ? std::string() : fmt::format("{:.6g}", e.safe_set_iou),
+                              last_metric_step(run / "metrics.csv"));
       TaskData group{e.task, fs::path(e.data).filename().string()};
       Cell& cell = table[group][method];
       cell.reward.push_back(e.report.reward_mean);

@@ -11,6 +11,7 @@
 #include "gdcbf/neural/trainer.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <pybind11/stl.h>
 
 #include <chrono>
@@ -100,9 +101,9 @@ py::dict dict_of(const neural::Dataset& data) {
 std::string option_text(const py::handle& value) {
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
-    std::string joined;
-    for (const py::handle item : value) joined += (joined.empty() ? "" : ",") + std::string(py::str(item));
-    return joined;
+    std::vector<std::string> items;
+    for (const py::handle item : value) items.push_back(py::str(item));
+    return fmt::format("{}", fmt::join(items, ","));
   }
   return py::str(value);
 }

@@ -80,3 +80,29 @@ def test_bad_datasets_and_options(data, tmp_path):
         gdcbf.train(data, str(tmp_path / "c"), steps=10, no_such_option=3)
     with pytest.raises(gdcbf.InputError, match="method"):
         gdcbf.train(data, str(tmp_path / "d"), steps=10, method="nonsense")
+
+
+def test_ctrl_c_stops_training_with_a_checkpoint(data, tmp_path):
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    gdcbf.write_dataset(data, str(tmp_path / "data.h5"))
+    out = tmp_path / "interrupted"
+    script = (f"import gdcbf\n"
+              f"gdcbf.train({str(tmp_path / 'data.h5')!r}, {str(out)!r}, steps=10**8, metrics_every=10, "
+              f"hidden=[16, 16], batch_size=32, progress_every=0.05)\n")
+    child = subprocess.Popen([sys.executable, "-c", script], stderr=subprocess.PIPE, text=True, env=os.environ.copy())
+    for _ in range(600):
+        if (out / "metrics.csv").exists() and len((out / "metrics.csv").read_text().splitlines()) > 3:
+            break
+        time.sleep(0.05)
+    child.send_signal(signal.SIGINT)
+    _, stderr = child.communicate(timeout=120)
+    assert child.returncode != 0 and "KeyboardInterrupt" in stderr
+    run = gdcbf.load_run(str(out))  # the checkpoint is there and whole
+    assert 0 < run.steps < 10**8
+    resumed = gdcbf.train(None, str(out), steps=run.steps + 20, resume=True)
+    assert resumed.steps == run.steps + 20

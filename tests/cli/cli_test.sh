@@ -273,8 +273,8 @@ expect_stdout "| maximum/safety-aware/l1 | 2 |" "report groups the two seeds int
 for f in report.md report.csv run-di-curves.png run-di-critics.png run-di-safe-set.png run-di-2-curves.png; do
   [[ -s "$work/report/$f" ]] || { echo "FAIL: report did not write $f"; failures=$((failures + 1)); }
 done
-[[ $(grep -c "^DoubleIntegrator,di.h5,maximum/safety-aware/l1,.*run-di" "$work/report/runs.csv") -eq 2 ]] &&
-  echo "ok: runs.csv has one row per evaluation" || { echo "FAIL: runs.csv: $(cat "$work/report/runs.csv")"; failures=$((failures + 1)); }
+[[ $(grep -c "^DoubleIntegrator,di.h5,maximum/safety-aware/l1,.*run-di.*,60$" "$work/report/runs.csv") -eq 2 ]] &&
+  echo "ok: runs.csv has one row per evaluation, with the steps trained" || { echo "FAIL: runs.csv: $(cat "$work/report/runs.csv")"; failures=$((failures + 1)); }
 grep -q "^DoubleIntegrator,di.h5,maximum/safety-aware/l1,2," "$work/report/report.csv" && echo "ok: report CSV row" ||
   { echo "FAIL: report CSV row: $(cat "$work/report/report.csv")"; failures=$((failures + 1)); }
 expect 0 "train another setting" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-tau" --steps 60 --tau-h 0.05 --hidden 16,16 --batch-size 32 --metrics-every 20
