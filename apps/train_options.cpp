@@ -37,6 +37,9 @@ void apply_option_text(CLI::App& verb, const std::string& text, bool ini, const 
     CLI::Option* option = verb.get_option_no_throw(option_of(item.name));
     if (!option || item.name == "config") throw InputError(path, item.name, "not an option of gdcbf train");
     if (option->count() > 0) continue;
+    // `key = [` (an unclosed list) reaches here with no value at all, and CLI11's flag callback reads the
+    // first value unchecked.
+    if (item.inputs.empty()) throw InputError(path, item.name, "has no value");
     // A list (hidden = [64, 64]) is one value of the command line's form, "64,64".
     std::string joined;
     for (const std::string& input : item.inputs) joined += (joined.empty() ? "" : ",") + input;
