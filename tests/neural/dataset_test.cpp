@@ -147,6 +147,12 @@ TEST_CASE("malformed datasets give one error naming the file, the dataset and th
     CHECK(error_of(path) == path + ": " + message);
   };
   expect([](H5::H5File& f) { put_valid(f, {"costs"}); }, "costs: missing (the DSRL layout needs it)");
+  // Zero rows: every array present and consistent, no transition at all.
+  expect([](H5::H5File& f) {
+    for (const char* name : {"observations", "next_observations"}) put(f, name, {0, 2}, {});
+    put(f, "actions", {0, 1}, {});
+    for (const char* name : {"rewards", "costs", "terminals", "timeouts"}) put(f, name, {0}, {});
+  }, "observations: the dataset has no transitions");
   expect([](H5::H5File& f) { put_valid(f, {"timeouts"}); }, "timeouts: missing (the DSRL layout needs it)");
   expect([](H5::H5File& f) {
     put_valid(f, {"rewards"});
