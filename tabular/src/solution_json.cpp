@@ -99,7 +99,13 @@ std::vector<double> parse_solution_q(const Model& m, const std::string& text, co
   } catch (const json::exception& e) {  // a number too large for a double, say (found by fuzzing)
     throw InputError(path, "", fmt::format("invalid JSON ({})", e.what()));
   }
-  if (!root.is_object() || root.value("format", "") != "gdcbf-solution/1")
+  // A member's text, empty where it is missing or not a string (json::value would throw type_error on
+  // `"format": 315`: found by fuzzing).
+  const auto text_of = [](const json& object, const char* key) {
+    const auto it = object.find(key);
+    return it != object.end() && it->is_string() ? it->get<std::string>() : std::string();
+  };
+  if (!root.is_object() || text_of(root, "format") != "gdcbf-solution/1")
     throw InputError(path, "format", "not a gdcbf-solution/1 file");
   const json* states = root.contains("states") ? &root["states"] : nullptr;
   if (!states || !states->is_array()) throw InputError(path, "states", "expected an array of states");
@@ -109,7 +115,7 @@ std::vector<double> parse_solution_q(const Model& m, const std::string& text, co
   for (Index s = 0; s < m.num_states(); ++s) {
     const json& state = (*states)[s];
     const std::string where = fmt::format("states[{}]", s);
-    if (!state.is_object() || state.value("name", "") != m.state_names[s])
+    if (!state.is_object() || text_of(state, "name") != m.state_names[s])
       throw InputError(path, where + ".name", fmt::format("expected the model's state '{}'", m.state_names[s]));
     const json* choices = state.contains("choices") ? &state["choices"] : nullptr;
     const std::size_t k = m.end_choice(s) - m.first_choice(s);
