@@ -138,9 +138,8 @@ Model model_from_lists(const py::list& states, double gamma, double cost_scale, 
 }
 
 // A mixing function written in Python: Psi(h, v) on floats, called with the interpreter's lock held
-// (so value iteration runs on one thread). Its contraction modulus is the user's claim; without one
-// the error bound stays infinite and no verdict is certain.
-// No exception may cross value iteration (its sweeps are OpenMP regions): the first one the function
+// (so value iteration runs on one thread), the function of a tabular::ScalarPsi whose contraction
+// modulus is the user's claim (without one the error bound stays infinite). No exception may cross value iteration (its sweeps are OpenMP regions): the first one the function
 // raises is kept as Python's pending error, every later call returns NaN without calling Python, and
 // solve stops after the sweep and raises it.
 struct PythonPsiFunction {
@@ -159,17 +158,6 @@ struct PythonPsiFunction {
     return std::numeric_limits<double>::quiet_NaN();
   }
 };
-struct PythonPsi {
-  std::string label;
-  double discount = 0.99;
-  double modulus = 1.0;
-  PythonPsiFunction f;
-  std::string_view name() const { return label; }
-  double gamma() const { return discount; }
-  double contraction_modulus() const { return modulus; }
-  double operator()(double h, double v) const { return f(h, v); }
-};
-
 struct SolveResult {
   tabular::Solution solution;
   std::string psi;
@@ -215,10 +203,11 @@ std::shared_ptr<SolveResult> solve(const py::object& model_argument, const py::o
     py::gil_scoped_release unlocked;
     result->solution = tabular::solve_model(*model, make_builtin_psi(*kind, gamma), pipeline, options).solution;
   } else if (PyCallable_Check(psi.ptr())) {
-    PythonPsi user{psi_name, gamma, modulus.value_or(1.0), {psi.cast<py::function>()}};
+    PythonPsiFunction f{psi.cast<py::function>()};
+    const std::shared_ptr<bool> failed = f.failed;
+    const tabular::ScalarPsi user{psi_name, gamma, modulus.value_or(1.0), f};
     options.threads = 1;  // the interpreter runs one call at a time
     options.q0 = q0;
-    const std::shared_ptr<bool> failed = user.f.failed;
     options.on_sweep = [failed](std::size_t, double) { return !*failed && PyErr_CheckSignals() == 0; };
     result->psi = psi_name;
     result->solution = tabular::solve(*model, user, options);  // the lock stays held: user calls Python
