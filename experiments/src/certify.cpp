@@ -207,7 +207,8 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
 using ChoiceOracle = std::function<std::vector<std::uint32_t>(const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>& ids)>;
 
 ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
-  return [&domain, &critic, &options](const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>&) {
+  return [&domain, &critic, &options, order = choice_order(domain.candidate_actions())](const std::vector<StateBox>& boxes,
+                                                                                      const std::vector<std::uint64_t>&) {
     std::vector<std::uint32_t> masks(boxes.size(), 0);
     constexpr std::size_t chunk = 64;  // boxes per bound call: batched matrix products
     const std::size_t chunks = (boxes.size() + chunk - 1) / chunk;
@@ -231,8 +232,7 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
         at += w;
       }
       const std::vector<std::uint32_t> per_column =
-          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, options.tie_margin,
-                            choice_order(domain.candidate_actions()), nullptr);
+          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, options.tie_margin, order, nullptr);
       for (std::size_t col = 0; col < per_column.size(); ++col) masks[owner[col]] |= per_column[col];
     }
     return masks;
