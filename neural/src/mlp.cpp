@@ -67,21 +67,28 @@ void multiply_add(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Ei
       m, n, k, a, lda, b, ldb, c, 1, ldc, S(1), blocking, nullptr);
 }
 
-template <class S, class Z, class A>
-void activate(Activation f, const Z& z, A&& a) {
+// z <- f(z) in place: the backward pass needs only f(z) (relu' = [f(z) > 0], tanh' = 1 - f(z)^2).
+template <class S>
+void activate_in_place(Activation f, S* z, Eigen::Index size) {
+  Eigen::Map<Eigen::Array<S, Eigen::Dynamic, 1>> v(z, size);
   switch (f) {
-    case Activation::relu: a = z.array().max(S(0)).matrix(); return;
-    case Activation::tanh: a = z.array().tanh().matrix(); return;
-    case Activation::identity: a = z; return;
+    case Activation::relu: v = v.max(S(0)); return;
+    case Activation::tanh: v = v.tanh(); return;
+    case Activation::identity: return;
   }
 }
 
-// delta *= f'(z), with a = f(z) at hand (tanh' = 1 - a^2).
-template <class S, class D, class Z, class A>
-void multiply_derivative(Activation f, D&& delta, const Z& z, const A& a) {
+// delta *= f'(z), from a = f(z). A plain loop rather than Eigen's (a > 0).cast<S>(), which it does not
+// vectorise; the factors are the same 0 and 1, so the products are too (a -0 stays a -0).
+template <class S>
+void multiply_derivative(Activation f, S* delta, const S* a, Eigen::Index size) {
   switch (f) {
-    case Activation::relu: delta.array() *= (z.array() > S(0)).template cast<S>(); return;
-    case Activation::tanh: delta.array() *= S(1) - a.array().square(); return;
+    case Activation::relu:
+      for (Eigen::Index i = 0; i < size; ++i) delta[i] *= a[i] > S(0) ? S(1) : S(0);
+      return;
+    case Activation::tanh:
+      for (Eigen::Index i = 0; i < size; ++i) delta[i] *= S(1) - a[i] * a[i];
+      return;
     case Activation::identity: return;
   }
 }
@@ -99,7 +106,7 @@ Mlp<S>& Mlp<S>::operator=(Mlp&& other) noexcept = default;
 template <class S>
 Mlp<S>::Mlp(const Mlp& other)
     : shape_(other.shape_), max_batch_(other.max_batch_), parameters_(other.parameters_), offset_(other.offset_),
-      z_(other.z_), a_(other.a_), delta_(other.delta_), input_(other.input_), batch_(other.batch_),
+      a_(other.a_), delta_(other.delta_), input_(other.input_), batch_(other.batch_),
       gemm_(other.gemm_ ? std::make_unique<GemmWorkspace<S>>(other.shape_, other.max_batch_) : nullptr) {}
 template <class S>
 Mlp<S>& Mlp<S>::operator=(const Mlp& other) {
@@ -117,7 +124,6 @@ Mlp<S>::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(ma
   for (std::size_t l = 0; l < shape.num_layers(); ++l) {
     offset_.push_back(offset);
     offset += std::size_t(shape.width(l)) * (shape.fan_in(l) + 1);
-    z_.emplace_back(shape.width(l), max_batch);
     a_.emplace_back(shape.width(l), max_batch);
     delta_.emplace_back(shape.width(l), max_batch);
   }
@@ -164,13 +170,12 @@ Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(co
   batch_ = int(n);
   input_.leftCols(n) = x;
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
-    auto z = z_[l].leftCols(n);
-    z.colwise() = bias(l);
+    a_[l].leftCols(n).colwise() = bias(l);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
     multiply_add<Eigen::ColMajor, Eigen::ColMajor>(shape_.width(l), n, shape_.fan_in(l), weight(l).data(), shape_.width(l),
-                                                   in.data(), in.rows(), z_[l].data(), z_[l].rows(), *gemm_->forward[l]);
+                                                   in.data(), in.rows(), a_[l].data(), a_[l].rows(), *gemm_->forward[l]);
     const bool last = l + 1 == shape_.num_layers();
-    activate<S>(last ? shape_.output_activation : shape_.hidden_activation, z, a_[l].leftCols(n));
+    activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, a_[l].data(), shape_.width(l) * n);
   }
   return a_.back().leftCols(n);
 }
@@ -193,8 +198,8 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
   for (std::size_t l = layers; l-- > 0;) {
     auto delta = delta_[l].leftCols(n);
     const bool last = l + 1 == layers;
-    multiply_derivative<S>(last ? shape_.output_activation : shape_.hidden_activation, delta, z_[l].leftCols(n),
-                           a_[l].leftCols(n));
+    multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, delta_[l].data(), a_[l].data(),
+                        shape_.width(l) * n);
     const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
     Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];

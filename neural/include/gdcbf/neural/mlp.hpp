@@ -82,7 +82,7 @@ class Mlp {
   int max_batch_ = 0;
   Vector<S> parameters_;
   std::vector<std::size_t> offset_;  // per layer: start of its weights; biases follow
-  std::vector<Matrix<S>> z_, a_;     // per layer: pre-activation and activation, width x max_batch
+  std::vector<Matrix<S>> a_;         // per layer: its activation f(z), width x max_batch
   std::vector<Matrix<S>> delta_;     // per layer: dL/dz
   Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
   int batch_ = 0;
