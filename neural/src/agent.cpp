@@ -4,6 +4,7 @@
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/losses.hpp"
 #include "gdcbf/neural/batch_targets.hpp"
+#include "task_plan.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -210,16 +211,19 @@ void Agent::evaluate_task(int task, const Minibatch& b) {
   } else if (task < 4 * e) {
     qr_target_out_[task - 3 * e].head(n) = qr_target_[task - 3 * e].forward(b.sa.leftCols(n)).row(0).transpose().array();
   } else if (task == 4 * e) {
-    // V_h(s') first, then V_h(s): the cache of the last forward is the one its update needs.
+    // V_h(s) waits for V_h's own update (phase 2): nothing between the phases needs it.
     v_h_next_.head(n) = vh_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
-    vh_.output.head(n) = vh_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
-  } else {
+  } else if (task == 4 * e + 1) {
+    // V_r(s') first, then V_r(s) (the actor's advantages need it): the cache of the last forward is the
+    // one its update needs.
     v_r_next_.head(n) = vr_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
     vr_.output.head(n) = vr_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
+  } else {
+    actor_.mean(b.s.leftCols(n));  // the actor's own update (phase 2) goes on from this forward pass
   }
 }
 
-// Phase 2: each network's regression and Adam step.
+// Phase 2: each network's regression and Adam step (and a critic's target network follows its member).
 void Agent::update_task(int task, const Minibatch& b) {
   const int e = int(qh_.size());
   const Eigen::Index n = b.size;
@@ -233,12 +237,15 @@ void Agent::update_task(int task, const Minibatch& b) {
     t.residual.head(n) = y_h_.head(n) - t.output.head(n);
     t.loss = regress_qh(config_, t.residual, n, t.d_out);
     finish(t);
+    soft_update(qh_target_[task].parameters(), t.net.parameters(), config_.target_rate);
   } else if (task < 2 * e) {  // Q_r member: MSE to y_r (step 4)
     TrainedNetwork& t = qr_[task - e];
     t.residual.head(n) = y_r_.head(n) - t.output.head(n);
     t.loss = regress(SquaredLoss{}, t.residual, n, t.d_out);
     finish(t);
+    soft_update(qr_target_[task - e].parameters(), t.net.parameters(), config_.target_rate);
   } else if (task == 2 * e) {  // V_h: expectile tau_h of the targets' max Q_h (step 2)
+    vh_.output.head(n) = vh_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
     vh_.residual.head(n) = qh_target_max_.head(n) - vh_.output.head(n);
     vh_.loss = regress(ExpectileLoss{config_.tau_h}, vh_.residual, n, vh_.d_out);
     finish(vh_);
@@ -250,21 +257,57 @@ void Agent::update_task(int task, const Minibatch& b) {
   } else {  // actor: AWR (step 6)
     actor_gradient_.setZero();
     log_std_gradient_.setZero();
-    actor_loss_ = actor_.awr_loss(b.s.leftCols(n), b.a.leftCols(n), actor_weight_.head(n).matrix(), actor_gradient_,
-                                  log_std_gradient_);
+    actor_loss_ = actor_.awr_loss_of_last_mean(b.a.leftCols(n), actor_weight_.head(n).matrix(), actor_gradient_,
+                                               log_std_gradient_);
     actor_norm_ = adam_step(adam_, actor_adam_, actor_.network().parameters(), actor_gradient_);
     adam_step(adam_, log_std_adam_, actor_.log_std_parameter(), log_std_gradient_);
   }
 }
 
-StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
+// Costs in multiply-adds per sample. A backward pass computes every layer's weight gradient and every
+// layer's input gradient but the first's.
+void Agent::plan_phases(int threads) {
   const int e = int(qh_.size());
+  const auto forward = [](const Mlp<float>& net) { return double(net.shape().multiply_adds()); };
+  const auto backward = [&](const Mlp<float>& net) {
+    return 2 * forward(net) - double(net.shape().width(0)) * double(net.shape().inputs);
+  };
+  const Mlp<float>&critic = qh_[0].net, &value = vh_.net, &actor = actor_.network();
+  std::vector<double> evaluate(std::size_t(4 * e), forward(critic)), update(std::size_t(2 * e), backward(critic));
+  evaluate.push_back(forward(value));                    // V_h(s')
+  evaluate.push_back(2 * forward(value));                // V_r(s'), V_r(s)
+  evaluate.push_back(forward(actor));                    // the actor's mean
+  update.push_back(forward(value) + backward(value));    // V_h at s, and its update
+  update.push_back(backward(value));                     // V_r
+  update.push_back(backward(actor));                     // the actor
+  evaluate_plan_ = plan_tasks(evaluate, threads);
+  update_plan_ = plan_tasks(update, threads);
+  planned_threads_ = threads;
+}
+
+StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
   const Eigen::Index n = b.size;
   if (n != config_.batch_size) throw std::invalid_argument("the minibatch must have the configured batch size");
-#pragma omp parallel for schedule(static, 1)
-  for (int task = 0; task < 4 * e + 2; ++task) evaluate_task(task, b);
+  // One team for both phases: the plans are made once per team size, and the threads meet at barriers
+  // rather than at a second fork.
+#pragma omp parallel
+  {
+#pragma omp single
+    if (planned_threads_ != omp_get_num_threads()) plan_phases(omp_get_num_threads());
+    for (int task : evaluate_plan_[std::size_t(omp_get_thread_num())]) evaluate_task(task, b);
+#pragma omp barrier
+#pragma omp single
+    compute_targets(b);
+    for (int task : update_plan_[std::size_t(omp_get_thread_num())]) update_task(task, b);
+  }
+  ++steps_;
+  return with_metrics ? metrics(n) : StepMetrics{};
+}
 
-  // Targets (steps 1, 2, 4, 5, 6), on the values before this step.
+// Targets (steps 1, 2, 4, 5, 6), on the values before this step.
+void Agent::compute_targets(const Minibatch& b) {
+  const int e = int(qh_.size());
+  const Eigen::Index n = b.size;
   qh_max_.head(n) = qh_[0].output.head(n);
   qr_min_.head(n) = qr_[0].output.head(n);
   qh_target_max_.head(n) = qh_target_out_[0].head(n);
@@ -282,18 +325,11 @@ StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
   // small share of unsafe pairs drags the safe targets towards it (docs/results.md, CarCircle).
   if (config_.v_r_safe_only) v_r_mask_.head(n) = (qh_max_.head(n) <= 0.0f).cast<float>();
   actor_weight_.head(n) = (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
+}
 
-#pragma omp parallel for schedule(static, 1)
-  for (int task = 0; task < 2 * e + 3; ++task) update_task(task, b);
-
-  for (int k = 0; k < e; ++k) {
-    soft_update(qh_target_[k].parameters(), qh_[k].net.parameters(), config_.target_rate);
-    soft_update(qr_target_[k].parameters(), qr_[k].net.parameters(), config_.target_rate);
-  }
-  ++steps_;
-
+StepMetrics Agent::metrics(Eigen::Index n) const {
+  const int e = int(qh_.size());
   StepMetrics m;
-  if (!with_metrics) return m;
   for (int k = 0; k < e; ++k) {
     m.loss_qh += qh_[k].loss / e;
     m.loss_qr += qr_[k].loss / e;

@@ -51,8 +51,14 @@ template <class S>
 double GaussianActor<S>::awr_loss(const Eigen::Ref<const Matrix<S>>& s, const Eigen::Ref<const Matrix<S>>& a,
                                   const Eigen::Ref<const Vector<S>>& w, Vector<S>& network_gradient,
                                   Vector<S>& log_std_gradient) {
-  const Eigen::Index n = s.cols(), m = a.rows();
   mean(s);
+  return awr_loss_of_last_mean(a, w, network_gradient, log_std_gradient);
+}
+
+template <class S>
+double GaussianActor<S>::awr_loss_of_last_mean(const Eigen::Ref<const Matrix<S>>& a, const Eigen::Ref<const Vector<S>>& w,
+                                               Vector<S>& network_gradient, Vector<S>& log_std_gradient) {
+  const Eigen::Index n = a.cols(), m = a.rows();
   clipped_ = log_std_.array().max(S(log_std_min)).min(S(log_std_max)).matrix();
   inv_var_ = (S(-2) * clipped_.array()).exp().matrix();
   const auto& inv_var = inv_var_;

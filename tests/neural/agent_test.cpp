@@ -1,7 +1,7 @@
 // Algorithm 1 end to end on small datasets made from finite models: the Appendix D leakage example
 // (the standard target prefers the unsafe action, Eq. 12 the safe one), agreement of the learnt Q_h's
 // sign with the exact safe set of a gridworld, checkpoint round trips, bit-identical resume, the same
-// numbers on 1 and 2 threads, and no heap allocation inside a training step.
+// numbers on 1, 2 and 3 threads, and no heap allocation inside a training step.
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/model_dataset.hpp"
 
@@ -153,7 +153,7 @@ TEST_CASE("the learnt Q_h's sign matches the exact safe set of a gridworld on at
   CHECK(share >= 0.95);
 }
 
-TEST_CASE("training from a checkpoint continues bit for bit, and 1 and 2 threads give the same numbers") {
+TEST_CASE("training from a checkpoint continues bit for bit, and 1, 2 and 3 threads give the same numbers") {
   const auto dir = std::filesystem::temp_directory_path() / "gdcbf_agent_test";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
@@ -181,8 +181,12 @@ TEST_CASE("training from a checkpoint continues bit for bit, and 1 and 2 threads
   o.threads = 1;
   o.run_dir = (dir / "one_thread").string();
   train(o);
+  // A team larger than the tasks' count per phase allows an even split (the plan gives each thread its own list).
+  o.threads = 3;
+  o.run_dir = (dir / "three_threads").string();
+  train(o);
   const Checkpoint straight = read_checkpoint(run_checkpoint_path((dir / "straight").string()));
-  for (const char* other : {"resumed", "one_thread"}) {
+  for (const char* other : {"resumed", "one_thread", "three_threads"}) {
     INFO(other);
     const Checkpoint c = read_checkpoint(run_checkpoint_path((dir / other).string()));
     REQUIRE(c.arrays.size() == straight.arrays.size());

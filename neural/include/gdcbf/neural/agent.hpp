@@ -122,7 +122,13 @@ class Agent {
   template <class Self, class F>
   static void visit_state(Self& self, F&& f);
   void evaluate_task(int task, const Minibatch& batch);
+  void compute_targets(const Minibatch& batch);
   void update_task(int task, const Minibatch& batch);
+  StepMetrics metrics(Eigen::Index n) const;
+  // Each phase's tasks, per thread of a team of planned_threads_ (task_plan.hpp).
+  void plan_phases(int threads);
+  int planned_threads_ = 0;
+  std::vector<std::vector<int>> evaluate_plan_, update_plan_;
 };
 
 }  // namespace gdcbf::neural

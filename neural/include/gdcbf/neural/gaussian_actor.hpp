@@ -28,6 +28,9 @@ class GaussianActor {
   // gradient vectors. Returns the loss.
   double awr_loss(const Eigen::Ref<const Matrix<S>>& s, const Eigen::Ref<const Matrix<S>>& a,
                   const Eigen::Ref<const Vector<S>>& w, Vector<S>& network_gradient, Vector<S>& log_std_gradient);
+  // The same for the states of the last mean(s) (the trainer evaluates it before the weights are known).
+  double awr_loss_of_last_mean(const Eigen::Ref<const Matrix<S>>& a, const Eigen::Ref<const Vector<S>>& w,
+                               Vector<S>& network_gradient, Vector<S>& log_std_gradient);
 
   // log pi(a | s) per sample (n values), for checks.
   Vector<S> log_prob(const Eigen::Ref<const Matrix<S>>& s, const Eigen::Ref<const Matrix<S>>& a);
