@@ -9,6 +9,22 @@
 
 namespace gdcbf::tabular {
 
+namespace detail {
+
+bool successors_scattered(const Model& m) {
+  const Index n = m.num_states(), samples = std::min<Index>(n, 1024);
+  std::size_t far = 0, all = 0;
+  for (Index k = 0; k < samples; ++k) {
+    const Index s = k * (n / samples);
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
+      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t, ++all)
+        far += (m.successor[t] > s ? m.successor[t] - s : s - m.successor[t]) > 4096;
+  }
+  return 4 * far > all;  // more than a quarter
+}
+
+}  // namespace detail
+
 double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual) {
   const std::size_t terms = aggregation.kind == Aggregation::Kind::max ? 1 : m.max_successors();
   // The sweep read Q_{k-1}, which is within the residual of the Q it wrote.

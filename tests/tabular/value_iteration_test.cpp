@@ -13,6 +13,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 
 using namespace gdcbf;
 using namespace gdcbf::tabular;
@@ -89,6 +90,43 @@ TEST_CASE("Jacobi and Gauss-Seidel reach the same fixed point, bit-identically o
   gs.sweep = Sweep::gauss_seidel;
   const Solution j = solve(m, Smooth{0.95}, jacobi), s = solve(m, Smooth{0.95}, gs);
   for (std::size_t c = 0; c < m.num_choices(); ++c) CHECK(std::abs(j.q[c] - s.q[c]) <= j.error_bound + s.error_bound);
+}
+
+TEST_CASE("the prefetching sweep (successors far from their states) gives the reference operator's values") {
+  // 20000 states with random successors: the sweep takes its prefetching kernel. One Jacobi sweep from a
+  // random Q must equal apply_operator bit for bit, on 1 and 2 threads; so must Gauss-Seidel on 1 and 2.
+  RandomMdpSpec spec;
+  spec.states = 20000;
+  spec.actions = 2;
+  spec.branching = 3;
+  spec.seed = 7;
+  const Model m = random_mdp(spec);
+  REQUIRE(detail::successors_scattered(m));
+  REQUIRE_FALSE(detail::successors_scattered(grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9})));
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> u(-2, 2);
+  std::vector<double> q0(m.num_choices());
+  for (double& x : q0) x = u(rng);
+  const Maximum psi{0.99};
+  std::vector<double> reference(m.num_choices());
+  apply_operator(m, psi, Aggregation::max(), q0, reference);
+  std::vector<double> gauss_seidel_one;
+  for (int threads : {1, 2}) {
+    for (Sweep sweep : {Sweep::jacobi, Sweep::gauss_seidel}) {
+      CAPTURE(threads);
+      CAPTURE(int(sweep));
+      SolveOptions o;
+      o.threads = threads;
+      o.sweep = sweep;
+      o.block_size = 512;
+      std::vector<double> q = q0, v(m.num_states()), previous(m.num_states());
+      state_values(m, q, v);
+      sweep_once(m, psi, o, q, v, previous);
+      if (sweep == Sweep::jacobi) CHECK(std::memcmp(q.data(), reference.data(), q.size() * sizeof(double)) == 0);
+      else if (threads == 1) gauss_seidel_one = q;
+      else CHECK(std::memcmp(q.data(), gauss_seidel_one.data(), q.size() * sizeof(double)) == 0);
+    }
+  }
 }
 
 TEST_CASE("the aggregated operator with tau-expectile 0.5 is the expectation of Psi over successors") {

@@ -55,13 +55,23 @@ namespace detail {
 
 // The exact operator's sweep over states [lo, hi): the hot loop of value iteration, on raw arrays.
 // Gauss-Seidel reads the new values of the states of this block already swept (s < current), the
-// previous values of all others; Jacobi reads only previous values.
-template <bool GaussSeidel, MixingFunction P>
+// previous values of all others; Jacobi reads only previous values. The successors' values are the
+// only scattered reads: with Prefetch, each transition asks for the value of the one
+// `prefetch_distance` ahead, so that on a model without locality the loads overlap rather than wait one
+// after another (where successors are near their states the hardware's own prefetch does better).
+inline constexpr Index prefetch_distance = 24;
+
+// Whether the successors of a sample of states lie mostly far from them (more than 4096 states, 32 KiB of
+// values, away): then the sweep prefetches.
+bool successors_scattered(const Model& m);
+
+template <bool GaussSeidel, bool Prefetch, MixingFunction P>
 double sweep_block_max(const Model& m, const P& psi, Index lo, Index hi, double* q, double* v, const double* v_previous) {
   const Index* choice_begin = m.choice_begin.data();
   const Index* transition_begin = m.transition_begin.data();
   const Index* successor = m.successor.data();
   const double* h = m.h.data();
+  const Index last_prefetched = m.successor.size() > prefetch_distance ? m.successor.size() - prefetch_distance : 0;
   double residual = 0.0;
   for (Index s = lo; s < hi; ++s) {
     double best = std::numeric_limits<double>::infinity();
@@ -71,6 +81,7 @@ double sweep_block_max(const Model& m, const P& psi, Index lo, Index hi, double*
       if (t0 != t1) {
         double worst = -std::numeric_limits<double>::infinity();
         for (Index t = t0; t < t1; ++t) {
+          if (Prefetch && t < last_prefetched) __builtin_prefetch(v_previous + successor[t + prefetch_distance]);
           const Index next = successor[t];
           const double value = GaussSeidel && next >= lo && next < s ? v[next] : v_previous[next];
           worst = value > worst ? value : worst;
@@ -103,6 +114,7 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const bool gauss_seidel = options.sweep == Sweep::gauss_seidel;
   const bool exact = options.aggregation.kind == Aggregation::Kind::max;
+  const bool prefetch = exact && detail::successors_scattered(m);
 #pragma omp parallel num_threads(threads) reduction(max : residual)
   {
     AggregationScratch scratch;
@@ -110,8 +122,9 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
     for (Index b = 0; b < blocks; ++b) {
       const Index lo = b * block, hi = std::min<Index>(n, lo + block);
       if (exact) {
-        const double r = gauss_seidel ? detail::sweep_block_max<true>(m, psi, lo, hi, q.data(), v.data(), v_previous.data())
-                                      : detail::sweep_block_max<false>(m, psi, lo, hi, q.data(), v.data(), v_previous.data());
+        const auto kernel = gauss_seidel ? (prefetch ? detail::sweep_block_max<true, true, P> : detail::sweep_block_max<true, false, P>)
+                                         : (prefetch ? detail::sweep_block_max<false, true, P> : detail::sweep_block_max<false, false, P>);
+        const double r = kernel(m, psi, lo, hi, q.data(), v.data(), v_previous.data());
         residual = std::max(residual, r);
         continue;
       }
