@@ -17,6 +17,7 @@
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <random>
 #include <sstream>
 #include <unistd.h>
 
@@ -228,17 +229,34 @@ TEST_CASE("malformed PRISM files get one error naming the file and the line") {
   CHECK(sibling_error(".trew", "2 2 1\n0 0 0 1\n") == ": line 2: state 0 choice 0 has no transition to 0");
   CHECK(sibling_error(".trew", "2 2 1\n0 3 1 1\n") == ": line 2: state 0 has no choice 3");
   CHECK(test::input_error_of([&] { read_prism_explicit(dir.path("missing.tra")); }).find(dir.path("missing.tra") + ": cannot open") == 0);
-  // Files are mapped now: a directory is refused as such rather than read as an empty file.
+  // A directory is refused as such rather than read as an empty file.
   fs::create_directories(dir.path("folder.tra"));
   CHECK(test::input_error_of([&] { read_prism_explicit(dir.path("folder.tra")); }) ==
         dir.path("folder.tra") + ": cannot open: Is a directory");
-  // A file that is not regular (a pipe, here /dev/null's character device) is read, not mapped.
+  // A file that is not regular (a pipe, here /dev/null's character device) is read into a string.
   const FileText device("/dev/null");
   PrismTexts from_device;
   from_device.tra_path = "null.tra";
   from_device.tra = device.text();
   CHECK(test::input_error_of([&] { parse_prism_explicit(from_device); }) ==
         "null.tra: line 1: empty file, expected the header `states choices transitions`");
+}
+
+TEST_CASE("FileText gives a file's bytes exactly, below, at and above the 2 MiB of its huge-page buffer") {
+  Scratch dir;
+  std::mt19937_64 rng(5);
+  for (const std::size_t size : {std::size_t{0}, std::size_t{1}, (std::size_t{2} << 20) - 1, std::size_t{2} << 20,
+                                 (std::size_t{2} << 20) + 1, std::size_t{5} << 20}) {
+    CAPTURE(size);
+    std::string bytes(size, '\0');
+    for (char& c : bytes) c = char(rng() & 0xff);
+    const std::string path = dir.path(std::string("f").append(std::to_string(size)));
+    std::ofstream(path, std::ios::binary) << bytes;
+    FileText file(path);
+    CHECK(file.text() == bytes);
+    const FileText moved(std::move(file));
+    CHECK(moved.text() == bytes);
+  }
 }
 
 TEST_CASE("malformed DRN files get one error naming the file and the line") {

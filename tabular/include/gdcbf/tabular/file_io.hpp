@@ -11,9 +11,11 @@
 
 namespace gdcbf::tabular {
 
-// A whole file's bytes for the parsers: a regular file is mapped read-only (no copy: the parsers read
-// the page cache itself, which is what lets them run near the speed of a plain read), anything else
-// (a pipe, /dev/stdin) is read into memory. Errors name the path: "cannot open: <reason>".
+// A whole file's bytes for the parsers, read with read(2): a regular file of 2 MiB and more into one
+// buffer on transparent huge pages, anything smaller or not regular (a pipe, /dev/stdin) into a string.
+// Not mapped: on this project's virtual machines each 4 KiB page a mapping (or a fresh buffer) touches
+// costs about 18 us, so mapping a 66 MB file took twice as long as copying it into 2 MiB pages (71 against
+// 35 ms, newlines counted). Errors name the path: "cannot open: <reason>", "read error: <reason>".
 class FileText {
  public:
   explicit FileText(const std::string& path);
@@ -26,7 +28,7 @@ class FileText {
  private:
   const char* data_ = nullptr;
   std::size_t size_ = 0;
-  void* mapping_ = nullptr;
+  char* buffer_ = nullptr;  // std::aligned_alloc'ed, for large regular files
   std::string copy_;
 };
 
