@@ -4,10 +4,12 @@
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
+#include "json_arena.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include <charconv>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -44,7 +46,7 @@ class Reader {
   }
 
   template <class Path>
-  void only_keys(const json& object, const Path& path, std::initializer_list<std::string_view> allowed) const {
+  void only_keys(const ArenaJson& object, const Path& path, std::initializer_list<std::string_view> allowed) const {
     for (auto it = object.begin(); it != object.end(); ++it) {
       const std::string& key = it.key();
       if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) fail(join(path(), key), "unknown field");
@@ -54,7 +56,7 @@ class Reader {
   // Paths are given as functions that build them: they are formatted only for the error message (built
   // eagerly, one per transition, they had cost more than the parse itself).
   template <class Path>
-  double number(const json& value, const Path& path) const {
+  double number(const ArenaJson& value, const Path& path) const {
     if (!value.is_number()) fail(path(), fmt::format("expected a number, got {}", value.type_name()));
     const double x = value.get<double>();
     if (!std::isfinite(x)) fail(path(), "expected a finite number");
@@ -62,16 +64,25 @@ class Reader {
   }
 
   template <class Path>
-  double optional_number(const json& object, const char* key, const Path& path, double fallback) const {
+  double optional_number(const ArenaJson& object, const char* key, const Path& path, double fallback) const {
     const auto it = object.find(key);
     return it == object.end() ? fallback : number(*it, [&] { return join(path(), key); });
+  }
+
+  // i for a name of the form "s<i>" (what gdcbf writes for states without names of their own), else
+  // the largest size_t.
+  static std::size_t default_name_index(const std::string& name) {
+    std::size_t i = std::numeric_limits<std::size_t>::max();
+    if (name.size() < 2 || name[0] != 's' || (name[1] == '0' && name.size() > 2)) return i;
+    const auto [end, error] = std::from_chars(name.data() + 1, name.data() + name.size(), i);
+    return error == std::errc() && end == name.data() + name.size() ? i : std::numeric_limits<std::size_t>::max();
   }
 
   static std::string join(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
   }
 
-  Model read(const json& root) {
+  Model read(const ArenaJson& root) {
     if (!root.is_object()) fail("", "the top level must be a JSON object");
     const auto top = [] { return std::string(); };
     only_keys(root, top, {"format", "name", "gamma", "cost_scale", "states"});
@@ -95,10 +106,11 @@ class Reader {
 
     // Names first, so successors may refer to states further down.
     std::unordered_map<std::string, Index> index_of;
+    index_of.reserve(states->size());
     std::vector<std::string> names;
     for (std::size_t s = 0; s < states->size(); ++s) {
       const auto path = [&] { return fmt::format("states[{}]", s); };
-      const json& state = (*states)[s];
+      const ArenaJson& state = (*states)[s];
       if (!state.is_object()) fail(path(), "expected an object");
       std::string state_name = "s" + std::to_string(s);
       if (const auto it = state.find("name"); it != state.end()) {
@@ -114,7 +126,7 @@ class Reader {
     std::vector<std::string> actions_seen;  // of the current state: a handful, searched in order
     for (std::size_t s = 0; s < states->size(); ++s) {
       const auto path = [&] { return fmt::format("states[{}]", s); };
-      const json& state = (*states)[s];
+      const ArenaJson& state = (*states)[s];
       only_keys(state, path, {"name", "initial", "choices"});
       bool initial = false;
       if (const auto it = state.find("initial"); it != state.end()) {
@@ -128,7 +140,7 @@ class Reader {
       actions_seen.clear();
       for (std::size_t a = 0; a < choices->size(); ++a) {
         const auto cpath = [&] { return fmt::format("{}.choices[{}]", path(), a); };
-        const json& choice = (*choices)[a];
+        const ArenaJson& choice = (*choices)[a];
         if (!choice.is_object()) fail(cpath(), "expected an object");
         only_keys(choice, cpath, {"action", "reward", "cost", "h", "next"});
         std::string action;
@@ -153,13 +165,18 @@ class Reader {
         double sum = 0.0;
         for (std::size_t k = 0; k < next->size(); ++k) {
           const auto npath = [&] { return fmt::format("{}.next[{}]", cpath(), k); };
-          const json& entry = (*next)[k];
+          const ArenaJson& entry = (*next)[k];
           if (!entry.is_array() || entry.size() != 2) fail(npath(), "expected [state, probability]");
           Index target = 0;
           if (entry[0].is_string()) {
-            const auto it = index_of.find(entry[0].get_ref<const std::string&>());
-            if (it == index_of.end()) fail(npath(), fmt::format("unknown state \"{}\"", entry[0].get<std::string>()));
-            target = it->second;
+            const std::string& successor = entry[0].get_ref<const std::string&>();
+            if (const auto i = default_name_index(successor); i < names.size() && names[i] == successor) {
+              target = static_cast<Index>(i);  // names are unique, so this is index_of's answer without the hash
+            } else {
+              const auto it = index_of.find(successor);
+              if (it == index_of.end()) fail(npath(), fmt::format("unknown state \"{}\"", successor));
+              target = it->second;
+            }
           } else if (entry[0].is_number_unsigned() || (entry[0].is_number_integer() && entry[0].get<long long>() >= 0)) {
             const auto i = entry[0].get<unsigned long long>();
             if (i >= states->size()) fail(npath(), fmt::format("state index {} out of range (there are {} states)", i, states->size()));
@@ -186,15 +203,16 @@ class Reader {
 }  // namespace
 
 Model parse_mdp_json(std::string_view text, const std::string& source) {
-  json root;
+  const JsonArena arena;  // declared first: it outlives the tree
+  ArenaJson root;
   try {
-    root = json::parse(text);
-  } catch (const json::parse_error& e) {
+    root = ArenaJson::parse(text);
+  } catch (const ArenaJson::parse_error& e) {
     std::string what = e.what();
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line 1, column 2: "
     if (const auto colon = what.find(": "); colon != std::string::npos) what = what.substr(colon + 2);
     throw InputError(source, line_and_column(text, e.byte), "invalid JSON: " + what);
-  } catch (const json::out_of_range& e) {
+  } catch (const ArenaJson::out_of_range& e) {
     // A number too large for a double: nlohmann names the literal but not where it is, so find it.
     std::string what = e.what();
     const auto open = what.find('\''), close = what.rfind('\'');
