@@ -6,6 +6,7 @@
 #include "support/model_checks.hpp"
 
 #include <doctest/doctest.h>
+#include <fmt/format.h>
 
 #include <sstream>
 #include <string>
@@ -99,6 +100,79 @@ TEST_CASE("malformed models get one error naming the file and the JSON path") {
   CHECK(nan_error.find("m.json: line 6, column ") == 0);
   CHECK(nan_error.find("invalid JSON: syntax error") != std::string::npos);
   CHECK(error_of(replace(toy, "\"reward\": 10.0", "\"reward\": 1e999")) == "m.json: line 6, column 38: invalid JSON: number 1e999 is out of range");
+}
+
+// The reader checks each state as it is parsed and drops it; its errors must still come in the order of
+// a reader of the whole tree: syntax, top level, every state's name, then the choices in document order.
+TEST_CASE("errors come in the whole document's order although states are checked as they stream past") {
+  const auto doc = [](const std::string& top, const std::string& states) {
+    return "{" + top + "\"states\": [" + states + "]}";
+  };
+  const std::string header = R"("format": "gdcbf-mdp/1", )";
+  const std::string ok0 = R"({"name": "a", "choices": [{"next": [["b", 1]]}]})";
+  const std::string ok1 = R"({"name": "b", "choices": [{"next": [[0, 1]]}]})";
+  CHECK(error_of(doc(header, ok0 + ", " + ok1)) == "no error");
+  // A successor named further down resolves; one named nowhere fails at its own place even when a later
+  // state has an error of its own...
+  const std::string bad_prob1 = R"({"name": "b", "choices": [{"next": [[0, 0.5]]}]})";
+  CHECK(error_of(doc(header, R"({"name": "a", "choices": [{"next": [["zz", 1]]}]}, )" + bad_prob1)) ==
+        "m.json: states[0].choices[0].next[0]: unknown state \"zz\"");
+  // ...and an earlier error wins over a later unknown name.
+  CHECK(error_of(doc(header, R"({"name": "a", "choices": [{"next": [["b", 0.5]]}]}, {"name": "b", "choices": [{"next": [["zz", 1]]}]})")) ==
+        "m.json: states[0].choices[0].next: probabilities sum to 0.5, not 1 (tolerance 1e-9)");
+  // Within one entry the successor is checked before its probability.
+  CHECK(error_of(doc(header, R"({"name": "a", "choices": [{"next": [[9, 2]]}]})")) ==
+        "m.json: states[0].choices[0].next[0]: state index 9 out of range (there are 1 states)");
+  // A duplicate name anywhere comes before any choice's error.
+  CHECK(error_of(doc(header, R"({"name": "a", "choices": [{"next": [["a", 0.5]]}]}, )" + ok1 + R"(, {"name": "a", "choices": []})")) ==
+        "m.json: states[2].name: duplicate state name \"a\"");
+  // Default names "s<i>" are kept out of the name index: duplicates between them and given names are
+  // still found, in both orders, and given names that look like another state's default still resolve.
+  const auto named = [](const std::string& name, const std::string& next) {
+    return (name.empty() ? std::string("{") : "{\"name\": \"" + name + "\", ") + "\"choices\": [{\"next\": [[" + next + ", 1]]}]}";
+  };
+  CHECK(error_of(doc(header, named("s1", "0") + ", " + named("", "0"))) == "m.json: states[1].name: duplicate state name \"s1\"");
+  CHECK(error_of(doc(header, named("", "0") + ", " + named("s0", "0"))) == "m.json: states[1].name: duplicate state name \"s0\"");
+  CHECK(error_of(doc(header, named("s5", "0") + ", " + named("s5", "0"))) == "m.json: states[1].name: duplicate state name \"s5\"");
+  const Model swapped = parse_mdp_json(doc(header, named("s1", "\"s0\"") + ", " + named("s0", "\"s1\"")), "m.json");
+  CHECK(swapped.successor[0] == 1);  // state 0 is called "s1" and goes to the state called "s0", state 1
+  CHECK(swapped.successor[1] == 0);
+  // The top level comes before the states, wherever its keys are.
+  CHECK(error_of(std::string("{\"states\": [") + R"({"name": "a", "choices": [{"next": [["zz", 1]]}]})" + R"(], "gamma": 2, "format": "gdcbf-mdp/1"})") ==
+        "m.json: gamma: must lie in (0, 1), got 2");
+  // A syntax error after a bad state is the error.
+  CHECK(error_of(doc(header, R"({"name": "a", "choices": [{"next": [["zz", 1]]}]})") + ",").find("m.json: line 1, column") == 0);
+  // Elements that are not objects; no states at all.
+  CHECK(error_of(doc(header, "1")) == "m.json: states[0]: expected an object");
+  CHECK(error_of(doc(header, ok0 + ", [1, 2]")) == "m.json: states[1]: expected an object");
+  CHECK(error_of(doc(header, "")) == "m.json: states: expected a non-empty array");
+  CHECK(error_of("{" + header + "\"states\": {\"a\": 1}}") == "m.json: states: expected a non-empty array");
+  // A second "states" replaces the first, errors and all.
+  CHECK(error_of("{" + header + "\"states\": [1], \"states\": [" + ok0 + ", " + ok1 + "]}") == "no error");
+  const Model m = parse_mdp_json("{" + header + "\"states\": [" + ok0 + "], \"states\": [" + ok0 + ", " + ok1 + "]}", "m.json");
+  CHECK(m.num_states() == 2);
+  CHECK(m.successor[0] == 1);
+  CHECK(m.successor[1] == 0);
+}
+
+TEST_CASE("random models with their own state names, listed out of order, read back the same") {
+  for (std::uint64_t seed = 1; seed <= 20; ++seed) {
+    CAPTURE(seed);
+    RandomMdpSpec spec;
+    spec.states = 50;
+    spec.actions = 3;
+    spec.branching = 3;
+    spec.seed = seed;
+    Model original = random_mdp(spec);
+    // Names that are not s<i> (the hash path) and some that look like s<j> of another state.
+    for (Index s = 0; s < original.num_states(); ++s)
+      original.state_names[s] = s % 3 == 0 ? fmt::format("s{}", (s * 7 + seed) % 1000 + 1000) : fmt::format("state-{}", s);
+    std::ostringstream out;
+    write_mdp_json(original, out);
+    const Model again = parse_mdp_json(out.str(), "round-trip");
+    gdcbf::test::check_same_model(original, again);
+    CHECK(again.state_names == original.state_names);
+  }
 }
 
 TEST_CASE("a missing file is reported with its path") {
