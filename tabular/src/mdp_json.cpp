@@ -101,16 +101,17 @@ class Reader {
     if (!states->is_array() || count_ == 0) fail("states", "expected a non-empty array");
     if (count_ > std::numeric_limits<Index>::max()) fail("states", "too many states for 32-bit indices");
     if (pass1_error_) throw *pass1_error_;
-    // Successors left open were recorded in document order, all before any pass-2 error.
+    // Successors left open were recorded in document order, all before any pass-2 error (whose entry may
+    // have been recorded without its transition: the targets are filled in only when there is none).
     for (const Forward& f : forward_) {
       const auto npath = [&] { return fmt::format("states[{}].choices[{}].next[{}]", f.state, f.choice, f.entry); };
       if (f.by_name) {
         const auto found = find_state(f.name);
         if (!found) fail(npath(), fmt::format("unknown state \"{}\"", f.name));
-        target_[f.transition] = *found;
+        if (!pass2_error_) target_[f.transition] = *found;
       } else if (f.index >= count_) {
         fail(npath(), fmt::format("state index {} out of range (there are {} states)", f.index, count_));
-      } else {
+      } else if (!pass2_error_) {
         target_[f.transition] = static_cast<Index>(f.index);
       }
     }
