@@ -9,12 +9,18 @@
 
 namespace {
 
+constexpr std::size_t huge_page = std::size_t{2} << 20;
 constexpr std::size_t large = std::size_t{4} << 20;
 
-// nullptr when out of memory; large blocks are advised before anything touches them.
+// nullptr when out of memory. A large block starts on a huge-page boundary and fills whole huge pages,
+// and is advised before anything touches it: malloc's own blocks start anywhere, which left up to
+// 511 ordinary 4 KiB pages at each end of every array (14 000 of the 14 450 page faults of loading and
+// solving the csma-like model), at about 18 us each on these machines.
 void* try_allocate(std::size_t size) noexcept {
-  void* p = std::malloc(size ? size : 1);
-  if (p && size >= large) gdcbf::tabular::advise_huge_pages(p, size);
+  if (size < large) return std::malloc(size ? size : 1);
+  const std::size_t rounded = (size + huge_page - 1) & ~(huge_page - 1);
+  void* p = std::aligned_alloc(huge_page, rounded);
+  if (p) gdcbf::tabular::advise_huge_pages(p, rounded);
   return p;
 }
 

@@ -162,9 +162,30 @@ class TraPipe {
     stopped_ = true;
     room_.notify_all();
   }
+  // Emptied row buffers go back to the parser: a fresh block for each 16384 rows cost thousands of
+  // page faults (memory the allocator had just returned to the system), a quarter of a load's time.
+  void recycle(std::vector<TraRow>&& rows) {
+    rows.clear();
+    const std::lock_guard lock(mutex_);
+    spare_.push_back(std::move(rows));
+  }
+  std::vector<TraRow> spare_rows(std::size_t reserve) {
+    {
+      const std::lock_guard lock(mutex_);
+      if (!spare_.empty()) {
+        std::vector<TraRow> rows = std::move(spare_.back());
+        spare_.pop_back();
+        return rows;
+      }
+    }
+    std::vector<TraRow> rows;
+    rows.reserve(reserve);
+    return rows;
+  }
 
  private:
   std::size_t capacity_;
+  std::vector<std::vector<TraRow>> spare_;
   std::deque<TraBlock> queue_;
   std::mutex mutex_;
   std::condition_variable room_, ready_;
@@ -176,7 +197,7 @@ class TraPipe {
 void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
   constexpr std::size_t rows_per_block = 1 << 14;
   TraBlock block;
-  block.rows.reserve(rows_per_block);
+  block.rows = pipe.spare_rows(rows_per_block);
   try {
     std::string_view line;
     while (lines.next_content(line, "#")) {
@@ -197,7 +218,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
       if (block.rows.size() == rows_per_block) {
         if (!pipe.put(std::move(block))) return;
         block = TraBlock{};
-        block.rows.reserve(rows_per_block);
+        block.rows = pipe.spare_rows(rows_per_block);
       }
     }
   } catch (...) {
@@ -282,6 +303,7 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
       ++transitions;
     }
     if (block.error) std::rethrow_exception(block.error);
+    pipe.recycle(std::move(block.rows));
   }
   pending.close(builder, path);
   if (builder.num_states() != n)
