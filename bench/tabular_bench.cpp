@@ -60,7 +60,8 @@ void sweep(benchmark::State& state, const Model& m) {
   std::vector<double> q = m.h, v(m.num_states()), previous(m.num_states());
   state_values(m, q, v);
   const gdcbf::Smooth psi{0.99};
-  for (auto _ : state) benchmark::DoNotOptimize(sweep_once(m, psi, options, q, v, previous));
+  const bool scattered = gdcbf::tabular::detail::successors_scattered(m);  // once, as solve() does
+  for (auto _ : state) benchmark::DoNotOptimize(sweep_once(m, psi, options, q, v, previous, scattered));
   state.counters["transitions/s"] = benchmark::Counter(double(m.num_transitions()), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["GB/s"] = benchmark::Counter(sweep_bytes(m) / 1e9, benchmark::Counter::kIsIterationInvariantRate);
 }

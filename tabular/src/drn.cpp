@@ -170,7 +170,7 @@ class DrnReader {
         std::string_view rest = line.substr(6);
         const auto name = next_field(rest);
         choice_reward.push_back(leading_reward(rest));
-        pending.start(name.empty() || name == no_label ? fmt::format("a{}", choices_of_state) : std::string(name),
+        pending.start(name.empty() || name == no_label ? unnamed_action(choices_of_state) : std::string(name),
                       lines_.line_number());
         ++choices_of_state;
       } else {

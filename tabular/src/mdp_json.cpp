@@ -222,7 +222,7 @@ class Reader {
         if (!it->is_string()) fail(cpath() + ".action", "expected a string");
         action = it->get<std::string>();
       } else {
-        action = "a" + std::to_string(a);
+        action = unnamed_action(a);
       }
       if (std::find(actions_seen_.begin(), actions_seen_.end(), action) != actions_seen_.end())
         fail(cpath() + ".action", fmt::format("duplicate action \"{}\" in this state", action));

@@ -68,4 +68,6 @@ void validate(const Model& m, const std::string& source) {
   }
 }
 
+std::string unnamed_action(std::size_t k) { return fmt::format("a{}", k); }
+
 }  // namespace gdcbf::tabular

@@ -294,9 +294,9 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
         choice = k;
         any = true;
         choice_action = action;
-        pending.start(action.empty() ? fmt::format("a{}", k) : choice_action, row.line);
+        pending.start(action.empty() ? unnamed_action(k) : choice_action, row.line);
       } else if (action != pending.action() &&
-                 !(action.empty() && (choice_action.empty() || pending.action() == fmt::format("a{}", k)))) {
+                 !(action.empty() && (choice_action.empty() || pending.action() == unnamed_action(k)))) {
         fail(fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending.action()));
       }
       pending.add(path, row.line, row.dst, n, row.probability);

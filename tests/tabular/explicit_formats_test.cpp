@@ -340,12 +340,7 @@ TEST_CASE("the PRISM, DRN and gdcbf-mdp/1 writers give byte for byte the committ
 // Files of 1 MiB and more are parsed on one thread and built on another (prism_explicit.cpp): the model
 // and the first error in file order must be those of the single pass that small files get.
 TEST_CASE("a large .tra read on two threads gives the same model, and the first error in file order") {
-  RandomMdpSpec spec;
-  spec.states = 20000;
-  spec.actions = 2;
-  spec.branching = 2;
-  spec.seed = 11;
-  const Model original = random_mdp(spec);
+  const Model original = gdcbf::test::large_random_model(2, 11);
   Scratch dir;
   StateLabels labels;
   add_unsafe_label(original, labels, "unsafe");

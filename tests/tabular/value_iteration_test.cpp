@@ -7,6 +7,7 @@
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
+#include "support/model_checks.hpp"
 
 #include <doctest/doctest.h>
 
@@ -95,12 +96,7 @@ TEST_CASE("Jacobi and Gauss-Seidel reach the same fixed point, bit-identically o
 TEST_CASE("the prefetching sweep (successors far from their states) gives the reference operator's values") {
   // 20000 states with random successors: the sweep takes its prefetching kernel. One Jacobi sweep from a
   // random Q must equal apply_operator bit for bit, on 1 and 2 threads; so must Gauss-Seidel on 1 and 2.
-  RandomMdpSpec spec;
-  spec.states = 20000;
-  spec.actions = 2;
-  spec.branching = 3;
-  spec.seed = 7;
-  const Model m = random_mdp(spec);
+  const Model m = gdcbf::test::large_random_model(3, 7);
   REQUIRE(detail::successors_scattered(m));
   REQUIRE_FALSE(detail::successors_scattered(grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9})));
   std::mt19937_64 rng(7);

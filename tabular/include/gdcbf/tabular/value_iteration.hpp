@@ -101,10 +101,11 @@ double sweep_block_max(const Model& m, const P& psi, Index lo, Index hi, double*
 }  // namespace detail
 
 // One sweep: q is updated in place from itself, v kept equal to min_a q (v_previous is scratch of the
-// same size, left holding the values before the sweep). Returns the sup-norm change of q.
+// same size, left holding the values before the sweep). Returns the sup-norm change of q. `scattered`
+// is detail::successors_scattered(m), which a caller sweeping many times samples once.
 template <MixingFunction P>
 double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std::vector<double>& q,
-                  std::vector<double>& v, std::vector<double>& v_previous) {
+                  std::vector<double>& v, std::vector<double>& v_previous, bool scattered) {
   const Index n = static_cast<Index>(m.num_states());
   const Index block = std::max<Index>(options.block_size, 1);
   const Index blocks = (n + block - 1) / block;
@@ -114,7 +115,7 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const bool gauss_seidel = options.sweep == Sweep::gauss_seidel;
   const bool exact = options.aggregation.kind == Aggregation::Kind::max;
-  const bool prefetch = exact && detail::successors_scattered(m);
+  const bool prefetch = exact && scattered;
 #pragma omp parallel num_threads(threads) reduction(max : residual)
   {
     AggregationScratch scratch;
@@ -146,6 +147,12 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
   return residual;
 }
 
+template <MixingFunction P>
+double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std::vector<double>& q,
+                  std::vector<double>& v, std::vector<double>& v_previous) {
+  return sweep_once(m, psi, options, q, v, v_previous, detail::successors_scattered(m));
+}
+
 // The rounding of the last sweep of B on this model (core/error_bound.hpp): the largest |h| and |Q|
 // it combined, and for the aggregated operators the most successors a choice has.
 double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual);
@@ -163,8 +170,9 @@ Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
   state_values(m, result.q, result.v);
   std::vector<double> v_previous(m.num_states());
   const double g = contraction_modulus(psi);
+  const bool scattered = options.max_iter > 0 && detail::successors_scattered(m);
   while (result.iterations < options.max_iter) {
-    result.residual = sweep_once(m, psi, options, result.q, result.v, v_previous);
+    result.residual = sweep_once(m, psi, options, result.q, result.v, v_previous, scattered);
     ++result.iterations;
     if (result.residual <= options.tol) {
       result.converged = true;
