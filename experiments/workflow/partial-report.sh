@@ -12,13 +12,15 @@ mapfile -t runs < <(find experiments/results/runs -name eval.json -path '*/misla
 ((${#runs[@]})) || { echo "partial-report: no archived runs yet" >&2; exit 1; }
 "$gdcbf" report "${runs[@]}" -o "$out" --no-plots >/dev/null
 python3 - "$out/report.md" "${#runs[@]}" <<'PY'
-import re, sys
+import re, sys, yaml
 report, count = open(sys.argv[1]).read().strip(), sys.argv[2]
+grid = yaml.safe_load(open("experiments/workflow/config/full.yaml"))
+total = len(grid["tasks"]) * len(grid["methods"]) * len(grid["seeds"])
 doc = open("docs/results.md").read()
 begin, end = "<!-- partial-table1:begin -->", "<!-- partial-table1:end -->"
 if begin not in doc or end not in doc:
     sys.exit("partial-report: docs/results.md has no partial-table markers")
-body = f"{begin}\n*{count} of 192 runs (`experiments/results/table1-partial/`, remade by `experiments/workflow/partial-report.sh`).*\n\n{report}\n{end}"
+body = f"{begin}\n*{count} of {total} runs (`experiments/results/table1-partial/`, remade by `experiments/workflow/partial-report.sh`).*\n\n{report}\n{end}"
 doc = doc[:doc.index(begin)] + body + doc[doc.index(end) + len(end):]
 open("docs/results.md", "w").write(doc)
 PY

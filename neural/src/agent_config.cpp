@@ -248,6 +248,17 @@ const std::vector<Method>& methods() {
          c.r_min = -1e-3;
          c.action_rule = ActionRule::mean;
        }},
+      // The same on BC-Safe's data: on CarCircle the reckless episodes' unsafe pairs hold Eq. 12's
+      // floor in the neighbours of safe ones, and with them gone the advantages rank the safe
+      // behaviours by reward (docs/results.md, CarCircle, measurement 5).
+      {"gdcbf-safe-episodes",
+       "Algorithm 1, Smooth, Eq. 12 with Table 5's r_min = -1e-3, actor's mean, on the episodes within the cost limit",
+       [](AgentConfig& c) {
+         c.psi = PsiKind::smooth;
+         c.r_min = -1e-3;
+         c.action_rule = ActionRule::mean;
+         c.safe_episodes_only = true;
+       }},
       // The methods below do not use Q_h to act, but train it beside (Figure 3 plots IQL's): each names
       // its mixing function, so that the preset's default never changes a table row.
       {"iql", "standard reward target, actor's mean",

@@ -288,6 +288,13 @@ TEST_CASE("methods are named bundles of settings, recorded in the configuration"
   CHECK(table5.psi == PsiKind::smooth);
   CHECK(table5.reward_target == RewardTargetMode::safety_aware);
   CHECK(config_from_json(config_to_json(table5)).r_min == -1e-3);
+  AgentConfig safe_episodes;
+  apply_method(safe_episodes, "gdcbf-safe-episodes");
+  CHECK(safe_episodes.safe_episodes_only);
+  CHECK(safe_episodes.r_min == -1e-3);
+  CHECK(safe_episodes.beta == table5.beta);
+  CHECK(safe_episodes.reward_target == RewardTargetMode::safety_aware);
+  CHECK(config_from_json(config_to_json(safe_episodes)).method == "gdcbf-safe-episodes");
   CHECK_THROWS_WITH_AS(apply_method(c, "bc"), doctest::Contains("unknown method 'bc' (gdcbf-maximum"), std::invalid_argument);
 }
 

@@ -6,7 +6,7 @@ out: build/workflow-table1
 archive: experiments/results/runs
 results: experiments/results/table1
 tasks: [DoubleIntegrator, PointGoal, BallCircle, CarCircle, BallRun, CarRun, CheetahVelocity, SwimmerVelocity]
-methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive, gdcbf-smooth-table5]
+methods: [bc-all, bc-safe, iql, extraction-only, gdcbf-maximum, gdcbf-smooth, gdcbf-additive, gdcbf-smooth-table5, gdcbf-safe-episodes]
 seeds: [1, 2, 3]
 corruption: [0]
 episodes: 1000

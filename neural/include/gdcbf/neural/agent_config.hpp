@@ -92,6 +92,7 @@ SafetySignal parse_safety_signal(std::string_view text);
 //   gdcbf-maximum, gdcbf-smooth, gdcbf-additive  Algorithm 1 with Eq. 12 and that mixing function
 //   gdcbf-smooth-table5  Smooth with Table 5's r_min = -1e-3 instead of the dataset's smallest reward,
 //                   the actor's mean acting
+//   gdcbf-safe-episodes  gdcbf-smooth-table5 on the episodes within the cost limit only (BC-Safe's data)
 //   iql             the standard reward target (reward leaks through unsafe transitions), actor's mean
 //   extraction-only the standard target, the safety critic only choosing actions (FISOR-style)
 //   bc-all          behaviour cloning of every episode (AWR with beta 0: all weights 1), actor's mean
