@@ -10,12 +10,14 @@
 namespace {
 
 constexpr std::size_t huge_page = std::size_t{2} << 20;
-constexpr std::size_t large = std::size_t{4} << 20;
+constexpr std::size_t large = std::size_t{1} << 20;
 
-// nullptr when out of memory. A large block starts on a huge-page boundary and fills whole huge pages,
-// and is advised before anything touches it: malloc's own blocks start anywhere, which left up to
-// 511 ordinary 4 KiB pages at each end of every array (14 000 of the 14 450 page faults of loading and
-// solving the csma-like model), at about 18 us each on these machines.
+// nullptr when out of memory. A block of 1 MiB or more starts on a huge-page boundary and fills whole
+// huge pages, and is advised before anything touches it: malloc's own blocks start anywhere, which left
+// up to 511 ordinary 4 KiB pages at each end of every array, and blocks of 1-4 MiB (per-state bytes of
+// a million-state model) were all 4 KiB pages: 13 000 of the 14 450 page faults of loading the
+// csma-like model, at 4-18 us each on these machines against 35 ms for 250 MB on huge pages. The
+// rounding costs at most one huge page per block.
 void* try_allocate(std::size_t size) noexcept {
   if (size < large) return std::malloc(size ? size : 1);
   const std::size_t rounded = (size + huge_page - 1) & ~(huge_page - 1);

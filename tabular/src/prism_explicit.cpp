@@ -162,8 +162,8 @@ class TraPipe {
     stopped_ = true;
     room_.notify_all();
   }
-  // Emptied row buffers go back to the parser: a fresh block for each 16384 rows cost thousands of
-  // page faults (memory the allocator had just returned to the system), a quarter of a load's time.
+  // Emptied row buffers go back to the parser: a fresh block for every block of rows cost thousands
+  // of page faults (memory the allocator had just returned to the system).
   void recycle(std::vector<TraRow>&& rows) {
     rows.clear();
     const std::lock_guard lock(mutex_);
@@ -195,7 +195,7 @@ class TraPipe {
 // The parsing half: every content line of the rows into blocks of TraRow, the checked helpers taking
 // over from the fast path wherever a row is not plain numbers (so that they name the problem).
 void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
-  constexpr std::size_t rows_per_block = 1 << 14;
+  constexpr std::size_t rows_per_block = 1 << 15;  // 1.5 MB: on huge pages (huge_page_new.cpp)
   TraBlock block;
   block.rows = pipe.spare_rows(rows_per_block);
   try {
