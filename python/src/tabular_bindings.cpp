@@ -120,7 +120,7 @@ Model model_from_lists(const py::list& states, double gamma, double cost_scale, 
       const auto get = [&](const char* key, double fallback) {
         return choice.contains(key) ? choice[key].cast<double>() : fallback;
       };
-      const std::string action = choice.contains("action") ? choice["action"].cast<std::string>() : fmt::format("a{}", c);
+      const std::string action = choice.contains("action") ? choice["action"].cast<std::string>() : tabular::unnamed_action(c);
       std::optional<double> h;
       if (choice.contains("h")) h = choice["h"].cast<double>();
       builder.add_choice(action, get("reward", 0.0), get("cost", 0.0), h);
