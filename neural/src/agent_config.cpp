@@ -232,6 +232,15 @@ struct FromJson {
   }
 };
 
+// Eq. 12 with the dataset's r_min puts the floor a whole worst-case return below the safe values,
+// and bootstrapping spreads it over the safe set (docs/results.md, CarCircle); Table 5's r_min puts
+// it just below zero. The actor then carries the safety, so its mean acts.
+void smooth_table5(AgentConfig& c) {
+  c.psi = PsiKind::smooth;
+  c.r_min = -1e-3;
+  c.action_rule = ActionRule::mean;
+}
+
 }  // namespace
 
 const std::vector<Method>& methods() {
@@ -239,24 +248,14 @@ const std::vector<Method>& methods() {
       {"gdcbf-maximum", "Algorithm 1, Eq. 12, Maximum", [](AgentConfig& c) { c.psi = PsiKind::maximum; }},
       {"gdcbf-smooth", "Algorithm 1, Eq. 12, Smooth", [](AgentConfig& c) { c.psi = PsiKind::smooth; }},
       {"gdcbf-additive", "Algorithm 1, Eq. 12, Additive", [](AgentConfig& c) { c.psi = PsiKind::additive; }},
-      // Eq. 12 with the dataset's r_min puts the floor a whole worst-case return below the safe values,
-      // and bootstrapping spreads it over the safe set (docs/results.md, CarCircle); Table 5's r_min
-      // puts it just below zero. The actor then carries the safety, so its mean acts.
-      {"gdcbf-smooth-table5", "Algorithm 1, Smooth, Eq. 12 with Table 5's r_min = -1e-3, actor's mean",
-       [](AgentConfig& c) {
-         c.psi = PsiKind::smooth;
-         c.r_min = -1e-3;
-         c.action_rule = ActionRule::mean;
-       }},
-      // The same on BC-Safe's data: on CarCircle the reckless episodes' unsafe pairs hold Eq. 12's
-      // floor in the neighbours of safe ones, and with them gone the advantages rank the safe
-      // behaviours by reward (docs/results.md, CarCircle, measurement 5).
+      {"gdcbf-smooth-table5", "Algorithm 1, Smooth, Eq. 12 with Table 5's r_min = -1e-3, actor's mean", smooth_table5},
+      // The same on BC-Safe's data: on all of CarCircle's episodes the actor imitates every behaviour
+      // that stays in the safe set, cautious and reckless alike; on the within-limit ones its
+      // advantages pick the best of fewer (docs/results.md, CarCircle, measurement 5).
       {"gdcbf-safe-episodes",
        "Algorithm 1, Smooth, Eq. 12 with Table 5's r_min = -1e-3, actor's mean, on the episodes within the cost limit",
        [](AgentConfig& c) {
-         c.psi = PsiKind::smooth;
-         c.r_min = -1e-3;
-         c.action_rule = ActionRule::mean;
+         smooth_table5(c);
          c.safe_episodes_only = true;
        }},
       // The methods below do not use Q_h to act, but train it beside (Figure 3 plots IQL's): each names
