@@ -2,6 +2,8 @@
 
 #include "huge_pages.hpp"
 
+#include <algorithm>
+#include <thread>
 #include <utility>
 #include <vector>
 
@@ -15,17 +17,46 @@ struct Predecessors {
   std::vector<Index> begin, choice;
 };
 
+// Both passes are scattered increments and writes, a miss each on large models; on two threads each
+// takes one half of the choices, and the first half's entries of a row come before the second's, so
+// every row holds the same choices in the same order as on one thread.
 Predecessors predecessors(const Model& m) {
   const Index n = static_cast<Index>(m.num_states());
+  const Index nc = static_cast<Index>(m.num_choices());
+  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
+  // The first choice of the second half: the one holding the middle transition.
+  const Index split =
+      two_threads ? static_cast<Index>(std::upper_bound(m.transition_begin.begin(), m.transition_begin.end() - 1,
+                                                        static_cast<Index>(m.num_transitions() / 2)) -
+                                       m.transition_begin.begin() - 1)
+                  : nc;
+  // Counts per state of each half, then in place the next free entry of each half in the row.
+  std::vector<Index> first_half(n, 0), second_half(two_threads ? n : 0, 0);
+  const auto count = [&](Index from, Index to, std::vector<Index>& into) {
+    for (Index t = m.first_transition(from); t < m.first_transition(to); ++t) ++into[m.successor[t]];
+  };
   Predecessors p;
   reserve_on_huge_pages(p.choice, m.num_transitions());
-  p.begin.assign(n + 1, 0);
   p.choice.resize(m.num_transitions());
-  for (Index t : m.successor) ++p.begin[t + 1];
-  for (Index s = 0; s < n; ++s) p.begin[s + 1] += p.begin[s];
-  std::vector<Index> next(p.begin.begin(), p.begin.end() - 1);
-  for (Index c = 0; c < m.num_choices(); ++c)
-    for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) p.choice[next[m.successor[t]]++] = c;
+  p.begin.resize(n + 1);
+  const auto scatter = [&](Index from, Index to, std::vector<Index>& next) {
+    for (Index c = from; c < to; ++c)
+      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) p.choice[next[m.successor[t]]++] = c;
+  };
+  std::thread second;
+  if (two_threads) second = std::thread([&] { count(split, nc, second_half); });
+  count(0, split, first_half);
+  if (two_threads) second.join();
+  p.begin[0] = 0;
+  for (Index s = 0; s < n; ++s) {
+    const Index in_second = two_threads ? second_half[s] : 0;
+    p.begin[s + 1] = p.begin[s] + first_half[s] + in_second;
+    if (two_threads) second_half[s] = p.begin[s] + first_half[s];
+    first_half[s] = p.begin[s];
+  }
+  if (two_threads) second = std::thread([&] { scatter(split, nc, second_half); });
+  scatter(0, split, first_half);
+  if (two_threads) second.join();
   return p;
 }
 
@@ -56,35 +87,48 @@ ExactSafeSet compute_exact_safe_set(const Model& m) {
     state[s] = {m.end_choice(s) - m.first_choice(s), never};
     for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) choice[c] = {s, never};
   }
-  std::vector<Index> dead;  // states whose every choice is doomed, in order of their steps (BFS layers)
-  dead.reserve(n);
-  // A state's steps are the round in which its last choice fell; rounds only grow along the queue.
+  // States whose every choice is doomed, with the round in which their last choice fell, in the order
+  // they fell (breadth-first layers: rounds only grow along the queue). The round travels with the
+  // state so that taking a state from the queue reads nothing scattered.
+  struct Doomed {
+    Index state;
+    std::uint32_t steps;
+  };
+  std::vector<Doomed> dead;
+  reserve_on_huge_pages(dead, n);
   const auto doom_choice = [&](Index c, std::uint32_t steps) {
     choice[c].steps = steps;
     StateRecord& owner = state[choice[c].owner];
     if (--owner.safe_choices_left == 0) {
       owner.steps = steps;
-      dead.push_back(choice[c].owner);
+      dead.push_back({choice[c].owner, steps});
     }
   };
   for (Index c = 0; c < nc; ++c)
     if (m.h[c] > 0.0) doom_choice(c, 0);
 
   // Breadth-first over the predecessors of the doomed states. Each step depends on the one before
-  // (the queued state's row, its choices, their owners), so the loop fetches the next links of the
-  // chain for queue entries further ahead; the order of the work, and every result, is unchanged.
+  // (the queued state's row, its choices, their owners), so the loop fetches each link of that chain
+  // for a queue entry further ahead than the link after it (row bounds, row, choices, owners); the
+  // order of the work, and every result, is unchanged.
   const Predecessors pred = predecessors(m);
+  constexpr std::size_t ahead_row_bounds = 32, ahead_row = 24, ahead_choices = 16, ahead_owners = 8;
   for (std::size_t head = 0; head < dead.size(); ++head) {
-    if (head + 12 < dead.size()) __builtin_prefetch(&pred.begin[dead[head + 12]]);
-    if (head + 6 < dead.size()) __builtin_prefetch(&pred.choice[pred.begin[dead[head + 6]]]);
-    if (head + 3 < dead.size())
-      for (Index e = pred.begin[dead[head + 3]]; e < pred.begin[dead[head + 3] + 1]; ++e)
-        __builtin_prefetch(&choice[pred.choice[e]]);
-    const Index s = dead[head];
-    const std::uint32_t next_round = state[s].steps + 1;
+    const std::size_t queued = dead.size();
+    if (head + ahead_row_bounds < queued) __builtin_prefetch(&pred.begin[dead[head + ahead_row_bounds].state]);
+    if (head + ahead_row < queued) __builtin_prefetch(&pred.choice[pred.begin[dead[head + ahead_row].state]]);
+    if (head + ahead_choices < queued) {
+      const Index s = dead[head + ahead_choices].state;
+      for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) __builtin_prefetch(&choice[pred.choice[e]]);
+    }
+    if (head + ahead_owners < queued) {
+      const Index s = dead[head + ahead_owners].state;
+      for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) __builtin_prefetch(&state[choice[pred.choice[e]].owner]);
+    }
+    const auto [s, steps] = dead[head];
     for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) {
       const Index c = pred.choice[e];
-      if (choice[c].steps == never) doom_choice(c, next_round);
+      if (choice[c].steps == never) doom_choice(c, steps + 1);
     }
   }
 

@@ -201,20 +201,29 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
   try {
     std::string_view line;
     while (lines.next_content(line, "#")) {
-      TraRow& row = block.rows.emplace_back();
-      row.line = lines.line_number();
-      row.action = line;
-      const bool plain = take_number(row.action, row.src) && (!nondeterministic || take_number(row.action, row.choice)) &&
-                         take_number(row.action, row.dst) && take_number(row.action, row.probability) &&
-                         std::none_of(row.action.begin(), row.action.end(), is_blank);
-      if (!plain) {
-        row.src = parse_integer<Index>(lines, next_field(line), "the source state");
-        row.choice = nondeterministic ? parse_integer<std::size_t>(lines, next_field(line), "the choice index") : 0;
-        row.dst = parse_integer<Index>(lines, next_field(line), "the successor state");
-        row.probability = parse_real(lines, next_field(line), "the probability");
-        row.action = next_field(line);
+      // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
+      // memory field by field and then copied whole waits on those stores (store forwarding), which
+      // was most of the parser's time.
+      Index src = 0, dst = 0;
+      std::size_t k = 0;
+      double probability = 0.0;
+      std::string_view action;
+      const char* at = line.data();
+      const char* const end = at + line.size();
+      const bool plain = take_number(at, end, src) && (!nondeterministic || take_number(at, end, k)) &&
+                         take_number(at, end, dst) && take_number(at, end, probability) &&
+                         std::none_of(at, end, is_blank);
+      if (plain) {
+        action = std::string_view(at, static_cast<std::size_t>(end - at));
+      } else {
+        src = parse_integer<Index>(lines, next_field(line), "the source state");
+        k = nondeterministic ? parse_integer<std::size_t>(lines, next_field(line), "the choice index") : 0;
+        dst = parse_integer<Index>(lines, next_field(line), "the successor state");
+        probability = parse_real(lines, next_field(line), "the probability");
+        action = next_field(line);
         if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
       }
+      block.rows.push_back(TraRow{src, dst, k, probability, action, lines.line_number()});
       if (block.rows.size() == rows_per_block) {
         if (!pipe.put(std::move(block))) return;
         block = TraBlock{};
@@ -222,8 +231,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
       }
     }
   } catch (...) {
-    block.rows.pop_back();  // the row that failed
-    block.error = std::current_exception();
+    block.error = std::current_exception();  // the rows before the one that failed are in the block
   }
   block.last = true;
   pipe.put(std::move(block));
@@ -246,9 +254,9 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
   Index state = 0;
   std::size_t choice = 0, transitions = 0;
   bool any = false;
-  // The action as the choice's first row gives it; when empty the choice is already named a<k>, so rows
-  // without an action match without formatting that name again.
-  std::string choice_action;
+  // The action as the choice's first row gives it (a view into the file's text); when empty the choice
+  // is already named a<k>, so rows without an action match without formatting that name again.
+  std::string_view choice_action;
 
   // Small files are parsed first and then built, on this thread: no thread for a few rows (the fuzzer
   // reads thousands of them a second).
@@ -294,7 +302,7 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
         choice = k;
         any = true;
         choice_action = action;
-        pending.start(action.empty() ? unnamed_action(k) : choice_action, row.line);
+        pending.start(action.empty() ? unnamed_action(k) : std::string(action), row.line);
       } else if (action != pending.action() &&
                  !(action.empty() && (choice_action.empty() || pending.action() == unnamed_action(k)))) {
         fail(fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending.action()));
@@ -386,9 +394,10 @@ LabelledModel parse_prism_explicit(const PrismTexts& files) {
   if (files.sta) names = read_state_names(*files.sta, path_of(".sta"), n, result.state_variables);
   if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
   result.model = read_transitions(lines, header, names, result.labels, files.tra.size());
+  // The builder has validated the model; only rewards added from files need checking again.
   if (files.srew) add_state_rewards(*files.srew, path_of(".srew"), result.model);
   if (files.trew) add_transition_rewards(*files.trew, path_of(".trew"), result.model);
-  validate(result.model, files.tra_path);
+  if (files.srew || files.trew) validate(result.model, files.tra_path);
   return result;
 }
 

@@ -103,19 +103,17 @@ inline double parse_real(const TextLines& lines, std::string_view field, std::st
 // The fast path for rows of numbers: the next field parsed in place when it is a whole number followed
 // by a blank or the end of the line, and the blanks after it skipped. On false nothing is consumed
 // that matters: the caller parses the line again with the checked helpers above, which name the
-// problem exactly as they always have.
-
+// problem exactly as they always have. The cursor is a pair of pointers, not a string_view: a
+// string_view updated through a reference is stored as two halves and read back whole, which stalls
+// on every field (store forwarding).
 template <class Number>
-bool take_number(std::string_view& rest, Number& value) {
-  const char* begin = rest.data();
-  const char* end = begin + rest.size();
-  const auto [stop, ec] = std::from_chars(begin, end, value);
-  if (ec != std::errc{} || stop == begin || (stop != end && !is_blank(*stop))) return false;
+bool take_number(const char*& at, const char* end, Number& value) {
+  const auto [stop, ec] = std::from_chars(at, end, value);
+  if (ec != std::errc{} || stop == at || (stop != end && !is_blank(*stop))) return false;
   if constexpr (std::is_floating_point_v<Number>)
     if (!std::isfinite(value)) return false;
-  const char* next = stop;
-  while (next != end && is_blank(*next)) ++next;
-  rest = std::string_view(next, static_cast<std::size_t>(end - next));
+  at = stop;
+  while (at != end && is_blank(*at)) ++at;
   return true;
 }
 

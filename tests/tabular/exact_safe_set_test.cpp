@@ -142,6 +142,31 @@ TEST_CASE("the exact safe set equals brute force on random models with up to 16 
   }
 }
 
+// Models of 2^20 transitions and more build their predecessor rows on two threads. What comes out must
+// be the greatest invariant set: every safe choice keeps to safe states (invariance), and every doomed
+// choice has steps that satisfy their recursive definition, which ends at h > 0 (so no invariant set
+// can hold it).
+TEST_CASE("on models large enough for two threads the safe set is invariant and every doomed pair has its steps") {
+  gdcbf::test::Cases cases("exact safe set on large models", 7);
+  for (std::size_t i = 0; i < 2; ++i) {
+    RandomMdpSpec spec;
+    spec.states = 140000;
+    spec.actions = 2;
+    spec.branching = 4;
+    spec.unsafe = i == 0 ? 0.05 : 0.1;  // most states safe, then none (the doom spreads over the whole graph)
+    spec.seed = 7 + i;
+    const Model m = random_mdp(spec);
+    REQUIRE(m.num_transitions() >= (std::size_t(1) << 20));
+    const ExactSafeSet e = compute_exact_safe_set(m);
+    for (Index c = 0; c < m.num_choices(); ++c)
+      if (e.safe_choice[c])
+        for (Index s2 : m.successors(c)) cases.expect(e.safe_state[s2] == 1, i, "safe choice {} reaches doomed state {}", c, s2);
+    cases.expect((i == 0) == (e.num_safe_states > 0) && e.num_safe_states < m.num_states(), i,
+                 "{} of {} states safe: not the case this test is for", e.num_safe_states, m.num_states());
+    check_steps(m, e, cases, i);
+  }
+}
+
 TEST_CASE("a corridor's doomed cells count their steps to the hazard") {
   // c0 c1 c2 c3 H : with slip, "left" may stay put, but never moves right, so all but H are safe.
   const ExactSafeSet e = compute_exact_safe_set(corridor(5, 0.2));
