@@ -199,8 +199,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
   TraBlock block;
   block.rows = pipe.spare_rows(rows_per_block);
   try {
-    std::string_view line;
-    while (lines.next_content(line, "#")) {
+    for (;;) {
       // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
       // memory field by field and then copied whole waits on those stores (store forwarding), which
       // was most of the parser's time.
@@ -208,16 +207,31 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
       std::size_t k = 0;
       double probability = 0.0;
       std::string_view action;
-      const char* at = line.data();
-      const char* const end = at + line.size();
-      const bool plain = take_number(at, end, src) && (!nondeterministic || take_number(at, end, k)) &&
-                         take_number(at, end, dst) && take_number(at, end, probability) &&
-                         std::none_of(at, end, is_blank);
+      // A plain row (numbers, one blank or more between fields, an action or none, then the line's
+      // end) is parsed straight from the text, finding the line's end on the way; anything else (a
+      // comment, a blank line, '\r', surplus fields, a malformed number) goes through the line reader
+      // and the checked helpers below, which name the problem exactly as they always have.
+      const std::string_view text = lines.rest();
+      const char* at = text.data();
+      const char* const text_end = at + text.size();
+      bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
+                   (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
+                   take_field(at, text_end, probability, true);
       if (plain) {
-        action = std::string_view(at, static_cast<std::size_t>(end - at));
-      } else {
+        const char* action_end = at;
+        while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;
+        plain = action_end == text_end || *action_end == '\n';
+        if (plain) {
+          action = std::string_view(at, static_cast<std::size_t>(action_end - at));
+          lines.skip_line(action_end);
+        }
+      }
+      if (!plain) {
+        std::string_view line;
+        if (!lines.next_content(line, "#")) break;
+        k = 0;
         src = parse_integer<Index>(lines, next_field(line), "the source state");
-        k = nondeterministic ? parse_integer<std::size_t>(lines, next_field(line), "the choice index") : 0;
+        if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
         dst = parse_integer<Index>(lines, next_field(line), "the successor state");
         probability = parse_real(lines, next_field(line), "the probability");
         action = next_field(line);

@@ -49,6 +49,15 @@ class TextLines {
     return false;
   }
 
+  // The text from the start of the next line, for a caller that parses a line in place and then
+  // consumes it with skip_line(the line's '\n', or the end of the text).
+  std::string_view rest() const { return rest_; }
+  void skip_line(const char* line_end) {
+    const auto length = static_cast<std::size_t>(line_end - rest_.data());
+    rest_.remove_prefix(std::min(rest_.size(), length + 1));
+    ++line_number_;
+  }
+
   std::size_t line_number() const { return line_number_; }
   const std::string& source() const { return source_; }
   std::string where() const { return line_position(line_number_); }
@@ -100,18 +109,23 @@ inline double parse_real(const TextLines& lines, std::string_view field, std::st
   return value;
 }
 
-// The fast path for rows of numbers: the next field parsed in place when it is a whole number followed
-// by a blank or the end of the line, and the blanks after it skipped. On false nothing is consumed
-// that matters: the caller parses the line again with the checked helpers above, which name the
-// problem exactly as they always have. The cursor is a pair of pointers, not a string_view: a
-// string_view updated through a reference is stored as two halves and read back whole, which stalls
-// on every field (store forwarding).
+// The fast path for rows of numbers, parsed straight from a file's text: the next field when it is a
+// whole number followed by blanks (then `at` moves past them) or, where `may_end_line`, by the line's
+// end (then `at` stops on it). On false the caller parses the line again with the checked helpers
+// above, which name the problem exactly as they always have. The cursor is a pair of pointers, not a
+// string_view: a string_view updated through a reference is stored as two halves and read back
+// whole, which stalls on every field (store forwarding).
 template <class Number>
-bool take_number(const char*& at, const char* end, Number& value) {
+bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
   const auto [stop, ec] = std::from_chars(at, end, value);
-  if (ec != std::errc{} || stop == at || (stop != end && !is_blank(*stop))) return false;
+  if (ec != std::errc{} || stop == at) return false;
   if constexpr (std::is_floating_point_v<Number>)
     if (!std::isfinite(value)) return false;
+  if (stop == end || *stop == '\n') {
+    at = stop;
+    return may_end_line;
+  }
+  if (!is_blank(*stop)) return false;
   at = stop;
   while (at != end && is_blank(*at)) ++at;
   return true;

@@ -390,3 +390,59 @@ TEST_CASE("a large .tra read on two threads gives the same model, and the first 
   // Rows out of order, past the first block of rows the parser hands over.
   CHECK(error_with(late, "0 0 1 0.5 a0") == bad + fmt::format(": line {}: rows must be sorted by state, then choice", late));
 }
+
+// The parser reads plain rows straight from the text and hands every other line to the checked line
+// reader; both must give the same model. Random models, each row laid out at random: blanks or tabs,
+// one or several, leading and trailing; `\r\n` endings; comment and empty lines between rows; choices
+// named on every row, or left unnamed (the reader names choice k a<k>; later rows may then repeat
+// that name or leave it out); probabilities as the writer prints them or with 17 significant digits
+// in exponent form.
+TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
+  const std::uint64_t seed = 20261218;
+  test::Draw draw(seed);
+  test::Cases cases("PRISM rows in random layouts", seed);
+  for (std::size_t i = 0; i < 200; ++i) {
+    RandomMdpSpec spec;
+    spec.states = 1 + Index(draw.index(12));
+    spec.actions = 1 + Index(draw.index(3));
+    spec.branching = 1 + Index(draw.index(std::min<std::size_t>(3, spec.states)));
+    spec.seed = draw.engine()();
+    const Model m = random_mdp(spec);
+    const auto blanks = [&] {
+      std::string b;
+      for (std::size_t n = 1 + draw.index(3) * draw.index(2); n > 0; --n) b += draw.coin() ? ' ' : '\t';
+      return b;
+    };
+    const auto maybe_blanks = [&] { return draw.index(4) == 0 ? blanks() : std::string(); };
+    std::string text = fmt::format("{} {} {}\n", m.num_states(), m.num_choices(), m.num_transitions());
+    std::vector<std::string> expected_action(m.num_choices());
+    for (Index s = 0; s < m.num_states(); ++s)
+      for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+        const Index k = c - m.first_choice(s);
+        const bool named = draw.coin();
+        expected_action[c] = named ? fmt::format("go_{}", m.choice_action[c]) : unnamed_action(k);
+        for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) {
+          if (draw.index(8) == 0) text += draw.coin() ? "# a comment\n" : maybe_blanks() + "\n";
+          const double p = m.probability[t];
+          const std::string probability = draw.coin() ? fmt::format("{}", p) : fmt::format("{:.16e}", p);
+          const bool written = named || (t > m.first_transition(c) && draw.coin());
+          const std::string action = written ? blanks() + expected_action[c] : std::string();
+          text += fmt::format("{}{}{}{}{}{}{}{}{}{}{}", maybe_blanks(), s, blanks(), c - m.first_choice(s), blanks(),
+                              m.successor[t], blanks(), probability, action, maybe_blanks(), draw.index(5) == 0 ? "\r\n" : "\n");
+        }
+      }
+    if (draw.coin()) text.pop_back();  // no newline after the last row
+    LabelledModel read;
+    try {
+      read = parse_prism_explicit(PrismTexts{"r.tra", text, {}, {}, {}, {}});
+    } catch (const InputError& e) {
+      cases.expect(false, i, "refused: {}\n{}", e.what(), text);
+      continue;
+    }
+    const Model& r = read.model;
+    bool same = r.choice_begin == m.choice_begin && r.transition_begin == m.transition_begin &&
+                r.successor == m.successor && r.probability == m.probability;
+    for (Index c = 0; same && c < m.num_choices(); ++c) same = r.action_name(c) == expected_action[c];
+    cases.expect(same, i, "a different model from\n{}", text);
+  }
+}
