@@ -49,9 +49,10 @@ Index ModelBuilder::add_state(std::string name, bool initial) {
   const auto s = num_states();
   if (name.empty()) {  // once per state of a file without names: fmt::format would cost 5x more
     char digits[16] = {'s'};
-    name.assign(digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr);
+    model_.state_names.emplace_back(digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr);
+  } else {
+    model_.state_names.push_back(std::move(name));
   }
-  model_.state_names.push_back(std::move(name));
   model_.initial.push_back(initial ? 1 : 0);
   model_.choice_begin.push_back(model_.choice_begin.back());
   return s;

@@ -8,14 +8,15 @@
 
 #include <cmath>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gdcbf::tabular::detail {
 
 class PendingChoice {
  public:
-  void start(std::string action, std::size_t line) {
-    action_ = std::move(action);
+  void start(std::string_view action, std::size_t line) {
+    action_.assign(action);  // into the buffer the last choice left: no string made per choice
     line_ = line;
     successors_.clear();
     probabilities_.clear();

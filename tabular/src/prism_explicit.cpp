@@ -316,7 +316,8 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
         choice = k;
         any = true;
         choice_action = action;
-        pending.start(action.empty() ? unnamed_action(k) : std::string(action), row.line);
+        if (action.empty()) pending.start(unnamed_action(k), row.line);
+        else pending.start(action, row.line);
       } else if (action != pending.action() &&
                  !(action.empty() && (choice_action.empty() || pending.action() == unnamed_action(k)))) {
         fail(fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending.action()));
