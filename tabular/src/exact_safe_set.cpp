@@ -30,33 +30,38 @@ Predecessors predecessors(const Model& m) {
                                                         static_cast<Index>(m.num_transitions() / 2)) -
                                        m.transition_begin.begin() - 1)
                   : nc;
-  // Counts per state of each half, then in place the next free entry of each half in the row.
-  std::vector<Index> first_half(n, 0), second_half(two_threads ? n : 0, 0);
-  const auto count = [&](Index from, Index to, std::vector<Index>& into) {
-    for (Index t = m.first_transition(from); t < m.first_transition(to); ++t) ++into[m.successor[t]];
-  };
+  // Counts per state of each half, then in place the next free entry of each half in the row. On one
+  // thread the second half is empty.
+  std::vector<Index> first_half(n, 0), second_half(n, 0);
   Predecessors p;
   reserve_on_huge_pages(p.choice, m.num_transitions());
   p.choice.resize(m.num_transitions());
   p.begin.resize(n + 1);
+  const auto count = [&](Index from, Index to, std::vector<Index>& into) {
+    for (Index t = m.first_transition(from); t < m.first_transition(to); ++t) ++into[m.successor[t]];
+  };
   const auto scatter = [&](Index from, Index to, std::vector<Index>& next) {
     for (Index c = from; c < to; ++c)
       for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) p.choice[next[m.successor[t]]++] = c;
   };
-  std::thread second;
-  if (two_threads) second = std::thread([&] { count(split, nc, second_half); });
-  count(0, split, first_half);
-  if (two_threads) second.join();
+  const auto halves = [&](auto&& first, auto&& second) {
+    if (!two_threads) {
+      first();
+      second();
+      return;
+    }
+    std::thread other(second);
+    first();
+    other.join();
+  };
+  halves([&] { count(0, split, first_half); }, [&] { count(split, nc, second_half); });
   p.begin[0] = 0;
   for (Index s = 0; s < n; ++s) {
-    const Index in_second = two_threads ? second_half[s] : 0;
-    p.begin[s + 1] = p.begin[s] + first_half[s] + in_second;
-    if (two_threads) second_half[s] = p.begin[s] + first_half[s];
+    p.begin[s + 1] = p.begin[s] + first_half[s] + second_half[s];
+    second_half[s] = p.begin[s] + first_half[s];
     first_half[s] = p.begin[s];
   }
-  if (two_threads) second = std::thread([&] { scatter(split, nc, second_half); });
-  scatter(0, split, first_half);
-  if (two_threads) second.join();
+  halves([&] { scatter(0, split, first_half); }, [&] { scatter(split, nc, second_half); });
   return p;
 }
 
