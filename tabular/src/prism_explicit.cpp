@@ -214,9 +214,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
       return true;
     }
     value = last_probability;
-    at = field_end;
-    while (at != end && is_blank(*at)) ++at;
-    return true;
+    return end_field(at, field_end, end, true);
   };
   try {
     for (;;) {
@@ -288,9 +286,9 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
   Index state = 0;
   std::size_t choice = 0, transitions = 0;
   bool any = false;
-  // The action as the choice's first row gives it (a view into the file's text); when empty the choice
-  // is already named a<k>, so rows without an action match without formatting that name again.
-  std::string_view choice_action;
+  // Whether the choice's first row left its action out: the choice is then named a<k>, and later rows
+  // without an action match without formatting that name again.
+  bool choice_unnamed = false;
 
   // Small files are parsed first and then built, on this thread: no thread for a few rows (the fuzzer
   // reads thousands of them a second).
@@ -335,11 +333,11 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
         }
         choice = k;
         any = true;
-        choice_action = action;
+        choice_unnamed = action.empty();
         if (action.empty()) pending.start(unnamed_action(k), row.line);
         else pending.start(action, row.line);
       } else if (action != pending.action() &&
-                 !(action.empty() && (choice_action.empty() || pending.action() == unnamed_action(k)))) {
+                 !(action.empty() && (choice_unnamed || pending.action() == unnamed_action(k)))) {
         fail(fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending.action()));
       }
       pending.add(path, row.line, row.dst, n, row.probability);

@@ -115,12 +115,10 @@ inline double parse_real(const TextLines& lines, std::string_view field, std::st
 // above, which name the problem exactly as they always have. The cursor is a pair of pointers, not a
 // string_view: a string_view updated through a reference is stored as two halves and read back
 // whole, which stalls on every field (store forwarding).
-template <class Number>
-bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
-  const auto [stop, ec] = std::from_chars(at, end, value);
-  if (ec != std::errc{} || stop == at) return false;
-  if constexpr (std::is_floating_point_v<Number>)
-    if (!std::isfinite(value)) return false;
+//
+// end_field takes over once a field's text [at, stop) is known: it checks what follows and moves the
+// cursor as described, for take_field and for callers that know a field's value without converting it.
+inline bool end_field(const char*& at, const char* stop, const char* end, bool may_end_line) {
   if (stop == end || *stop == '\n') {
     at = stop;
     return may_end_line;
@@ -129,6 +127,15 @@ bool take_field(const char*& at, const char* end, Number& value, bool may_end_li
   at = stop;
   while (at != end && is_blank(*at)) ++at;
   return true;
+}
+
+template <class Number>
+bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
+  const auto [stop, ec] = std::from_chars(at, end, value);
+  if (ec != std::errc{} || stop == at) return false;
+  if constexpr (std::is_floating_point_v<Number>)
+    if (!std::isfinite(value)) return false;
+  return end_field(at, stop, end, may_end_line);
 }
 
 // PRISM and Storm print probabilities rounded (PRISM checks sums to 1e-6 itself); a choice whose
