@@ -3,6 +3,7 @@
 #include "gdcbf/core/indicator.hpp"
 #include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/tabular/input_error.hpp"
+#include "text_lines.hpp"
 
 #include <fmt/format.h>
 
@@ -61,7 +62,7 @@ Index ModelBuilder::add_state(std::string name, bool initial) {
 Index ModelBuilder::add_choice(std::string_view action, double reward, double cost, std::optional<double> h) {
   if (model_.initial.empty()) throw std::logic_error("ModelBuilder: add_state before add_choice");
   // Readers add one choice per row group, nearly always with the action of the one before.
-  if (model_.choice_action.empty() || action != model_.action_names[model_.choice_action.back()]) {
+  if (model_.choice_action.empty() || !same_text(action, model_.action_names[model_.choice_action.back()])) {
     auto [it, inserted] = action_index_.try_emplace(std::string(action), static_cast<Index>(model_.action_names.size()));
     if (inserted) model_.action_names.emplace_back(action);
     model_.choice_action.push_back(it->second);

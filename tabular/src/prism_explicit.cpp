@@ -134,6 +134,8 @@ struct TraRow {
 struct TraBlock {
   std::vector<TraRow> rows;
   std::exception_ptr error;
+  std::size_t error_line = 0;  // the line `error` names
+  std::size_t end_line = 0;    // in the last block, the last line of the text parsed
   bool last = false;
 };
 
@@ -207,7 +209,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
     const char* field_end = at;
     while (field_end != end && !is_blank(*field_end) && *field_end != '\n') ++field_end;
     const std::string_view text(at, static_cast<std::size_t>(field_end - at));
-    if (text.empty() || text != last_probability_text) {
+    if (text.empty() || !same_text(text, last_probability_text)) {
       if (!take_field(at, end, value, true)) return false;
       last_probability_text = text;
       last_probability = value;
@@ -264,14 +266,24 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
     }
   } catch (...) {
     block.error = std::current_exception();  // the rows before the one that failed are in the block
+    block.error_line = lines.line_number();
   }
+  block.end_line = lines.line_number();
   block.last = true;
   pipe.put(std::move(block));
 }
 
-// The rows of a .tra whose header `lines` has already read. Parsing the rows and building the model
-// each take about half of a load, so on large files they run side by side on two threads (1.4x on the
-// 66 MB benchmark model, bench/io_bench.cpp); the result, and the error of a bad file, are those of one pass.
+// Where the second parsing thread starts: the line after the middle of `rows`, or nothing if there is
+// none.
+std::size_t second_half_start(std::string_view rows) {
+  const std::size_t newline = rows.find('\n', rows.size() / 2);
+  return newline == std::string_view::npos || newline + 1 == rows.size() ? std::string_view::npos : newline + 1;
+}
+
+// The rows of a .tra whose header `lines` has already read. Parsing the rows takes about twice as
+// long as building the model from them, so on large files two threads parse (one the first half of
+// the rows, one the second, holding its rows until the builder reaches them) while this one builds;
+// the result, and the error of a bad file, are those of one pass (bench/io_bench.cpp measures it).
 Model read_transitions(TextLines& lines, const TraHeader& header, const std::vector<std::string>& names,
                        const StateLabels& labels, std::size_t text_bytes) {
   const std::string& path = lines.source();
@@ -292,12 +304,20 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
 
   // Small files are parsed first and then built, on this thread: no thread for a few rows (the fuzzer
   // reads thousands of them a second).
-  const bool two_threads = text_bytes >= (std::size_t(1) << 20);
-  TraPipe pipe(two_threads ? 4 : std::numeric_limits<std::size_t>::max());
-  std::thread parser;
-  if (two_threads) parser = std::thread([&] { parse_tra_rows(lines, header.nondeterministic, pipe); });
-  else parse_tra_rows(lines, header.nondeterministic, pipe);
-  // Whatever ends the building (an error included), the parser is told to stop and is waited for.
+  const bool threads = text_bytes >= (std::size_t(1) << 20);
+  const std::string_view rows = lines.rest();
+  const std::size_t split = threads && std::thread::hardware_concurrency() >= 2 ? second_half_start(rows) : std::string_view::npos;
+  const bool two_parsers = split != std::string_view::npos;
+  // The second half's line numbers count from its own start until the first half's end is known.
+  TextLines first_half(rows.substr(0, two_parsers ? split : rows.size()), path, lines.line_number());
+  TextLines second_half(two_parsers ? rows.substr(split) : std::string_view{}, path);
+  TraPipe first(threads ? 4 : std::numeric_limits<std::size_t>::max());
+  TraPipe second(std::numeric_limits<std::size_t>::max());
+  std::thread first_parser, second_parser;
+  if (two_parsers) second_parser = std::thread([&] { parse_tra_rows(second_half, header.nondeterministic, second); });
+  if (threads) first_parser = std::thread([&] { parse_tra_rows(first_half, header.nondeterministic, first); });
+  else parse_tra_rows(first_half, header.nondeterministic, first);
+  // Whatever ends the building (an error included), the parsers are told to stop and are waited for.
   struct Join {
     TraPipe& pipe;
     std::thread& thread;
@@ -305,13 +325,16 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
       pipe.stop();
       if (thread.joinable()) thread.join();
     }
-  } join{pipe, parser};
+  } join_first{first, first_parser}, join_second{second, second_parser};
 
+  TraPipe* source = &first;
+  std::size_t line_offset = 0;  // added to the line numbers of the rows from `source`
   for (bool last = false; !last;) {
-    TraBlock block = pipe.take();
+    TraBlock block = source->take();
     last = block.last;
     for (const TraRow& row : block.rows) {
-      const auto fail = [&](std::string problem) { throw InputError(path, line_position(row.line), std::move(problem)); };
+      const std::size_t line = row.line + line_offset;
+      const auto fail = [&](std::string problem) { throw InputError(path, line_position(line), std::move(problem)); };
       const Index src = row.src;
       const std::size_t k = row.choice;
       const std::string_view action = row.action;
@@ -334,17 +357,29 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
         choice = k;
         any = true;
         choice_unnamed = action.empty();
-        if (action.empty()) pending.start(unnamed_action(k), row.line);
-        else pending.start(action, row.line);
-      } else if (action != pending.action() &&
+        if (action.empty()) pending.start(unnamed_action(k), line);
+        else pending.start(action, line);
+      } else if (!same_text(action, pending.action()) &&
                  !(action.empty() && (choice_unnamed || pending.action() == unnamed_action(k)))) {
         fail(fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending.action()));
       }
-      pending.add(path, row.line, row.dst, n, row.probability);
+      pending.add(path, line, row.dst, n, row.probability);
       ++transitions;
     }
-    if (block.error) std::rethrow_exception(block.error);
-    pipe.recycle(std::move(block.rows));
+    if (block.error) {
+      if (source == &first) std::rethrow_exception(block.error);
+      try {
+        std::rethrow_exception(block.error);
+      } catch (const InputError& e) {  // the second half's parser named its own line number
+        throw InputError(e.source(), line_position(block.error_line + line_offset), e.problem());
+      }
+    }
+    source->recycle(std::move(block.rows));  // the second parser may still be making blocks
+    if (last && source == &first && two_parsers) {
+      source = &second;
+      line_offset = block.end_line;
+      last = false;
+    }
   }
   pending.close(builder, path);
   if (builder.num_states() != n)

@@ -29,9 +29,20 @@ inline std::string line_position(std::size_t line) { return fmt::format("line {}
 
 inline bool is_blank(char c) { return c == ' ' || c == '\t'; }
 
+// Equality of two short texts (actions, probabilities) compared once a row: a byte loop, because the
+// call to memcmp that `==` makes cost more than the comparison of the few bytes (7 % of a .tra load).
+inline bool same_text(std::string_view a, std::string_view b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i)
+    if (a[i] != b[i]) return false;
+  return true;
+}
+
 class TextLines {
  public:
-  TextLines(std::string_view text, std::string source) : rest_(text), source_(std::move(source)) {}
+  // `lines_before`: the lines of the file before `text` (its first line is line lines_before + 1).
+  TextLines(std::string_view text, std::string source, std::size_t lines_before = 0)
+      : rest_(text), source_(std::move(source)), line_number_(lines_before) {}
 
   // The next line (trimmed), or false at the end of the text.
   bool next(std::string_view& line) {

@@ -339,7 +339,7 @@ TEST_CASE("the PRISM, DRN and gdcbf-mdp/1 writers give byte for byte the committ
 
 // Files of 1 MiB and more are parsed on one thread and built on another (prism_explicit.cpp): the model
 // and the first error in file order must be those of the single pass that small files get.
-TEST_CASE("a large .tra read on two threads gives the same model, and the first error in file order") {
+TEST_CASE("a large .tra read on three threads gives the same model, and the first error in file order") {
   const Model original = gdcbf::test::large_random_model(2, 11);
   Scratch dir;
   StateLabels labels;
@@ -389,6 +389,36 @@ TEST_CASE("a large .tra read on two threads gives the same model, and the first 
         bad + fmt::format(": line {}: expected the successor state (a non-negative integer), got 'x'", early));
   // Rows out of order, past the first block of rows the parser hands over.
   CHECK(error_with(late, "0 0 1 0.5 a0") == bad + fmt::format(": line {}: rows must be sorted by state, then choice", late));
+
+  // Two threads parse, one from the line after the middle of the rows' text (whose line numbers are
+  // known only once the first half is parsed): errors on the lines around that seam, found by
+  // either parser or by the builder, name their own lines.
+  std::size_t middle = 0;  // the line holding the middle byte of the rows' text
+  {
+    const std::size_t header_bytes = rows[0].size() + 1;
+    const std::size_t middle_byte = header_bytes + (fs::file_size(dir.path("big.tra")) - header_bytes) / 2;
+    for (std::size_t bytes = 0; bytes <= middle_byte; ++middle) bytes += rows[middle].size() + 1;
+  }
+  for (std::size_t at = middle - 3; at <= middle + 3; ++at) {
+    CAPTURE(at);
+    CHECK(error_with(at, "1 0 x 0.5") == bad + fmt::format(": line {}: expected the successor state (a non-negative integer), got 'x'", at));
+    CHECK(error_with(at, row_with(at, "", "1.5")) == bad + fmt::format(": line {}: probability 1.5 is not in (0, 1]", at));
+    CHECK(error_with(at, "0 0 1 0.5 a0") == bad + fmt::format(": line {}: rows must be sorted by state, then choice", at));
+  }
+  // Comments and empty lines in the second half shift the lines after them, there as everywhere.
+  {
+    std::vector<std::string> edited(rows.begin(), rows.begin() + long(middle + 5));
+    edited.insert(edited.end(), {"# a comment", "", "  "});
+    edited.insert(edited.end(), rows.begin() + long(middle + 5), rows.end());
+    std::ofstream(dir.path("commented.tra")) << fmt::format("{}\n", fmt::join(edited, "\n"));
+    const Model commented = read_prism_explicit(dir.path("commented.tra")).model;
+    CHECK(commented.successor == original.successor);
+    CHECK(commented.probability == original.probability);
+    edited[late + 3 - 1] = "1 0 x 0.5";
+    std::ofstream(dir.path("commented.tra")) << fmt::format("{}\n", fmt::join(edited, "\n"));
+    CHECK(test::input_error_of([&] { read_prism_explicit(dir.path("commented.tra")); }) ==
+          dir.path("commented.tra") + fmt::format(": line {}: expected the successor state (a non-negative integer), got 'x'", late + 3));
+  }
 }
 
 // The parser reads plain rows straight from the text and hands every other line to the checked line
