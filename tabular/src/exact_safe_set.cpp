@@ -3,6 +3,8 @@
 #include "huge_pages.hpp"
 
 #include <algorithm>
+#include <cstdint>
+#include <limits>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -10,39 +12,62 @@
 namespace gdcbf::tabular {
 namespace {
 
-// The predecessor relation in compressed rows: the choices that have state s as a successor are
-// choice[begin[s] .. begin[s+1]), in model order. Built by counting (two passes over the transitions).
-// Raw arrays rather than a Boost.Graph CSR, because the search below prefetches from them by address.
-struct Predecessors {
-  std::vector<Index> begin, choice;
+// What the search touches for a state and for its choices lies side by side, in 8-byte slots: state
+// s takes two slots from 2s + first_choice(s) (its count of safe choices and its steps, then the
+// bounds of its predecessor row), its k-th choice the slot k + 2 after them (its distance back to
+// the state's first slot, and its steps), so choice c of state s is at c + 2s + 2. On models whose
+// successors are scattered every touch is a miss, and the search is the misses: a doomed state then
+// costs one for its predecessor row and about one for each predecessor (its owner's slots are nearly
+// always in the same cache line), where separate arrays for choices, states and row bounds cost one
+// more for the row's bounds and one more for each predecessor's owner.
+struct Slot {
+  // A state's first slot: its choices still safe, its steps. Its second: its row's begin and end.
+  // A choice's slot: its distance back to its state's first slot, its steps.
+  Index a, b;
 };
 
-// Both passes are scattered increments and writes, a miss each on large models; on two threads each
-// takes one half of the choices, and the first half's entries of a row come before the second's, so
-// every row holds the same choices in the same order as on one thread.
-Predecessors predecessors(const Model& m) {
+template <class Position>
+Position state_slot(const Model& m, Index s) {
+  return Position(m.first_choice(s)) + 2 * Position(s);
+}
+template <class Position>
+Position choice_slot(Index c, Index s) {
+  return Position(c) + 2 * Position(s) + 2;
+}
+
+// The predecessor rows: the slots of the choices that have state s as a successor, in model order,
+// entry[row_begin .. row_end), the bounds handed to `each_state(s, row_begin, row_end)` in state order
+// before any row is filled. Built by counting (two passes over the transitions). Both passes are
+// scattered increments and writes, a miss each on large models; on two threads each takes one half of
+// the states, and the first half's entries of a row come before the second's, so every row holds the
+// same entries in the same order as on one thread.
+template <class Position, class EachState>
+std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
   const Index n = static_cast<Index>(m.num_states());
-  const Index nc = static_cast<Index>(m.num_choices());
   const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
-  // The first choice of the second half: the one holding the middle transition.
-  const Index split =
-      two_threads ? static_cast<Index>(std::upper_bound(m.transition_begin.begin(), m.transition_begin.end() - 1,
-                                                        static_cast<Index>(m.num_transitions() / 2)) -
-                                       m.transition_begin.begin() - 1)
-                  : nc;
+  // The first state of the second half: the one whose choices hold the middle transition.
+  Index split = n;
+  if (two_threads) {
+    const auto& tb = m.transition_begin;
+    const auto& cb = m.choice_begin;
+    const Index middle_choice = static_cast<Index>(
+        std::upper_bound(tb.begin(), tb.end() - 1, static_cast<Index>(m.num_transitions() / 2)) - tb.begin() - 1);
+    split = static_cast<Index>(std::upper_bound(cb.begin(), cb.end() - 1, middle_choice) - cb.begin() - 1);
+  }
   // Counts per state of each half, then in place the next free entry of each half in the row. On one
   // thread the second half is empty.
   std::vector<Index> first_half(n, 0), second_half(n, 0);
-  Predecessors p;
-  reserve_on_huge_pages(p.choice, m.num_transitions());
-  p.choice.resize(m.num_transitions());
-  p.begin.resize(n + 1);
+  std::vector<Position> entry;
+  reserve_on_huge_pages(entry, m.num_transitions());
+  entry.resize(m.num_transitions());
   const auto count = [&](Index from, Index to, std::vector<Index>& into) {
-    for (Index t = m.first_transition(from); t < m.first_transition(to); ++t) ++into[m.successor[t]];
+    for (Index t = m.first_transition(m.first_choice(from)); t < m.first_transition(m.first_choice(to)); ++t) ++into[m.successor[t]];
   };
   const auto scatter = [&](Index from, Index to, std::vector<Index>& next) {
-    for (Index c = from; c < to; ++c)
-      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) p.choice[next[m.successor[t]]++] = c;
+    for (Index s = from; s < to; ++s)
+      for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
+        for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
+          entry[next[m.successor[t]]++] = choice_slot<Position>(c, s);
   };
   const auto halves = [&](auto&& first, auto&& second) {
     if (!two_threads) {
@@ -54,87 +79,69 @@ Predecessors predecessors(const Model& m) {
     first();
     other.join();
   };
-  halves([&] { count(0, split, first_half); }, [&] { count(split, nc, second_half); });
-  p.begin[0] = 0;
+  halves([&] { count(0, split, first_half); }, [&] { count(split, n, second_half); });
+  Index begin = 0;
   for (Index s = 0; s < n; ++s) {
-    p.begin[s + 1] = p.begin[s] + first_half[s] + second_half[s];
-    second_half[s] = p.begin[s] + first_half[s];
-    first_half[s] = p.begin[s];
+    const Index end = begin + first_half[s] + second_half[s];
+    each_state(s, begin, end);
+    second_half[s] = begin + first_half[s];
+    first_half[s] = begin;
+    begin = end;
   }
-  halves([&] { scatter(0, split, first_half); }, [&] { scatter(split, nc, second_half); });
-  return p;
+  halves([&] { scatter(0, split, first_half); }, [&] { scatter(split, n, second_half); });
+  return entry;
 }
 
-}  // namespace
-
-ExactSafeSet compute_exact_safe_set(const Model& m) {
+template <class Position>
+ExactSafeSet search(const Model& m) {
   const Index n = static_cast<Index>(m.num_states());
   const Index nc = static_cast<Index>(m.num_choices());
   constexpr std::uint32_t never = ExactSafeSet::never;
-  // Everything the search touches for one choice, or one state, shares a cache line: on models whose
-  // successors are scattered each touch is a miss, and the search is the misses (3 per edge instead
-  // of 7 with one array per field: 2.4x on the benchmark's random model of 1.46e6 states).
-  struct ChoiceRecord {
-    Index owner;
-    std::uint32_t steps;  // `never` while the choice is safe
-  };
-  struct StateRecord {
-    Index safe_choices_left;
-    std::uint32_t steps;
-  };
-  std::vector<ChoiceRecord> choice;
-  std::vector<StateRecord> state;
-  reserve_on_huge_pages(choice, nc);
-  reserve_on_huge_pages(state, n);
-  choice.resize(nc);
-  state.resize(n);
-  for (Index s = 0; s < n; ++s) {
-    state[s] = {m.end_choice(s) - m.first_choice(s), never};
-    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) choice[c] = {s, never};
-  }
-  // States whose every choice is doomed, with the round in which their last choice fell, in the order
-  // they fell (breadth-first layers: rounds only grow along the queue). The round travels with the
-  // state so that taking a state from the queue reads nothing scattered.
+  std::vector<Slot> slot;
+  reserve_on_huge_pages(slot, 2 * std::size_t(n) + nc);
+  slot.resize(2 * std::size_t(n) + nc);
+  // States whose every choice is doomed, in the order they fell (breadth-first layers: rounds only grow
+  // along the queue), each with its predecessor row and the round in which its last choice fell: taking
+  // a state from the queue reads nothing scattered.
   struct Doomed {
-    Index state;
+    Index row_begin, row_end;
     std::uint32_t steps;
   };
   std::vector<Doomed> dead;
   reserve_on_huge_pages(dead, n);
-  const auto doom_choice = [&](Index c, std::uint32_t steps) {
-    choice[c].steps = steps;
-    StateRecord& owner = state[choice[c].owner];
-    if (--owner.safe_choices_left == 0) {
-      owner.steps = steps;
-      dead.push_back({choice[c].owner, steps});
+  const auto doom_choice = [&](Position choice, std::uint32_t steps) {
+    slot[choice].b = steps;
+    const Position state = choice - slot[choice].a;
+    if (--slot[state].a == 0) {
+      slot[state].b = steps;
+      dead.push_back({slot[state + 1].a, slot[state + 1].b, steps});
     }
   };
-  for (Index c = 0; c < nc; ++c)
-    if (m.h[c] > 0.0) doom_choice(c, 0);
+  // Each state's slots are filled, and its choices with h > 0 doomed, as its row's bounds are known:
+  // one pass over the slots in order (a state doomed from the start queues its row's bounds).
+  const std::vector<Position> entry = predecessor_rows<Position>(m, [&](Index s, Index row_begin, Index row_end) {
+    const Position first = state_slot<Position>(m, s);
+    slot[first] = {m.end_choice(s) - m.first_choice(s), never};
+    slot[first + 1] = {row_begin, row_end};
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) slot[choice_slot<Position>(c, s)] = {c - m.first_choice(s) + 2, never};
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
+      if (m.h[c] > 0.0) doom_choice(choice_slot<Position>(c, s), 0);
+  });
 
   // Breadth-first over the predecessors of the doomed states. Each step depends on the one before
-  // (the queued state's row, its choices, their owners), so the loop fetches each link of that chain
-  // for a queue entry further ahead than the link after it (row bounds, row, choices, owners); the
-  // order of the work, and every result, is unchanged.
-  const Predecessors pred = predecessors(m);
-  constexpr std::size_t ahead_row_bounds = 32, ahead_row = 24, ahead_choices = 16, ahead_owners = 8;
+  // (the queued state's row, then its entries' slots), so the loop fetches the row for a queue entry
+  // further ahead than the slots; the order of the work, and every result, is unchanged.
+  constexpr std::size_t ahead_row = 24, ahead_slots = 12;
   for (std::size_t head = 0; head < dead.size(); ++head) {
     const std::size_t queued = dead.size();
-    if (head + ahead_row_bounds < queued) __builtin_prefetch(&pred.begin[dead[head + ahead_row_bounds].state]);
-    if (head + ahead_row < queued) __builtin_prefetch(&pred.choice[pred.begin[dead[head + ahead_row].state]]);
-    if (head + ahead_choices < queued) {
-      const Index s = dead[head + ahead_choices].state;
-      for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) __builtin_prefetch(&choice[pred.choice[e]]);
+    if (head + ahead_row < queued) __builtin_prefetch(&entry[dead[head + ahead_row].row_begin]);
+    if (head + ahead_slots < queued) {
+      const Doomed& later = dead[head + ahead_slots];
+      for (Index e = later.row_begin; e < later.row_end; ++e) __builtin_prefetch(&slot[entry[e]]);
     }
-    if (head + ahead_owners < queued) {
-      const Index s = dead[head + ahead_owners].state;
-      for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) __builtin_prefetch(&state[choice[pred.choice[e]].owner]);
-    }
-    const auto [s, steps] = dead[head];
-    for (Index e = pred.begin[s]; e < pred.begin[s + 1]; ++e) {
-      const Index c = pred.choice[e];
-      if (choice[c].steps == never) doom_choice(c, steps + 1);
-    }
+    const auto [row_begin, row_end, steps] = dead[head];
+    for (Index e = row_begin; e < row_end; ++e)
+      if (slot[entry[e]].b == never) doom_choice(entry[e], steps + 1);
   }
 
   ExactSafeSet r;
@@ -144,17 +151,27 @@ ExactSafeSet compute_exact_safe_set(const Model& m) {
   r.choice_steps.resize(nc);
   r.safe_state.resize(n);
   r.state_steps.resize(n);
-  for (Index c = 0; c < nc; ++c) {
-    r.choice_steps[c] = choice[c].steps;
-    r.safe_choice[c] = choice[c].steps == never;
-    r.num_safe_choices += r.safe_choice[c];
-  }
   for (Index s = 0; s < n; ++s) {
-    r.state_steps[s] = state[s].steps;
-    r.safe_state[s] = state[s].steps == never;
+    r.state_steps[s] = slot[state_slot<Position>(m, s)].b;
+    r.safe_state[s] = r.state_steps[s] == never;
     r.num_safe_states += r.safe_state[s];
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+      r.choice_steps[c] = slot[choice_slot<Position>(c, s)].b;
+      r.safe_choice[c] = r.choice_steps[c] == never;
+      r.num_safe_choices += r.safe_choice[c];
+    }
   }
   return r;
 }
+
+}  // namespace
+
+ExactSafeSet compute_exact_safe_set(const Model& m) {
+  // 4-byte slot numbers while they fit (every model up to about 1.4e9 states), 8-byte beyond.
+  const std::size_t slots = 2 * m.num_states() + m.num_choices();
+  return slots <= std::numeric_limits<std::uint32_t>::max() ? search<std::uint32_t>(m) : search<std::uint64_t>(m);
+}
+
+ExactSafeSet detail::compute_exact_safe_set_wide(const Model& m) { return search<std::uint64_t>(m); }
 
 }  // namespace gdcbf::tabular

@@ -17,6 +17,11 @@ using namespace gdcbf::tabular;
 
 namespace {
 
+bool same_result(const ExactSafeSet& a, const ExactSafeSet& b) {
+  return a.safe_choice == b.safe_choice && a.safe_state == b.safe_state && a.choice_steps == b.choice_steps &&
+         a.state_steps == b.state_steps && a.num_safe_choices == b.num_safe_choices && a.num_safe_states == b.num_safe_states;
+}
+
 // The union of all forward-invariant subsets of {c : h(c) <= 0}, by enumerating every subset.
 std::vector<std::uint8_t> brute_force_safe_choices(const Model& m) {
   const Index nc = static_cast<Index>(m.num_choices());
@@ -109,6 +114,8 @@ TEST_CASE("the exact safe set equals brute force on every MDP with up to 3 state
         cases.expect(std::equal(expected.begin(), expected.end(), e.safe_choice.begin()), models,
                      "n={} actions mask {} differs from brute force", n, action_mask);
         check_steps(m, e, cases, models);
+        if (models % 16 == 0)  // states with one choice and with two, side by side in the slots
+          cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), models, "8-byte slots differ (n={})", n);
         ++models;
         std::size_t i = 0;
         while (i < choices && ++codes[i] == small.options_per_choice()) codes[i++] = 0;
@@ -139,6 +146,7 @@ TEST_CASE("the exact safe set equals brute force on random models with up to 16 
     cases.expect(std::equal(expected.begin(), expected.end(), e.safe_choice.begin()), i, "random model differs (seed {})",
                  spec.seed);
     check_steps(m, e, cases, i);
+    cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), i, "8-byte slots differ (seed {})", spec.seed);
   }
 }
 
@@ -164,6 +172,7 @@ TEST_CASE("on models large enough for two threads the safe set is invariant and 
     cases.expect((i == 0) == (e.num_safe_states > 0) && e.num_safe_states < m.num_states(), i,
                  "{} of {} states safe: not the case this test is for", e.num_safe_states, m.num_states());
     check_steps(m, e, cases, i);
+    cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), i, "8-byte slots differ");
   }
 }
 

@@ -26,4 +26,10 @@ struct ExactSafeSet {
 
 ExactSafeSet compute_exact_safe_set(const Model& model);
 
+namespace detail {
+// The same computation with 8-byte slot numbers, which compute_exact_safe_set switches to only beyond
+// 2^32 slots (2 per state and 1 per choice: about 1.4e9 states); here so that tests run it on small models.
+ExactSafeSet compute_exact_safe_set_wide(const Model& model);
+}  // namespace detail
+
 }  // namespace gdcbf::tabular
