@@ -6,6 +6,7 @@
 // of the states labelled unsafe; about 66 MB of PRISM rows) with its successors drawn uniformly at random
 // (no locality: the worst case for the exact safe set) and renumbered breadth-first (the locality of an
 // explorer's state order); the 1000 x 1000 gridworld for the solution writer (1e6 states, 4e6 choices).
+#include "gdcbf/tabular/dataset_restriction.hpp"
 #include "gdcbf/tabular/drn.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/file_io.hpp"
@@ -152,6 +153,44 @@ void BM_load_mdp_json(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * fs::file_size(path)));
 }
 
+// `--dataset` triples: one `state action successor` line for every transition of the random csma-like
+// model, its states by their default names s<i> (read as indices), and the same for the model with
+// other names, `(i)`, which go through the name map.
+const Model& dataset_model(bool other_names) {
+  static const Model plain = [] {
+    LabelledModel loaded = read_prism_explicit(prism_files(false));
+    return loaded.model;
+  }();
+  static const Model renamed = [] {
+    Model m = plain;
+    for (Index s = 0; s < m.num_states(); ++s) m.state_names[s] = fmt::format("({})", s);
+    return m;
+  }();
+  return other_names ? renamed : plain;
+}
+std::string dataset_file(bool other_names) {
+  const std::string path = (bench_dir() / (other_names ? "triples-named.txt" : "triples.txt")).string();
+  if (!fs::exists(path)) {
+    const Model& m = dataset_model(other_names);
+    write_file_atomically(path, [&](std::ostream& out) {
+      for (Index s = 0; s < m.num_states(); ++s)
+        for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
+          for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
+            out << m.state_names[s] << ' ' << m.action_name(c) << ' ' << m.state_names[m.successor[t]] << '\n';
+    });
+  }
+  return path;
+}
+void load_dataset(benchmark::State& state, bool other_names) {
+  const Model& m = dataset_model(other_names);
+  const std::string path = dataset_file(other_names);
+  for (auto _ : state) benchmark::DoNotOptimize(read_transition_samples(m, path).data());
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * fs::file_size(path)));
+}
+void BM_raw_read_dataset(benchmark::State& state) { raw_read(state, dataset_file(false)); }
+void BM_load_dataset(benchmark::State& state) { load_dataset(state, false); }
+void BM_load_dataset_named(benchmark::State& state) { load_dataset(state, true); }
+
 // Writers: the gdcbf-solution/1 JSON of the 1e6-state grid and the PRISM rows of the csma-like model,
 // against one atomic write of as many bytes.
 const Model& grid_model() {
@@ -246,6 +285,9 @@ BENCHMARK(BM_raw_read_drn)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_load_drn)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_raw_read_mdp_json)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_load_mdp_json)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_raw_read_dataset)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_load_dataset)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_load_dataset_named)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_raw_write_solution_size)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_write_solution)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_format_solution)->UseRealTime()->Unit(benchmark::kMillisecond);

@@ -1,13 +1,15 @@
 #include "gdcbf/tabular/dataset_restriction.hpp"
 
 #include "gdcbf/tabular/file_io.hpp"
+#include "name_index.hpp"
 #include "text_lines.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <charconv>
 #include <limits>
-#include <unordered_map>
+#include <optional>
 
 namespace gdcbf::tabular {
 namespace {
@@ -16,6 +18,50 @@ bool all_digits(std::string_view s) {
   return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return c >= '0' && c <= '9'; });
 }
 
+// A triple's state field: the state of that name (the first, should names repeat), else the state of
+// that index. Most models' states have the names readers give unnamed states, s<i>, and then a name is
+// its index: no lookup. Otherwise names go through the name index, built at the first field that needs
+// it (a digits-only field needs none unless some state's name is digits-only). On a model of 1.46e6
+// states, building and probing a std::unordered_map was 8 s of a 9 s read of a 51 MB dataset.
+class StateFields {
+ public:
+  explicit StateFields(const Model& m) : m_(m) {
+    char digits[16] = {'s'};
+    for (Index s = 0; s < m.num_states() && (default_names_ || !digit_names_); ++s) {
+      const std::string& name = m.state_names[s];
+      default_names_ = default_names_ && name == std::string_view(digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr);
+      digit_names_ = digit_names_ || all_digits(name);
+    }
+  }
+
+  // The state, or `none` when the field is neither a name nor an index below the state count.
+  static constexpr Index none = std::numeric_limits<Index>::max();
+  Index find(const TextLines& lines, std::string_view field, std::string_view what) {
+    const bool digits = all_digits(field);
+    if (default_names_) {
+      if (field.size() > 1 && field[0] == 's' && all_digits(field.substr(1))) {
+        Index s = 0;
+        const auto [end, ec] = std::from_chars(field.data() + 1, field.data() + field.size(), s);
+        const bool canonical = ec == std::errc{} && end == field.data() + field.size() && (field[1] != '0' || field.size() == 2);
+        if (canonical && s < m_.num_states()) return s;
+      }
+    } else if (!digits || digit_names_) {
+      if (!by_name_) by_name_.emplace(m_.state_names);
+      if (const Index s = by_name_->find(field); s != NameIndex::none) return s;
+    }
+    if (digits) {
+      const auto s = parse_integer<Index>(lines, field, what);
+      if (s < m_.num_states()) return s;
+    }
+    return none;
+  }
+
+ private:
+  const Model& m_;
+  bool default_names_ = true, digit_names_ = false;
+  std::optional<NameIndex> by_name_;
+};
+
 }  // namespace
 
 std::vector<TransitionSample> read_transition_samples(const Model& m, const std::string& path) {
@@ -23,18 +69,14 @@ std::vector<TransitionSample> read_transition_samples(const Model& m, const std:
 }
 
 std::vector<TransitionSample> parse_transition_samples(const Model& m, std::string_view text, const std::string& path) {
-  std::unordered_map<std::string_view, Index> by_name;
-  by_name.reserve(m.num_states());
-  for (Index s = 0; s < m.num_states(); ++s) by_name.emplace(m.state_names[s], s);
+  StateFields states(m);
   TextLines lines(text, path);
   const auto state = [&](std::string_view field, std::string_view what) -> Index {
     if (field.empty()) lines.fail(fmt::format("expected `state action successor`, {} is missing", what));
-    if (const auto it = by_name.find(field); it != by_name.end()) return it->second;
-    if (all_digits(field)) {
-      const auto s = parse_integer<Index>(lines, field, what);
-      if (s < m.num_states()) return s;
-    }
-    lines.fail(fmt::format("{} '{}' is neither a state name nor an index below {}", what, field, m.num_states()));
+    const Index s = states.find(lines, field, what);
+    if (s == StateFields::none)
+      lines.fail(fmt::format("{} '{}' is neither a state name nor an index below {}", what, field, m.num_states()));
+    return s;
   };
   std::vector<TransitionSample> samples;
   std::string_view line;
@@ -90,6 +132,15 @@ RestrictedModel restrict_to_dataset(const Model& m, std::span<const TransitionSa
   d.action_names = m.action_names;
   d.choice_begin.assign(1, 0);
   d.transition_begin.assign(1, 0);
+  // Grown by the row: reserved, so that a million-choice model is not copied a dozen times over.
+  const auto seen_choices = static_cast<std::size_t>(std::count(r.seen.begin(), r.seen.end(), 1));
+  r.original.reserve(seen_choices);
+  d.choice_begin.reserve(m.num_states() + 1);
+  d.transition_begin.reserve(seen_choices + 1);
+  for (auto* per_choice_array : {&d.h, &d.reward, &d.cost}) per_choice_array->reserve(seen_choices);
+  d.choice_action.reserve(seen_choices);
+  d.successor.reserve(std::min(samples.size(), m.num_transitions()));
+  d.probability.reserve(std::min(samples.size(), m.num_transitions()));
   for (Index s = 0; s < m.num_states(); ++s) {
     r.data_end_states += !live[s];
     for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {

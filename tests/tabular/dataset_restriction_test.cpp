@@ -13,9 +13,11 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <optional>
 #include <set>
 #include <sstream>
 #include <unistd.h>
@@ -149,6 +151,73 @@ TEST_CASE("triples name states and actions by name or index; bad lines name the 
   CHECK(bad("c0 right\n") == ": line 1: expected `state action successor`, the successor is missing");
   CHECK(bad("\nc0 right c1 c2\n") == ": line 2: unexpected text after the successor: 'c2'");
   std::filesystem::remove(ok);
+}
+
+// A state field names the first state of that name, else the state of that index. The reader skips
+// its name lookup when the names allow it (all default s<i>, no digits-only name); on random models
+// whose names mix defaults, other states' defaults, digits-only names, duplicates and near-misses, and
+// on fields of every such form, it must resolve exactly as that rule written plainly here.
+TEST_CASE("triples resolve state fields as the first state of that name, else the index") {
+  const std::uint64_t seed = 20261218;
+  test::Draw draw(seed);
+  test::Cases cases("dataset state fields", seed);
+  for (std::size_t i = 0; i < 400; ++i) {
+    RandomMdpSpec spec;
+    spec.states = 1 + Index(draw.index(12));
+    spec.actions = 1 + Index(draw.index(2));
+    spec.branching = 1;
+    spec.seed = draw.engine()();
+    Model m = random_mdp(spec);
+    const Index n = m.num_states();
+    const auto some_name = [&]() -> std::string {
+      switch (draw.index(7)) {
+        case 0: return fmt::format("s{}", draw.index(n + 2));   // another state's default, or none's
+        case 1: return fmt::format("{}", draw.index(n + 2));    // digits only: shadows an index
+        case 2: return fmt::format("s0{}", draw.index(3));      // a default with a leading zero
+        case 3: return fmt::format("x{}", draw.index(3));       // duplicates likely
+        default: return "";                                      // keep the default
+      }
+    };
+    if (draw.coin())  // half the models keep every default name
+      for (Index s = 0; s < n; ++s)
+        if (const std::string name = some_name(); !name.empty()) m.state_names[s] = name;
+    const auto reference = [&](const std::string& field) -> std::optional<Index> {
+      for (Index s = 0; s < n; ++s)
+        if (m.state_names[s] == field) return s;
+      if (!field.empty() && std::all_of(field.begin(), field.end(), [](char c) { return c >= '0' && c <= '9'; }) &&
+          field.size() < 10 && std::stoul(field) < n)
+        return Index(std::stoul(field));
+      return std::nullopt;
+    };
+    for (int line = 0; line < 8; ++line) {
+      const auto field = [&]() -> std::string {
+        const std::string name = some_name();
+        return !name.empty() ? name : m.state_names[draw.index(n)];
+      };
+      const std::string from = field();
+      const std::optional<Index> s = reference(from);
+      // The successor: the one the model has (by the name the reference finds first) or any field.
+      const Index first_choice = s ? m.first_choice(*s) : 0;
+      const std::string to = s && draw.coin() ? m.state_names[m.successors(first_choice)[0]] : field();
+      const std::optional<Index> s2 = reference(to);
+      const std::string text = fmt::format("{} 0 {}\n", from, to);
+      std::string got;
+      std::optional<TransitionSample> sample;
+      try {
+        const auto samples = parse_transition_samples(m, text, "d.txt");
+        sample = samples.at(0);
+      } catch (const InputError& e) {
+        got = e.problem();
+      }
+      const bool unresolved = got.find("is neither a state name nor an index") != std::string::npos;
+      const bool expect_unresolved = !s || !s2;
+      const bool agrees = expect_unresolved ? unresolved
+                                            : !unresolved && (!sample || (m.state_of_choice(sample->choice) == *s && sample->successor == *s2));
+      cases.expect(agrees, i, "names [{}], line '{}': expected {} -> {}, got {}", fmt::join(m.state_names, " "), text.substr(0, text.size() - 1),
+                   s ? fmt::format("{}", *s) : "none", s2 ? fmt::format("{}", *s2) : "none",
+                   sample ? fmt::format("choice {} -> {}", sample->choice, sample->successor) : got);
+    }
+  }
 }
 
 TEST_CASE("a warm start from a written solution converges at once; mismatched files are refused") {
