@@ -123,9 +123,28 @@ class DrnReader {
     std::size_t choices_of_state = 0;
     std::vector<std::string> valuations;  // Storm writes a state's variable values as a comment under it
     bool after_state_line = false;
+    RepeatedProbability probability_field;
     std::string_view line;
     while (lines_.next(line)) {
       if (line.empty()) continue;
+      // A plain transition line, `target : probability` in numbers (most lines of a model), is parsed
+      // straight from the text; anything else, malformed lines included, goes through the checks
+      // below, which name the problem. No other kind of line starts with a digit.
+      if (any_state && pending.open() && line[0] >= '0' && line[0] <= '9') {
+        const char* at = line.data();
+        const char* const end = at + line.size();
+        Index target = 0;
+        double probability = 0.0;
+        if (take_field(at, end, target, false) && at != end && *at == ':') {
+          ++at;
+          while (at != end && is_blank(*at)) ++at;
+          if (probability_field.take(at, end, probability) && at == end) {
+            after_state_line = false;
+            pending.add(lines_, target, n, probability);
+            continue;
+          }
+        }
+      }
       if (line.starts_with("//")) {
         if (after_state_line) valuations.back() = std::string(trim(line.substr(2)));
         after_state_line = false;
@@ -145,14 +164,14 @@ class DrnReader {
         state_reward.push_back(leading_reward(rest));
         bool initial = false;
         while (!rest.empty()) {
-          std::string label;
+          std::string_view label;
           if (rest.starts_with('"')) {
             const auto close = rest.find('"', 1);
             if (close == std::string_view::npos) lines_.fail("unterminated quoted label");
-            label = std::string(rest.substr(1, close - 1));
+            label = rest.substr(1, close - 1);
             rest = trim(rest.substr(close + 1));
           } else {
-            label = std::string(next_field(rest));
+            label = next_field(rest);
           }
           initial = initial || label == "init";
           auto& members = result_.labels.states[result_.labels.index(label)];
@@ -170,8 +189,8 @@ class DrnReader {
         std::string_view rest = line.substr(6);
         const auto name = next_field(rest);
         choice_reward.push_back(leading_reward(rest));
-        pending.start(name.empty() || name == no_label ? unnamed_action(choices_of_state) : std::string(name),
-                      lines_.line_number());
+        if (name.empty() || name == no_label) pending.start(unnamed_action(choices_of_state), lines_.line_number());
+        else pending.start(name, lines_.line_number());
         ++choices_of_state;
       } else {
         if (!any_state) lines_.fail(fmt::format("expected a state line, got '{}'", line));

@@ -200,24 +200,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
   constexpr std::size_t rows_per_block = 1 << 15;  // 1.5 MB: on huge pages (huge_page_new.cpp)
   TraBlock block;
   block.rows = pipe.spare_rows(rows_per_block);
-  // The last probability's text and value: explicit models repeat a few probabilities over and over
-  // (every row of the benchmark's model says 0.5), and converting the same text again gives the same
-  // double, so a field equal to the last one takes its value (converting a double was a fifth of a load).
-  std::string_view last_probability_text;
-  double last_probability = 0.0;
-  const auto take_probability = [&](const char*& at, const char* end, double& value) {
-    const char* field_end = at;
-    while (field_end != end && !is_blank(*field_end) && *field_end != '\n') ++field_end;
-    const std::string_view text(at, static_cast<std::size_t>(field_end - at));
-    if (text.empty() || !same_text(text, last_probability_text)) {
-      if (!take_field(at, end, value, true)) return false;
-      last_probability_text = text;
-      last_probability = value;
-      return true;
-    }
-    value = last_probability;
-    return end_field(at, field_end, end, true);
-  };
+  RepeatedProbability probability_field;
   try {
     for (;;) {
       // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
@@ -236,7 +219,7 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
       const char* const text_end = at + text.size();
       bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
                    (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
-                   take_probability(at, text_end, probability);
+                   probability_field.take(at, text_end, probability);
       if (plain) {
         const char* action_end = at;
         while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;

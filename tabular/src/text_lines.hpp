@@ -149,6 +149,31 @@ bool take_field(const char*& at, const char* end, Number& value, bool may_end_li
   return end_field(at, stop, end, may_end_line);
 }
 
+// A probability field for the fast paths above, for files that repeat a few probabilities over and
+// over (every row of the benchmark's model says 0.5): a field whose text equals the last one's takes
+// the last value without converting again (std::from_chars is a function of the text alone, and
+// converting a double was a fifth of a .tra load).
+class RepeatedProbability {
+ public:
+  bool take(const char*& at, const char* end, double& value) {
+    const char* field_end = at;
+    while (field_end != end && !is_blank(*field_end) && *field_end != '\n') ++field_end;
+    const std::string_view text(at, static_cast<std::size_t>(field_end - at));
+    if (text.empty() || !same_text(text, last_text_)) {
+      if (!take_field(at, end, value, true)) return false;
+      last_text_ = text;
+      last_value_ = value;
+      return true;
+    }
+    value = last_value_;
+    return end_field(at, field_end, end, true);
+  }
+
+ private:
+  std::string_view last_text_;
+  double last_value_ = 0.0;
+};
+
 // PRISM and Storm print probabilities rounded (PRISM checks sums to 1e-6 itself); a choice whose
 // probabilities sum to 1 within this is accepted, and rescaled where the sum is off by more than 1e-9.
 inline constexpr double explicit_probability_tolerance = 1e-6;

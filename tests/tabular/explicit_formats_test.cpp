@@ -14,6 +14,7 @@
 
 #include <doctest/doctest.h>
 
+#include <charconv>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -474,5 +475,54 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
                 r.successor == m.successor && r.probability == m.probability;
     for (Index c = 0; same && c < m.num_choices(); ++c) same = r.action_name(c) == expected_action[c];
     cases.expect(same, i, "a different model from\n{}", text);
+  }
+}
+
+// The DRN reader parses plain transition lines (`target : probability`) straight from the text and
+// hands every other layout to the checked path; both must give the same model. Random models written
+// by write_drn, each transition line then laid out at random: blanks or tabs around the colon or none,
+// indentation of any width, trailing blanks, `\r\n`, probabilities as written or in exponent form.
+TEST_CASE("DRN transition lines in any layout read as the same model") {
+  const std::uint64_t seed = 20261218;
+  test::Draw draw(seed);
+  test::Cases cases("DRN transitions in random layouts", seed);
+  for (std::size_t i = 0; i < 200; ++i) {
+    RandomMdpSpec spec;
+    spec.states = 1 + Index(draw.index(12));
+    spec.actions = 1 + Index(draw.index(3));
+    spec.branching = 1 + Index(draw.index(std::min<std::size_t>(3, spec.states)));
+    spec.seed = draw.engine()();
+    const Model m = random_mdp(spec);
+    std::ostringstream written;
+    write_drn(m, StateLabels{}, written);
+    const auto blanks = [&](std::size_t at_least) {
+      std::string b;
+      for (std::size_t n = at_least + draw.index(3) * draw.index(2); n > 0; --n) b += draw.coin() ? ' ' : '\t';
+      return b;
+    };
+    std::string text;
+    std::istringstream in(written.str());
+    for (std::string line; std::getline(in, line);) {
+      const auto colon = line.find(" : ");
+      if (colon != std::string::npos && line.starts_with("\t\t")) {
+        const std::string target = line.substr(2, colon - 2);
+        double p = 0.0;
+        std::from_chars(line.data() + colon + 3, line.data() + line.size(), p);
+        const std::string probability = draw.coin() ? fmt::format("{}", p) : fmt::format("{:.16e}", p);
+        line = fmt::format("{}{}{}:{}{}{}", blanks(0), target, blanks(0), blanks(0), probability, draw.index(4) == 0 ? blanks(1) : "");
+      }
+      text += line + (draw.index(5) == 0 ? "\r\n" : "\n");
+    }
+    LabelledModel read;
+    try {
+      read = parse_drn(text, "r.drn");
+    } catch (const InputError& e) {
+      cases.expect(false, i, "refused: {}\n{}", e.what(), text);
+      continue;
+    }
+    const Model& r = read.model;
+    cases.expect(r.choice_begin == m.choice_begin && r.transition_begin == m.transition_begin && r.successor == m.successor &&
+                     r.probability == m.probability,
+                 i, "a different model from\n{}", text);
   }
 }
