@@ -422,6 +422,33 @@ TEST_CASE("a large .tra read on three threads gives the same model, and the firs
   }
 }
 
+namespace {
+
+// What the random-layout tests below draw: small random MDPs, runs of blanks and tabs, and a
+// probability's text as the writers print it or with 17 significant digits in exponent form.
+Model small_random_model(test::Draw& draw) {
+  RandomMdpSpec spec;
+  spec.states = 1 + Index(draw.index(12));
+  spec.actions = 1 + Index(draw.index(3));
+  spec.branching = 1 + Index(draw.index(std::min<std::size_t>(3, spec.states)));
+  spec.seed = draw.engine()();
+  return random_mdp(spec);
+}
+std::string random_blanks(test::Draw& draw, std::size_t at_least) {
+  std::string b;
+  for (std::size_t n = at_least + draw.index(3) * draw.index(2); n > 0; --n) b += draw.coin() ? ' ' : '\t';
+  return b;
+}
+std::string random_probability_text(test::Draw& draw, double p) {
+  return draw.coin() ? fmt::format("{}", p) : fmt::format("{:.16e}", p);
+}
+bool same_transitions(const Model& a, const Model& b) {
+  return a.choice_begin == b.choice_begin && a.transition_begin == b.transition_begin && a.successor == b.successor &&
+         a.probability == b.probability;
+}
+
+}  // namespace
+
 // The parser reads plain rows straight from the text and hands every other line to the checked line
 // reader; both must give the same model. Random models, each row laid out at random: blanks or tabs,
 // one or several, leading and trailing; `\r\n` endings; comment and empty lines between rows; choices
@@ -433,17 +460,8 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
   test::Draw draw(seed);
   test::Cases cases("PRISM rows in random layouts", seed);
   for (std::size_t i = 0; i < 200; ++i) {
-    RandomMdpSpec spec;
-    spec.states = 1 + Index(draw.index(12));
-    spec.actions = 1 + Index(draw.index(3));
-    spec.branching = 1 + Index(draw.index(std::min<std::size_t>(3, spec.states)));
-    spec.seed = draw.engine()();
-    const Model m = random_mdp(spec);
-    const auto blanks = [&] {
-      std::string b;
-      for (std::size_t n = 1 + draw.index(3) * draw.index(2); n > 0; --n) b += draw.coin() ? ' ' : '\t';
-      return b;
-    };
+    const Model m = small_random_model(draw);
+    const auto blanks = [&] { return random_blanks(draw, 1); };
     const auto maybe_blanks = [&] { return draw.index(4) == 0 ? blanks() : std::string(); };
     std::string text = fmt::format("{} {} {}\n", m.num_states(), m.num_choices(), m.num_transitions());
     std::vector<std::string> expected_action(m.num_choices());
@@ -455,7 +473,7 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
         for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) {
           if (draw.index(8) == 0) text += draw.coin() ? "# a comment\n" : maybe_blanks() + "\n";
           const double p = m.probability[t];
-          const std::string probability = draw.coin() ? fmt::format("{}", p) : fmt::format("{:.16e}", p);
+          const std::string probability = random_probability_text(draw, p);
           const bool written = named || (t > m.first_transition(c) && draw.coin());
           const std::string action = written ? blanks() + expected_action[c] : std::string();
           text += fmt::format("{}{}{}{}{}{}{}{}{}{}{}", maybe_blanks(), s, blanks(), c - m.first_choice(s), blanks(),
@@ -471,8 +489,7 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
       continue;
     }
     const Model& r = read.model;
-    bool same = r.choice_begin == m.choice_begin && r.transition_begin == m.transition_begin &&
-                r.successor == m.successor && r.probability == m.probability;
+    bool same = same_transitions(r, m);
     for (Index c = 0; same && c < m.num_choices(); ++c) same = r.action_name(c) == expected_action[c];
     cases.expect(same, i, "a different model from\n{}", text);
   }
@@ -487,19 +504,10 @@ TEST_CASE("DRN transition lines in any layout read as the same model") {
   test::Draw draw(seed);
   test::Cases cases("DRN transitions in random layouts", seed);
   for (std::size_t i = 0; i < 200; ++i) {
-    RandomMdpSpec spec;
-    spec.states = 1 + Index(draw.index(12));
-    spec.actions = 1 + Index(draw.index(3));
-    spec.branching = 1 + Index(draw.index(std::min<std::size_t>(3, spec.states)));
-    spec.seed = draw.engine()();
-    const Model m = random_mdp(spec);
+    const Model m = small_random_model(draw);
     std::ostringstream written;
     write_drn(m, StateLabels{}, written);
-    const auto blanks = [&](std::size_t at_least) {
-      std::string b;
-      for (std::size_t n = at_least + draw.index(3) * draw.index(2); n > 0; --n) b += draw.coin() ? ' ' : '\t';
-      return b;
-    };
+    const auto blanks = [&](std::size_t at_least) { return random_blanks(draw, at_least); };
     std::string text;
     std::istringstream in(written.str());
     for (std::string line; std::getline(in, line);) {
@@ -508,7 +516,7 @@ TEST_CASE("DRN transition lines in any layout read as the same model") {
         const std::string target = line.substr(2, colon - 2);
         double p = 0.0;
         std::from_chars(line.data() + colon + 3, line.data() + line.size(), p);
-        const std::string probability = draw.coin() ? fmt::format("{}", p) : fmt::format("{:.16e}", p);
+        const std::string probability = random_probability_text(draw, p);
         line = fmt::format("{}{}{}:{}{}{}", blanks(0), target, blanks(0), blanks(0), probability, draw.index(4) == 0 ? blanks(1) : "");
       }
       text += line + (draw.index(5) == 0 ? "\r\n" : "\n");
@@ -520,9 +528,6 @@ TEST_CASE("DRN transition lines in any layout read as the same model") {
       cases.expect(false, i, "refused: {}\n{}", e.what(), text);
       continue;
     }
-    const Model& r = read.model;
-    cases.expect(r.choice_begin == m.choice_begin && r.transition_begin == m.transition_begin && r.successor == m.successor &&
-                     r.probability == m.probability,
-                 i, "a different model from\n{}", text);
+    cases.expect(same_transitions(read.model, m), i, "a different model from\n{}", text);
   }
 }
