@@ -7,7 +7,6 @@
 #include <fmt/format.h>
 
 #include <algorithm>
-#include <charconv>
 #include <limits>
 #include <optional>
 
@@ -26,11 +25,9 @@ bool all_digits(std::string_view s) {
 class StateFields {
  public:
   explicit StateFields(const Model& m) : m_(m) {
-    char digits[16] = {'s'};
     for (Index s = 0; s < m.num_states() && (default_names_ || !digit_names_); ++s) {
-      const std::string& name = m.state_names[s];
-      default_names_ = default_names_ && name == std::string_view(digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr);
-      digit_names_ = digit_names_ || all_digits(name);
+      default_names_ = default_names_ && default_name_index(m.state_names[s]) == s;
+      digit_names_ = digit_names_ || all_digits(m.state_names[s]);
     }
   }
 
@@ -39,12 +36,7 @@ class StateFields {
   Index find(const TextLines& lines, std::string_view field, std::string_view what) {
     const bool digits = all_digits(field);
     if (default_names_) {
-      if (field.size() > 1 && field[0] == 's' && all_digits(field.substr(1))) {
-        Index s = 0;
-        const auto [end, ec] = std::from_chars(field.data() + 1, field.data() + field.size(), s);
-        const bool canonical = ec == std::errc{} && end == field.data() + field.size() && (field[1] != '0' || field.size() == 2);
-        if (canonical && s < m_.num_states()) return s;
-      }
+      if (const std::size_t s = default_name_index(field); s < m_.num_states()) return static_cast<Index>(s);
     } else if (!digits || digit_names_) {
       if (!by_name_) by_name_.emplace(m_.state_names);
       if (const Index s = by_name_->find(field); s != NameIndex::none) return s;

@@ -4,11 +4,11 @@
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
+#include "name_index.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
-#include <charconv>
 #include <cmath>
 #include <limits>
 #include <ostream>
@@ -157,15 +157,6 @@ class Reader {
 
   static std::string join(const std::string& path, std::string_view key) {
     return path.empty() ? std::string(key) : path + "." + std::string(key);
-  }
-
-  // i for a name of the form "s<i>" (what gdcbf writes for states without names of their own), else
-  // the largest size_t.
-  static std::size_t default_name_index(const std::string& name) {
-    std::size_t i = std::numeric_limits<std::size_t>::max();
-    if (name.size() < 2 || name[0] != 's' || (name[1] == '0' && name.size() > 2)) return i;
-    const auto [end, error] = std::from_chars(name.data() + 1, name.data() + name.size(), i);
-    return error == std::errc() && end == name.data() + name.size() ? i : std::numeric_limits<std::size_t>::max();
   }
 
   // Pass 1: the state is an object with a unique name. Most files name state i "s<i>" (gdcbf's default):

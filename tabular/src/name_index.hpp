@@ -1,4 +1,7 @@
-// The states of a model by name, for readers that resolve the names a file gives: an open-addressing
+// State names for the readers that resolve the names a file gives: the default name s<i> read back as
+// its index, and an index of every name.
+//
+// NameIndex: an open-addressing
 // table of state indices (linear probing, at most half full), each slot keeping 32 bits of its name's
 // hash so that a probe compares names only when those agree. std::unordered_map does the same job with
 // a heap node per name; on a model of 1.46e6 states, building it and looking up 5.8e6 names took 2.9 s
@@ -9,6 +12,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cstdint>
 #include <functional>
 #include <limits>
@@ -17,6 +21,16 @@
 #include <vector>
 
 namespace gdcbf::tabular {
+
+// i for a name of the form "s<i>" (what readers and gdcbf's writers give states without names of their
+// own; no leading zeros), else the largest size_t.
+inline std::size_t default_name_index(std::string_view name) {
+  constexpr std::size_t none = std::numeric_limits<std::size_t>::max();
+  if (name.size() < 2 || name[0] != 's' || (name[1] == '0' && name.size() > 2)) return none;
+  std::size_t i = none;
+  const auto [end, error] = std::from_chars(name.data() + 1, name.data() + name.size(), i);
+  return error == std::errc() && end == name.data() + name.size() ? i : none;
+}
 
 class NameIndex {
  public:
