@@ -21,7 +21,7 @@ Runner register_report(CLI::App& verb) {
   return [args] {
     const experiments::Report report = experiments::write_report(*args);
     fmt::print("{}", report.markdown);
-    fmt::print("wrote {0}/report.md, {0}/report.csv, {0}/runs.csv", args->out);
+    fmt::print("wrote {0}/report.md, {0}/report.csv, {0}/average.csv, {0}/runs.csv", args->out);
     for (const auto& p : report.pictures) fmt::print(", {}", p);
     fmt::print("\n");
     return 0;

@@ -17,7 +17,8 @@ gdcbf_add_library(experiments
   src/evaluation_json.cpp
   src/model_dataset.cpp
   src/plots.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/task_average.cpp)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)

@@ -5,6 +5,7 @@
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/evaluation_json.hpp"
 #include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/experiments/task_average.hpp"
 #include "gdcbf/neural/agent_config.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
@@ -250,7 +251,11 @@ Report write_report(const ReportOptions& args) {
          "safe_set_iou_mean\n";
   md << "Normalised reward and cost, mean +- std over runs (one run per seed; a single run shows the std over its\n"
         "evaluation seeds). Safe: normalised cost <= 1; **bold**: the best safe reward of the task; UNSAFE flagged.\n\n";
+  std::vector<std::map<std::string, TaskMeans>> group_means;
   for (const auto& [group, methods] : table) {
+    auto& means = group_means.emplace_back();
+    for (const auto& [method, cell] : methods)
+      means[method] = {mean_and_std(cell.reward).first, mean_and_std(cell.cost).first};
     double best = -INFINITY;
     for (const auto& [method, cell] : methods) {
       const auto [r, rs] = mean_and_std(cell.reward);
@@ -280,6 +285,29 @@ Report write_report(const ReportOptions& args) {
     }
     md << '\n';
   }
+  std::ostringstream average_csv;
+  average_csv << "method,tasks,safe_tasks,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,"
+                 "normalized_cost_std,safe\n";
+  if (table.size() >= 2) {  // over one group it would repeat the group's table
+    const std::vector<MethodAverage> average = average_over_tasks(group_means);
+    double best = -INFINITY;
+    for (const auto& row : average)
+      if (is_safe(row.cost_mean)) best = std::max(best, row.reward_mean);
+    md << fmt::format("### Average over the {} task groups above\n\nMean +- std over the groups of each method's means; "
+                      "safe on: the groups where its mean\nnormalised cost is within the limit.\n\n"
+                      "| method | tasks | normalised reward | normalised cost | safe on | |\n|---|---|---|---|---|---|\n",
+                      table.size());
+    for (const auto& row : average) {
+      const bool safe = is_safe(row.cost_mean);
+      const std::string reward = fmt::format("{:.3f} +- {:.3f}", row.reward_mean, row.reward_std);
+      md << fmt::format("| {} | {} | {} | {:.3f} +- {:.3f} | {} of {} | {} |\n", row.method, row.tasks,
+                        safe && row.reward_mean == best ? "**" + reward + "**" : reward, row.cost_mean, row.cost_std,
+                        row.safe_tasks, row.tasks, safe ? "safe" : "UNSAFE");
+      average_csv << fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{}\n", csv_field(row.method), row.tasks, row.safe_tasks,
+                                 row.reward_mean, row.reward_std, row.cost_mean, row.cost_std, safe ? 1 : 0);
+    }
+    md << '\n';
+  }
   if (!certificates.empty()) {
     md << "### Certified safe sets (gdcbf certify)\n\n| run | cells | learnt area | certified area | exact area | "
           "certified / learnt | certified / exact |\n|---|---|---|---|---|---|---|\n";
@@ -294,6 +322,7 @@ Report write_report(const ReportOptions& args) {
   tabular::write_file_atomically(args.out + "/report.md", [&](std::ostream& o) { o << md.str(); });
   tabular::write_file_atomically(args.out + "/report.csv", [&](std::ostream& o) { o << csv.str(); });
   tabular::write_file_atomically(args.out + "/runs.csv", [&](std::ostream& o) { o << runs_csv.str(); });
+  tabular::write_file_atomically(args.out + "/average.csv", [&](std::ostream& o) { o << average_csv.str(); });
   return {md.str(), csv.str(), pictures};
 }
 

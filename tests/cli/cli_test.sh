@@ -341,6 +341,11 @@ for task in $("$gdcbf" tasks | awk 'NR > 1 { print $1 }'); do
   grep -q "^### $task (data $task.h5)" "$work/report-tasks/report.md" ||
     { echo "FAIL: report lacks $task"; failures=$((failures + 1)); }
 done
+# One run per task, all of one method: the average row spans every task.
+expect_stdout "### Average over the ${#task_runs[@]} task groups above" "report averages over the tasks"
+[[ $(grep -c "^smooth/safety-aware/l1,${#task_runs[@]}," "$work/report-tasks/average.csv") -eq 1 ]] &&
+  echo "ok: average.csv has the method's row over every task" ||
+  { echo "FAIL: average.csv: $(cat "$work/report-tasks/average.csv")"; failures=$((failures + 1)); }
 
 if ((failures)); then
   echo "$failures failure(s)"

@@ -82,8 +82,10 @@ run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke gri
 report=$work/out/report/report.md
 [[ -s $report ]] || fail "no report"
 for method in gdcbf-smooth gdcbf-smooth-table5 bc-safe; do
-  [[ $(grep -c "^| $method |" "$report") -eq 2 ]] || { cat "$report"; fail "report lacks $method on clean and mislabelled data"; }
+  [[ $(grep -c "^| $method |" "$report") -eq 3 ]] || { cat "$report"; fail "report lacks $method on clean and mislabelled data and in their average"; }
 done
+grep -q "^### Average over the 2 task groups above" "$report" || { cat "$report"; fail "report lacks the average row"; }
+[[ $(($(wc -l <"$work/results/average.csv") - 1)) -eq 3 ]] || fail "results/average.csv should hold the 3 methods: $(cat "$work/results/average.csv")"
 grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
 [[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "results/runs.csv should hold the 6 runs: $(cat "$work/results/runs.csv")"
 echo "ok: the smoke grid ran ($mode): $(grep -cE '^\| (gdcbf|bc)' "$report") method rows"

@@ -3,7 +3,9 @@
 // Markdown and CSV, and per run PNG plots: learning curves from metrics.csv, the Q_r-vs-Q_h scatter on
 // its dataset, and for DoubleIntegrator the learnt zero level set against the exact safe set. A run
 // contributes every eval*.json (gdcbf-eval/1) in its directory and the .safe-set.csv beside it.
-// Files: report.md, report.csv (the table) and runs.csv (one row per evaluation, with run and seed).
+// With two task groups or more, the paper's "Average (n)" row per method follows the tables
+// (task_average.hpp). Files: report.md, report.csv (the table), average.csv (the average rows; only a
+// header under one group) and runs.csv (one row per evaluation, with run and seed).
 #pragma once
 
 #include <nlohmann/json.hpp>
