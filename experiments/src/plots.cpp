@@ -6,6 +6,8 @@
 #include <fmt/ostream.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -37,6 +39,67 @@ void plot_critics_scatter(const std::string& csv, const std::string& png, const 
                        "plot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' title 'cost > 0', \\\n"
                        "     '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'cost = 0'\n",
                        title, csv));
+}
+
+namespace {
+// A label inside a single-quoted gnuplot string: quotes doubled.
+std::string gnuplot_string(const std::string& text) {
+  std::string out;
+  for (char ch : text) out += ch == '\'' ? std::string("''") : std::string(1, ch);
+  return out;
+}
+}  // namespace
+
+void plot_by_share(const std::vector<ShareSeries>& series, const std::string& png, const std::string& title) {
+  // The points go into the script as data blocks: method labels hold quotes and commas that a CSV
+  // column filter would have to unquote.
+  std::string blocks, reward_plot, cost_plot, iou_plot;
+  double max_share = 0, max_cost = 0;
+  bool any_iou = false;
+  for (std::size_t i = 0; i < series.size(); ++i) {
+    blocks += fmt::format("$s{} << EOD\n", i);
+    for (const auto& p : series[i].points) {
+      blocks += fmt::format("{} {} {} {} {} {} {}\n", p.share, p.reward_mean, p.reward_std, p.cost_mean, p.cost_std,
+                            std::isnan(p.iou_mean) ? std::string("NaN") : fmt::format("{}", p.iou_mean),
+                            std::isnan(p.iou_std) ? std::string("NaN") : fmt::format("{}", p.iou_std));
+      max_share = std::max(max_share, p.share);
+      max_cost = std::max(max_cost, p.cost_mean + p.cost_std);
+      any_iou = any_iou || !std::isnan(p.iou_mean);
+    }
+    blocks += "EOD\n";
+    const std::string sep = i == 0 ? "plot " : ", ", label = gnuplot_string(series[i].label);
+    reward_plot += fmt::format("{}$s{} using 1:2:3 with yerrorlines lw 2 title '{}'", sep, i, label);
+    cost_plot += fmt::format("{}$s{} using 1:4:5 with yerrorlines lw 2 title '{}'", sep, i, label);
+    iou_plot += fmt::format("{}$s{} using 1:6:7 with yerrorlines lw 2 title '{}'", sep, i, label);
+  }
+  // The cost limit stays in sight when every cost is 0; the outer points' error bars clear the border.
+  draw_png(png, any_iou ? 1950 : 1400, 520,
+           fmt::format("{}set termoption noenhanced\nset multiplot layout 1,{} title '{}'\n"
+                       "set xlabel 'share of corrupted episodes'\nset xrange [-0.05:{}]\nset key bottom left\n"
+                       "set ylabel 'normalised reward'\n{}\n"
+                       "set ylabel 'normalised cost'\nset yrange [0:{}]\nset key top left\n"
+                       "set arrow from graph 0, first 1 to graph 1, first 1 nohead dt 2 lc rgb 'black'\n"
+                       "{}, 1/0 with lines dt 2 lc rgb 'black' title 'cost limit'\n"
+                       "{}unset multiplot\n",
+                       blocks, any_iou ? 3 : 2, gnuplot_string(title), max_share + 0.05, reward_plot,
+                       std::max(1.25, 1.1 * max_cost), cost_plot,
+                       any_iou ? "unset arrow\nset autoscale y\nset ylabel 'safe-set IoU (learnt against exact)'\nset key bottom left\n" +
+                                     iou_plot + "\n"
+                               : std::string()));
+}
+
+void plot_critics_side_by_side(const std::vector<std::pair<std::string, std::string>>& panels, const std::string& png,
+                               const std::string& title) {
+  std::string body = fmt::format("set datafile separator ','\nset termoption noenhanced\nset multiplot layout 1,{} title '{}'\n"
+                                 "set xlabel 'Q_h (safety critic)'\nset ylabel 'Q_r (reward critic)'\n"
+                                 "set arrow 1 from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb 'black'\n",
+                                 panels.size(), gnuplot_string(title));
+  for (const auto& [label, csv] : panels)
+    body += fmt::format("set title '{}'\nplot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' "
+                        "title 'cost > 0', '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' "
+                        "title 'cost = 0'\n",
+                        gnuplot_string(label), csv);
+  draw_png(png, int(520 * panels.size()), 520, body + "unset multiplot\n");
 }
 
 void plot_learning_curves(const std::string& metrics, const std::string& png, const std::string& title) {

@@ -12,11 +12,15 @@
 #include <fmt/core.h>
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <optional>
+#include <set>
 #include <sstream>
+#include <tuple>
 
 namespace gdcbf::experiments {
 namespace {
@@ -118,6 +122,21 @@ struct TaskData {
   std::string heading() const { return data.empty() ? task : task + " (data " + data + ")"; }
 };
 
+// The share of corrupted episodes in a group's dataset, by the names the workflow gives its files:
+// TASK.h5 is the clean data (0), TASK-mislabelF.h5 the copy of `gdcbf corrupt --mislabel F`; any other
+// name has none, and its group stays out of the by-share picture.
+std::optional<double> corruption_share(const TaskData& group) {
+  if (group.data == group.task + ".h5") return 0.0;
+  const std::string prefix = group.task + "-mislabel", suffix = ".h5";
+  const std::string& d = group.data;
+  if (d.size() <= prefix.size() + suffix.size() || !d.starts_with(prefix) || !d.ends_with(suffix)) return std::nullopt;
+  const char* last = d.data() + d.size() - suffix.size();
+  double share = 0;
+  const auto [end, error] = std::from_chars(d.data() + prefix.size(), last, share);
+  if (error != std::errc() || end != last) return std::nullopt;
+  return share;
+}
+
 }  // namespace
 
 Report write_report(const ReportOptions& args) {
@@ -128,6 +147,7 @@ Report write_report(const ReportOptions& args) {
   fs::create_directories(args.out);
   std::vector<fs::path> runs;
   std::vector<nlohmann::json> configs;
+  std::map<std::string, std::vector<std::pair<std::string, std::string>>> critics_of_task;  // archived samples
   for (const auto& dir : args.runs) {
     fs::path run = fs::path(dir).lexically_normal();
     if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
@@ -183,6 +203,9 @@ Report write_report(const ReportOptions& args) {
                               e.report.reward_std, e.report.cost_mean, e.report.cost_std, is_safe(e.report.cost_mean) ? 1 : 0,
                               std::isnan(e.safe_set_iou) ? std::string() : fmt::format("{:.6g}", e.safe_set_iou),
                               last_metric_step(run / "metrics.csv"));
+      if (fs::exists(run / "critics.csv") && file.filename() == "eval.json")
+        critics_of_task[e.task].emplace_back(fmt::format("{}, seed {}", labels[i], configs[i].value("seed", std::uint64_t(0))),
+                                             (run / "critics.csv").string());
       TaskData group{e.task, fs::path(e.data).filename().string()};
       Cell& cell = table[group][method];
       cell.reward.push_back(e.report.reward_mean);
@@ -308,6 +331,54 @@ Report write_report(const ReportOptions& args) {
     }
     md << '\n';
   }
+  // The Figure 2 analogue: a task's groups at several corruption shares, one line per method.
+  std::map<std::string, std::map<std::string, std::vector<std::pair<ShareSeries::Point, std::size_t>>>> by_share;
+  for (const auto& [group, methods] : table) {
+    const std::optional<double> share = corruption_share(group);
+    if (!share) continue;
+    for (const auto& [method, cell] : methods) {
+      auto [r, rs] = mean_and_std(cell.reward);
+      auto [c, cs] = mean_and_std(cell.cost);
+      if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
+      ShareSeries::Point point{*share, r, rs, c, cs};
+      if (!cell.iou.empty()) std::tie(point.iou_mean, point.iou_std) = mean_and_std(cell.iou);
+      by_share[group.task][method].push_back({point, cell.reward.size()});
+    }
+  }
+  for (auto& [task, methods] : by_share) {
+    std::set<double> shares;
+    for (const auto& [method, points] : methods)
+      for (const auto& [p, runs_at] : points) shares.insert(p.share);
+    if (shares.size() < 2) continue;
+    std::ostringstream share_csv;
+    share_csv << "method,share,runs,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,normalized_cost_std,"
+                 "safe_set_iou_mean,safe_set_iou_std\n";
+    std::vector<ShareSeries> series;
+    for (auto& [method, points] : methods) {
+      std::sort(points.begin(), points.end(), [](const auto& a, const auto& b) { return a.first.share < b.first.share; });
+      ShareSeries& line = series.emplace_back(ShareSeries{method, {}});
+      for (const auto& [p, runs_at] : points) {
+        const auto optional = [](double v) { return std::isnan(v) ? std::string() : fmt::format("{:.6g}", v); };
+        share_csv << fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{}\n", csv_field(method), p.share, runs_at,
+                                 p.reward_mean, p.reward_std, p.cost_mean, p.cost_std, optional(p.iou_mean), optional(p.iou_std));
+        line.points.push_back(p);
+      }
+    }
+    const std::string stem = args.out + "/" + task + "-by-share";
+    tabular::write_file_atomically(stem + ".csv", [&](std::ostream& o) { o << share_csv.str(); });
+    if (args.plots) {
+      plot_by_share(series, stem + ".png", task + ": normalised reward and cost against the share of corrupted episodes");
+      pictures.push_back(stem + ".png");
+    }
+  }
+  // The Figure 3 analogue: the archived critics samples of one task side by side.
+  if (args.plots)
+    for (const auto& [task, panels] : critics_of_task) {
+      if (panels.size() < 2) continue;
+      const std::string png = args.out + "/" + task + "-critics-side-by-side.png";
+      plot_critics_side_by_side(panels, png, task + ": Q_r against Q_h on dataset pairs; the safe set is Q_h <= 0");
+      pictures.push_back(png);
+    }
   if (!certificates.empty()) {
     md << "### Certified safe sets (gdcbf certify)\n\n| run | cells | learnt area | certified area | exact area | "
           "certified / learnt | certified / exact |\n|---|---|---|---|---|---|---|\n";

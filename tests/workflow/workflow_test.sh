@@ -86,6 +86,11 @@ for method in gdcbf-smooth gdcbf-smooth-table5 bc-safe; do
 done
 grep -q "^### Average over the 2 task groups above" "$report" || { cat "$report"; fail "report lacks the average row"; }
 [[ $(($(wc -l <"$work/results/average.csv") - 1)) -eq 3 ]] || fail "results/average.csv should hold the 3 methods: $(cat "$work/results/average.csv")"
+[[ $(grep -c ",0.5,1," "$work/results/DoubleIntegrator-by-share.csv") -eq 3 && $(grep -c ",0,1," "$work/results/DoubleIntegrator-by-share.csv") -eq 3 ]] ||
+  fail "results/DoubleIntegrator-by-share.csv should hold the 3 methods at shares 0 and 0.5: $(cat "$work/results/DoubleIntegrator-by-share.csv")"
+for picture in DoubleIntegrator-by-share.png DoubleIntegrator-critics-side-by-side.png; do
+  [[ -s "$work/results/$picture" ]] || fail "the results lack $picture"
+done
 grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
 [[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "results/runs.csv should hold the 6 runs: $(cat "$work/results/runs.csv")"
 echo "ok: the smoke grid ran ($mode): $(grep -cE '^\| (gdcbf|bc)' "$report") method rows"
