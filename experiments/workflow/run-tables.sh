@@ -29,4 +29,5 @@ for task in $order; do
       run "$table" "tasks=[$task]" results= "report=build/workflow-table1/report-$table-$task"
   done
 done
-for table in full table2 figure2; do run "$table"; done
+# Then every table's report and results at once, by the one command docs/results.md gives.
+run results

@@ -122,4 +122,28 @@ run >"$work/fourth.log" 2>&1 || { tail -20 "$work/fourth.log"; fail "the run fro
 ! grep -qE "^(local)?rule (collect|corrupt|train|eval):" "$work/fourth.log" || fail "a run from the archive redid work: $(grep -E '^(local)?rule' "$work/fourth.log" | sort | uniq -c)"
 [[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "the report from the archive should hold the 6 runs"
 echo "ok: the archive alone remakes the report"
+if [[ $mode == local ]]; then
+  # Several tables by one command (config/results.yaml's form): the smoke grid, and a table of one of
+  # its methods with a second seed. They share the runs they have in common: only the new seed trains,
+  # and each table gets its own report and results.
+  smoke=$source_dir/experiments/workflow/config/smoke.yaml
+  sed "s|^results:.*|results: $work/results-a|" "$smoke" >"$work/table-a.yaml"
+  sed -e "s|^results:.*|results: $work/results-b|" -e "s|^methods:.*|methods: [gdcbf-smooth]|" \
+    -e "s|^seeds:.*|seeds: [1, 2]|" -e "s|^corruption:.*|corruption: [0]|" "$smoke" >"$work/table-b.yaml"
+  printf 'tables:\n  a: %s\n  b: %s\n' "$work/table-a.yaml" "$work/table-b.yaml" >"$work/tables.yaml"
+  tables() {
+    (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" --configfile "$1" \
+      --config gdcbf="$gdcbf" out="$work/out" archive="$work/archive" --cores 2 "${@:2}")
+  }
+  tables "$work/tables.yaml" >"$work/fifth.log" 2>&1 || { tail -20 "$work/fifth.log"; fail "two tables by one command failed"; }
+  [[ $(grep -cE "^(local)?rule train:" "$work/fifth.log") -eq 1 ]] ||
+    fail "only the second table's new run should train: $(grep -E -A8 '^(local)?rule train:' "$work/fifth.log" | grep wildcards)"
+  [[ $(($(wc -l <"$work/results-a/runs.csv") - 1)) -eq 6 && $(($(wc -l <"$work/results-b/runs.csv") - 1)) -eq 2 ]] ||
+    fail "each table's results should hold its own runs (6 and 2): $(wc -l "$work"/results-?/runs.csv)"
+  sed "s|^steps:.*|steps: 300|" "$work/table-b.yaml" >"$work/table-c.yaml"
+  printf 'tables:\n  a: %s\n  c: %s\n' "$work/table-a.yaml" "$work/table-c.yaml" >"$work/disagree.yaml"
+  ! tables "$work/disagree.yaml" -n >"$work/sixth.log" 2>&1 && grep -q "the tables disagree on 'steps'" "$work/sixth.log" ||
+    fail "tables that disagree on the steps should be refused: $(tail -3 "$work/sixth.log")"
+  echo "ok: two tables by one command share their runs; tables that disagree on a shared setting are refused"
+fi
 echo "workflow checks passed ($mode)"
