@@ -33,6 +33,9 @@ class StateFields {
 
   // The state, or `none` when the field is neither a name nor an index below the state count.
   static constexpr Index none = std::numeric_limits<Index>::max();
+  // The name index once a field has needed it (then the reader prefetches for the lines ahead), else null.
+  const NameIndex* built_index() const { return by_name_ ? &*by_name_ : nullptr; }
+
   Index find(const TextLines& lines, std::string_view field, std::string_view what) {
     const bool digits = all_digits(field);
     if (default_names_) {
@@ -70,9 +73,33 @@ std::vector<TransitionSample> parse_transition_samples(const Model& m, std::stri
       lines.fail(fmt::format("{} '{}' is neither a state name nor an index below {}", what, field, m.num_states()));
     return s;
   };
+  // Once names go through the name index, two cursors run ahead of the parse and prefetch each
+  // triple's names (slots `slot_lines` ahead, names `name_lines` ahead); they only split lines, and
+  // validate nothing, so every error is still found by the parse itself, in file order.
+  constexpr int slot_lines = 16, name_lines = 8;
+  const NameIndex* index = nullptr;
+  TextLines slot_cursor(text, path), name_cursor(text, path);
+  const auto ahead = [](TextLines& cursor, auto&& fetch) {
+    std::string_view next;
+    if (!cursor.next_content(next, "#")) return;
+    const std::string_view state = next_field(next);
+    next_field(next);
+    fetch(state);
+    fetch(next_field(next));
+  };
   std::vector<TransitionSample> samples;
   std::string_view line;
   while (lines.next_content(line, "#")) {
+    if (!index && (index = states.built_index())) {
+      // The index was built on the line before: the cursors start from the parse's place.
+      slot_cursor = name_cursor = lines;
+      for (int k = 0; k < slot_lines; ++k) ahead(slot_cursor, [&](std::string_view name) { index->prefetch_slot(name); });
+      for (int k = 0; k < name_lines; ++k) ahead(name_cursor, [](std::string_view) {});
+    }
+    if (index) {
+      ahead(slot_cursor, [&](std::string_view name) { index->prefetch_slot(name); });
+      ahead(name_cursor, [&](std::string_view name) { index->prefetch_name(name); });
+    }
     const Index s = state(next_field(line), "the state");
     const std::string_view action = next_field(line);
     const Index next = state(next_field(line), "the successor");

@@ -66,6 +66,19 @@ class NameIndex {
     }
   }
 
+  // A lookup is two dependent misses on a large model (the slot, then the name it points to). A reader
+  // that knows its next names can start both early, in two stages some lines apart: the slot first,
+  // then, once the slot is likely in cache, the name of the first state whose tag agrees. Neither
+  // changes anything a lookup returns.
+  void prefetch_slot(std::string_view name) const {
+    __builtin_prefetch(&slots_[std::hash<std::string_view>{}(name) & (slots_.size() - 1)]);
+  }
+  void prefetch_name(std::string_view name) const {
+    const std::size_t hash = std::hash<std::string_view>{}(name);
+    const Slot& slot = slots_[hash & (slots_.size() - 1)];
+    if (slot.state != none && slot.tag == static_cast<std::uint32_t>(hash >> 32)) __builtin_prefetch(&names_[slot.state]);
+  }
+
  private:
   struct Slot {
     Index state;

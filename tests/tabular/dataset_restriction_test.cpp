@@ -220,6 +220,65 @@ TEST_CASE("triples resolve state fields as the first state of that name, else th
   }
 }
 
+// With named states the reader prefetches the names of the lines ahead, from the line where its name
+// index is first needed: a whole file must read as its lines one by one, and a bad line anywhere must
+// give that line's error and number.
+TEST_CASE("a long file of named triples reads as its lines one by one, errors at their own lines") {
+  const std::uint64_t seed = 20261219;
+  test::Draw draw(seed);
+  test::Cases cases("long named datasets", seed);
+  for (std::size_t i = 0; i < 60; ++i) {
+    RandomMdpSpec spec;
+    spec.states = 2 + Index(draw.index(40));
+    spec.actions = 1 + Index(draw.index(3));
+    spec.seed = draw.engine()();
+    Model m = random_mdp(spec);
+    for (Index s = 0; s < m.num_states(); ++s) m.state_names[s] = fmt::format("state-{}-{}", s, draw.index(1000));
+    // Index fields first (no name index needed yet), then names; comments and blank lines between.
+    const std::size_t lines = 20 + draw.index(300), by_index = draw.index(30);
+    std::vector<std::string> line(lines);
+    for (std::size_t k = 0; k < lines; ++k) {
+      const Index s = Index(draw.index(m.num_states()));
+      const Index c = m.first_choice(s) + Index(draw.index(m.end_choice(s) - m.first_choice(s)));
+      const auto next = m.successors(c);
+      const Index s2 = next[draw.index(next.size())];
+      line[k] = k < by_index ? fmt::format("{} {} {}", s, c - m.first_choice(s), s2)
+                             : fmt::format("{} {} {}", m.state_names[s], m.action_name(c), m.state_names[s2]);
+      if (draw.index(10) == 0) line[k] = draw.coin() ? "# a comment" : "";
+    }
+    const auto text_of = [&](const std::vector<std::string>& ls) {
+      std::string t;
+      for (const auto& l : ls) t += l + "\n";
+      return t;
+    };
+    std::vector<TransitionSample> one_by_one;
+    for (const auto& l : line)
+      for (const auto& x : parse_transition_samples(m, l + "\n", "d.txt")) one_by_one.push_back(x);
+    const auto whole = parse_transition_samples(m, text_of(line), "d.txt");
+    bool same = whole.size() == one_by_one.size();
+    for (std::size_t k = 0; same && k < whole.size(); ++k)
+      same = whole[k].choice == one_by_one[k].choice && whole[k].successor == one_by_one[k].successor;
+    cases.expect(same, i, "{} lines read as {} samples, one by one as {}", lines, whole.size(), one_by_one.size());
+    // One line broken: a name no state has, or an action the state lacks.
+    const std::size_t broken = draw.index(lines);
+    line[broken] = draw.coin() ? fmt::format("{} 0 nobody", m.state_names[0]) : fmt::format("{} fly {}", m.state_names[0], m.state_names[0]);
+    std::string alone, got;
+    try {
+      parse_transition_samples(m, line[broken] + "\n", "d.txt");
+    } catch (const InputError& e) {
+      alone = e.problem();
+    }
+    try {
+      parse_transition_samples(m, text_of(line), "d.txt");
+    } catch (const InputError& e) {
+      got = std::string(e.what());
+    }
+    const std::string expected = fmt::format("line {}: {}", broken + 1, alone);
+    cases.expect(!alone.empty() && got.find(expected) != std::string::npos, i, "line {} broken: expected '{}', got '{}'",
+                 broken + 1, expected, got);
+  }
+}
+
 TEST_CASE("a warm start from a written solution converges at once; mismatched files are refused") {
   const Model m = generate("gen:grid:5x5:slip=0.1:hazards=0.2:seed=2");
   SolveOptions options;
