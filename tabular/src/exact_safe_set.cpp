@@ -92,8 +92,107 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
   return entry;
 }
 
+// Forward sweeps, round by round: a live choice falls in round r when a successor fell in an earlier
+// round, a state when its last live choice falls. A sweep reads the live states' successors in order
+// and the fallen states as bits (n / 8 bytes: 183 kB on csma3_4, in cache), where following
+// predecessors back costs a miss at every step. A shallow model falls in a few rounds (the random
+// csma-like one in 8), and there sweeps win; on a deep one each round would cost a sweep, so they stop
+// once a round leaves few states to follow back for the scan they cost, and the predecessor search
+// takes over from that round's states.
+struct Sweeps {
+  std::vector<std::uint32_t> choice_steps, state_steps;  // ExactSafeSet::never while live
+  std::vector<Index> last_round;  // the states that fell in round `round`, not yet followed back
+  std::uint32_t round = 0;
+  bool fixed_point = false;  // no state fell in the last round: the live ones are the safe set
+};
+
+// max_sweeps caps the rounds after round 0 (h > 0); switch_by_cost lets the cost rule stop earlier.
+Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
+  const Index n = static_cast<Index>(m.num_states());
+  constexpr std::uint32_t never = ExactSafeSet::never;
+  Sweeps w;
+  reserve_on_huge_pages(w.choice_steps, m.num_choices());
+  w.choice_steps.assign(m.num_choices(), never);
+  w.state_steps.assign(n, never);
+  std::vector<Index> live;
+  std::size_t live_transitions = 0;
+  for (Index s = 0; s < n; ++s) {
+    bool alive = false;
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+      if (m.h[c] > 0.0) {
+        w.choice_steps[c] = 0;
+        continue;
+      }
+      alive = true;
+      live_transitions += m.end_transition(c) - m.first_transition(c);
+    }
+    if (alive)
+      live.push_back(s);
+    else {
+      w.state_steps[s] = 0;
+      w.last_round.push_back(s);
+    }
+  }
+  std::vector<std::uint64_t> fallen((std::size_t(n) + 63) / 64, 0);
+  const auto has_fallen = [&](Index s) { return (fallen[s / 64] >> (s % 64)) & 1u; };
+  // Following a fallen state back costs about a miss per predecessor after the rows are built (two
+  // scattered passes over the transitions); a sweep costs a cache hit per live transition.
+  constexpr std::size_t live_transitions_per_fallen_state = 64;
+  for (;; ++w.round) {
+    if (w.last_round.empty()) {
+      w.fixed_point = true;
+      return w;
+    }
+    if (w.round >= max_sweeps ||
+        (switch_by_cost && w.last_round.size() * live_transitions_per_fallen_state < live_transitions))
+      return w;
+    for (Index s : w.last_round) fallen[s / 64] |= std::uint64_t(1) << (s % 64);
+    const std::uint32_t round = w.round + 1;
+    // One thread: two, each on half the live states, were slower here (52-84 ms against 43 on the
+    // csma-like model), the sweep being bound by the memory traffic rather than the core.
+    w.last_round.clear();
+    std::vector<Index> still_live;
+    still_live.reserve(live.size());
+    live_transitions = 0;
+    for (Index s : live) {
+      bool alive = false;
+      for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+        if (w.choice_steps[c] != never) continue;
+        bool falls = false;
+        for (Index t = m.first_transition(c); t < m.end_transition(c) && !falls; ++t) falls = has_fallen(m.successor[t]);
+        if (falls) {
+          w.choice_steps[c] = round;
+          continue;
+        }
+        alive = true;
+        live_transitions += m.end_transition(c) - m.first_transition(c);
+      }
+      if (alive)
+        still_live.push_back(s);
+      else {
+        w.state_steps[s] = round;
+        w.last_round.push_back(s);
+      }
+    }
+    live.swap(still_live);
+  }
+}
+
+ExactSafeSet from_sweeps(const Model& m, Sweeps&& w) {
+  ExactSafeSet r;
+  r.choice_steps = std::move(w.choice_steps);
+  r.state_steps = std::move(w.state_steps);
+  r.safe_choice.resize(m.num_choices());
+  r.safe_state.resize(m.num_states());
+  for (std::size_t c = 0; c < r.choice_steps.size(); ++c) r.num_safe_choices += r.safe_choice[c] = r.choice_steps[c] == ExactSafeSet::never;
+  for (std::size_t s = 0; s < r.state_steps.size(); ++s) r.num_safe_states += r.safe_state[s] = r.state_steps[s] == ExactSafeSet::never;
+  return r;
+}
+
+// The predecessor search, from where the sweeps stopped: their steps so far, and the states of their
+// last round to follow back.
 template <class Position>
-ExactSafeSet search(const Model& m) {
+ExactSafeSet search(const Model& m, const Sweeps& w) {
   const Index n = static_cast<Index>(m.num_states());
   const Index nc = static_cast<Index>(m.num_choices());
   constexpr std::uint32_t never = ExactSafeSet::never;
@@ -117,15 +216,18 @@ ExactSafeSet search(const Model& m) {
       dead.push_back({slot[state + 1].a, slot[state + 1].b, steps});
     }
   };
-  // Each state's slots are filled, and its choices with h > 0 doomed, as its row's bounds are known:
-  // one pass over the slots in order (a state doomed from the start queues its row's bounds).
+  // Each state's slots are filled from the sweeps as its row's bounds are known: one pass over the
+  // slots in order, queueing the states of the sweeps' last round (earlier ones are followed back).
   const std::vector<Position> entry = predecessor_rows<Position>(m, [&](Index s, Index row_begin, Index row_end) {
     const Position first = state_slot<Position>(m, s);
-    slot[first] = {m.end_choice(s) - m.first_choice(s), never};
+    Index live = 0;
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+      slot[choice_slot<Position>(c, s)] = {c - m.first_choice(s) + 2, w.choice_steps[c]};
+      live += w.choice_steps[c] == never;
+    }
+    slot[first] = {live, w.state_steps[s]};
     slot[first + 1] = {row_begin, row_end};
-    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) slot[choice_slot<Position>(c, s)] = {c - m.first_choice(s) + 2, never};
-    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
-      if (m.h[c] > 0.0) doom_choice(choice_slot<Position>(c, s), 0);
+    if (w.state_steps[s] == w.round) dead.push_back({row_begin, row_end, w.round});
   });
 
   // Breadth-first over the predecessors of the doomed states. Each step depends on the one before
@@ -164,14 +266,25 @@ ExactSafeSet search(const Model& m) {
   return r;
 }
 
-}  // namespace
-
-ExactSafeSet compute_exact_safe_set(const Model& m) {
+ExactSafeSet search_after_sweeps(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost, bool wide) {
+  Sweeps w = sweep(m, max_sweeps, switch_by_cost);
+  if (w.fixed_point) return from_sweeps(m, std::move(w));
   // 4-byte slot numbers while they fit (every model up to about 1.4e9 states), 8-byte beyond.
   const std::size_t slots = 2 * m.num_states() + m.num_choices();
-  return slots <= std::numeric_limits<std::uint32_t>::max() ? search<std::uint32_t>(m) : search<std::uint64_t>(m);
+  return !wide && slots <= std::numeric_limits<std::uint32_t>::max() ? search<std::uint32_t>(m, w) : search<std::uint64_t>(m, w);
 }
 
-ExactSafeSet detail::compute_exact_safe_set_wide(const Model& m) { return search<std::uint64_t>(m); }
+constexpr std::uint32_t unlimited = std::numeric_limits<std::uint32_t>::max();
+
+}  // namespace
+
+ExactSafeSet compute_exact_safe_set(const Model& m) { return search_after_sweeps(m, unlimited, true, false); }
+
+// The predecessor search alone, on 8-byte slots.
+ExactSafeSet detail::compute_exact_safe_set_wide(const Model& m) { return search_after_sweeps(m, 0, false, true); }
+
+ExactSafeSet detail::compute_exact_safe_set_after_sweeps(const Model& m, std::uint32_t sweeps) {
+  return search_after_sweeps(m, sweeps, false, false);
+}
 
 }  // namespace gdcbf::tabular

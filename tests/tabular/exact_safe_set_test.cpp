@@ -22,6 +22,14 @@ bool same_result(const ExactSafeSet& a, const ExactSafeSet& b) {
          a.state_steps == b.state_steps && a.num_safe_choices == b.num_safe_choices && a.num_safe_states == b.num_safe_states;
 }
 
+// The search sweeps forward while sweeping pays, then follows predecessors: the result must not depend
+// on where it switches, from the predecessor search alone to sweeps to the fixed point.
+bool same_wherever_it_switches(const Model& m, const ExactSafeSet& e) {
+  for (std::uint32_t sweeps : {0u, 1u, 2u, 3u, ExactSafeSet::never})
+    if (!same_result(e, detail::compute_exact_safe_set_after_sweeps(m, sweeps))) return false;
+  return true;
+}
+
 // The union of all forward-invariant subsets of {c : h(c) <= 0}, by enumerating every subset.
 std::vector<std::uint8_t> brute_force_safe_choices(const Model& m) {
   const Index nc = static_cast<Index>(m.num_choices());
@@ -114,8 +122,10 @@ TEST_CASE("the exact safe set equals brute force on every MDP with up to 3 state
         cases.expect(std::equal(expected.begin(), expected.end(), e.safe_choice.begin()), models,
                      "n={} actions mask {} differs from brute force", n, action_mask);
         check_steps(m, e, cases, models);
-        if (models % 16 == 0)  // states with one choice and with two, side by side in the slots
+        if (models % 16 == 0) {  // states with one choice and with two, side by side in the slots
           cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), models, "8-byte slots differ (n={})", n);
+          cases.expect(same_wherever_it_switches(m, e), models, "the switch from sweeps to predecessors changes the result (n={})", n);
+        }
         ++models;
         std::size_t i = 0;
         while (i < choices && ++codes[i] == small.options_per_choice()) codes[i++] = 0;
@@ -147,6 +157,7 @@ TEST_CASE("the exact safe set equals brute force on random models with up to 16 
                  spec.seed);
     check_steps(m, e, cases, i);
     cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), i, "8-byte slots differ (seed {})", spec.seed);
+    cases.expect(same_wherever_it_switches(m, e), i, "the switch from sweeps to predecessors changes the result (seed {})", spec.seed);
   }
 }
 
@@ -173,6 +184,7 @@ TEST_CASE("on models large enough for two threads the safe set is invariant and 
                  "{} of {} states safe: not the case this test is for", e.num_safe_states, m.num_states());
     check_steps(m, e, cases, i);
     cases.expect(same_result(e, detail::compute_exact_safe_set_wide(m)), i, "8-byte slots differ");
+    cases.expect(same_wherever_it_switches(m, e), i, "the switch from sweeps to predecessors changes the result");
   }
 }
 

@@ -30,6 +30,10 @@ namespace detail {
 // The same computation with 8-byte slot numbers, which compute_exact_safe_set switches to only beyond
 // 2^32 slots (2 per state and 1 per choice: about 1.4e9 states); here so that tests run it on small models.
 ExactSafeSet compute_exact_safe_set_wide(const Model& model);
+// The same with at most `sweeps` forward sweeps (0: none) before the predecessor search takes over,
+// whatever the rule that compute_exact_safe_set uses to switch; the result does not depend on where
+// the switch falls, which tests check.
+ExactSafeSet compute_exact_safe_set_after_sweeps(const Model& model, std::uint32_t sweeps);
 }  // namespace detail
 
 }  // namespace gdcbf::tabular
