@@ -1,6 +1,7 @@
 // The exact safe set, ground truth for every learned or iterated verdict: the greatest set of pairs
 // (s,a) with h(s,a) <= 0 whose every successor keeps at least one such pair (a greatest fixed point),
-// computed by pruning over predecessor lists in O(transitions), without any tolerance. For each doomed
+// computed without any tolerance by forward sweeps while each round dooms enough states to pay for its
+// scan, then by pruning over predecessor lists: linear in the transitions either way. For each doomed
 // pair it also gives the worst-case number of steps until a violation can no longer be avoided: 0 where
 // h > 0, else 1 + the fewest steps left at any doomed successor, the agent delaying and the
 // environment hastening (steps of a state = the most steps of its choices).
