@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <numeric>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -114,42 +115,13 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   reserve_on_huge_pages(w.choice_steps, m.num_choices());
   w.choice_steps.assign(m.num_choices(), never);
   w.state_steps.assign(n, never);
-  std::vector<Index> live;
+  // Round 0 is a sweep too: every state is live, and a choice falls where h > 0.
+  std::vector<Index> live(n);
+  std::iota(live.begin(), live.end(), Index(0));
   std::size_t live_transitions = 0;
-  for (Index s = 0; s < n; ++s) {
-    bool alive = false;
-    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
-      if (m.h[c] > 0.0) {
-        w.choice_steps[c] = 0;
-        continue;
-      }
-      alive = true;
-      live_transitions += m.end_transition(c) - m.first_transition(c);
-    }
-    if (alive)
-      live.push_back(s);
-    else {
-      w.state_steps[s] = 0;
-      w.last_round.push_back(s);
-    }
-  }
-  std::vector<std::uint64_t> fallen((std::size_t(n) + 63) / 64, 0);
-  const auto has_fallen = [&](Index s) { return (fallen[s / 64] >> (s % 64)) & 1u; };
-  // Following a fallen state back costs about a miss per predecessor after the rows are built (two
-  // scattered passes over the transitions); a sweep costs a cache hit per live transition.
-  constexpr std::size_t live_transitions_per_fallen_state = 64;
-  for (;; ++w.round) {
-    if (w.last_round.empty()) {
-      w.fixed_point = true;
-      return w;
-    }
-    if (w.round >= max_sweeps ||
-        (switch_by_cost && w.last_round.size() * live_transitions_per_fallen_state < live_transitions))
-      return w;
-    for (Index s : w.last_round) fallen[s / 64] |= std::uint64_t(1) << (s % 64);
-    const std::uint32_t round = w.round + 1;
-    // One thread: two, each on half the live states, were slower here (52-84 ms against 43 on the
-    // csma-like model), the sweep being bound by the memory traffic rather than the core.
+  // One round over the live states: a live choice for which `falls` holds falls in `round`, a state
+  // with no live choice left falls with it; the rest stay live, their transitions counted.
+  const auto sweep_round = [&](std::uint32_t round, auto&& falls) {
     w.last_round.clear();
     std::vector<Index> still_live;
     still_live.reserve(live.size());
@@ -158,9 +130,7 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
       bool alive = false;
       for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
         if (w.choice_steps[c] != never) continue;
-        bool falls = false;
-        for (Index t = m.first_transition(c); t < m.end_transition(c) && !falls; ++t) falls = has_fallen(m.successor[t]);
-        if (falls) {
+        if (falls(c)) {
           w.choice_steps[c] = round;
           continue;
         }
@@ -175,6 +145,29 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
       }
     }
     live.swap(still_live);
+  };
+  sweep_round(0, [&](Index c) { return m.h[c] > 0.0; });
+  std::vector<std::uint64_t> fallen((std::size_t(n) + 63) / 64, 0);
+  const auto has_fallen = [&](Index s) { return (fallen[s / 64] >> (s % 64)) & 1u; };
+  // Following a fallen state back costs about a miss per predecessor after the rows are built (two
+  // scattered passes over the transitions); a sweep costs a cache hit per live transition.
+  constexpr std::size_t live_transitions_per_fallen_state = 64;
+  for (;; ++w.round) {
+    if (w.last_round.empty()) {
+      w.fixed_point = true;
+      return w;
+    }
+    if (w.round >= max_sweeps ||
+        (switch_by_cost && w.last_round.size() * live_transitions_per_fallen_state < live_transitions))
+      return w;
+    for (Index s : w.last_round) fallen[s / 64] |= std::uint64_t(1) << (s % 64);
+    // One thread: two, each on half the live states, were slower here (52-84 ms against 43 on the
+    // csma-like model), the sweep being bound by the memory traffic rather than the core.
+    sweep_round(w.round + 1, [&](Index c) {
+      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
+        if (has_fallen(m.successor[t])) return true;
+      return false;
+    });
   }
 }
 
