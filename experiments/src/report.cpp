@@ -94,6 +94,19 @@ struct Cell {
   std::vector<double> reward, cost;  // one value per run (its mean over evaluation seeds)
   std::vector<double> seed_reward_std, seed_cost_std;
   std::vector<double> iou;  // DoubleIntegrator: learnt against exact safe set, one per run
+
+  // What a table row shows: means over the runs, and their std; a single run shows the std over its
+  // evaluation seeds instead.
+  struct Shown {
+    double reward, reward_std, cost, cost_std;
+  };
+  Shown shown() const {
+    Shown v{};
+    std::tie(v.reward, v.reward_std) = mean_and_std(reward);
+    std::tie(v.cost, v.cost_std) = mean_and_std(cost);
+    if (reward.size() == 1) v.reward_std = seed_reward_std[0], v.cost_std = seed_cost_std[0];
+    return v;
+  }
 };
 
 std::size_t metric_rows(const fs::path& metrics) {
@@ -277,8 +290,6 @@ Report write_report(const ReportOptions& args) {
   std::vector<std::map<std::string, TaskMeans>> group_means;
   for (const auto& [group, methods] : table) {
     auto& means = group_means.emplace_back();
-    for (const auto& [method, cell] : methods)
-      means[method] = {mean_and_std(cell.reward).first, mean_and_std(cell.cost).first};
     double best = -INFINITY;
     for (const auto& [method, cell] : methods) {
       const auto [r, rs] = mean_and_std(cell.reward);
@@ -291,9 +302,8 @@ Report write_report(const ReportOptions& args) {
                       group.heading(),
                       any_iou ? " safe-set IoU |" : "", any_iou ? "---|" : "");
     for (const auto& [method, cell] : methods) {
-      auto [r, rs] = mean_and_std(cell.reward);
-      auto [c, cs] = mean_and_std(cell.cost);
-      if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
+      const auto [r, rs, c, cs] = cell.shown();
+      means[method] = {r, c};
       const bool safe = is_safe(c);
       const std::string reward = fmt::format("{:.3f} +- {:.3f}", r, rs);
       std::string iou;
@@ -337,9 +347,7 @@ Report write_report(const ReportOptions& args) {
     const std::optional<double> share = corruption_share(group);
     if (!share) continue;
     for (const auto& [method, cell] : methods) {
-      auto [r, rs] = mean_and_std(cell.reward);
-      auto [c, cs] = mean_and_std(cell.cost);
-      if (cell.reward.size() == 1) rs = cell.seed_reward_std[0], cs = cell.seed_cost_std[0];
+      const auto [r, rs, c, cs] = cell.shown();
       ShareSeries::Point point{*share, r, rs, c, cs};
       if (!cell.iou.empty()) std::tie(point.iou_mean, point.iou_std) = mean_and_std(cell.iou);
       by_share[group.task][method].push_back({point, cell.reward.size()});
