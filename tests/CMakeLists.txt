@@ -72,6 +72,9 @@ if(GDCBF_BUILD_EXAMPLES)
   set_tests_properties(example_leakage PROPERTIES PASS_REGULAR_EXPRESSION "safety-aware critic prefers a_s \\(safe\\)")
 endif()
 
+# docs/results.md's tables are the published ones of experiments/results/ (experiments/workflow/results-to-docs.py).
+add_test(NAME results_docs_current COMMAND python3 ${PROJECT_SOURCE_DIR}/experiments/workflow/results-to-docs.py --check)
+
 # gdcbf audit against the table and counterexamples of proofs/README.md (quick in sanitizer builds).
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")
   set(audit_mode quick)

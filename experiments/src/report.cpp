@@ -229,7 +229,7 @@ Report write_report(const ReportOptions& args) {
       ++evaluations;
       fs::path safe_set = file;
       safe_set.replace_extension(".safe-set.csv");
-      if (args.plots && fs::exists(safe_set)) {
+      if (args.plots && args.run_plots && fs::exists(safe_set)) {
         const std::string stem = file.stem().string();
         const fs::path png = fs::path(args.out) / (names[i] + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
         plot_safe_set(safe_set.string(), png.string(),
@@ -253,13 +253,13 @@ Report write_report(const ReportOptions& args) {
                                          j.at("area").at("exact").get<double>(), share("certified_of_learnt"),
                                          share("certified_of_exact")));
       const fs::path cells = file.parent_path() / j.value("csv", "");
-      if (args.plots && fs::exists(cells)) {
+      if (args.plots && args.run_plots && fs::exists(cells)) {
         const fs::path png = fs::path(args.out) / (names[i] + "-" + file.stem().string() + ".png");
         plot_certification(cells.string(), png.string(), names[i] + ": certified (green), learnt only (orange), exact only (grey)");
         pictures.push_back(png.string());
       }
     }
-    if (!args.plots) continue;
+    if (!args.plots || !args.run_plots) continue;
     const std::string& name = names[i];
     if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
       const fs::path png = fs::path(args.out) / (name + "-curves.png");

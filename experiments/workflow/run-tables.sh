@@ -29,5 +29,7 @@ for task in $order; do
       run "$table" "tasks=[$task]" results= "report=build/workflow-table1/report-$table-$task"
   done
 done
-# Then every table's report and results at once, by the one command docs/results.md gives.
+# Then every table's report and results at once, by the one command docs/results.md gives, and the
+# published tables into docs/results.md.
 run results
+python3 experiments/workflow/results-to-docs.py

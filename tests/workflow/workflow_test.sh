@@ -91,6 +91,10 @@ grep -q "^### Average over the 2 task groups above" "$report" || { cat "$report"
 for picture in DoubleIntegrator-by-share.png DoubleIntegrator-critics-side-by-side.png; do
   [[ -s "$work/results/$picture" ]] || fail "the results lack $picture"
 done
+# The published report links only what is published: every picture it names is in the results.
+linked=$(grep -oE '^!\[[^]]*\]\([^)]*\)' "$work/results/report.md" | sed -E 's/.*\(([^)]*)\)/\1/')
+[[ $(wc -w <<<"$linked") -eq 2 ]] || fail "the published report should link the 2 published pictures: $linked"
+for picture in $linked; do [[ -s "$work/results/$picture" ]] || fail "the published report links $picture, which the results lack"; done
 grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
 [[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "results/runs.csv should hold the 6 runs: $(cat "$work/results/runs.csv")"
 echo "ok: the smoke grid ran ($mode): $(grep -cE '^\| (gdcbf|bc)' "$report") method rows"

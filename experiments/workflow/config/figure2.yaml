@@ -18,5 +18,5 @@ steps: 100000
 train_options: "--hidden 64,64 --normalize --tau-h 0.05"
 eval_episodes: 20
 eval_seeds: "1,2,3"
-# Plots for the by-share pictures; no critics sample (the archived runs have no checkpoint).
-report_options: "--scatter-pairs 0"
+# The by-share pictures; no single run's picture (the results publish none).
+report_options: "--no-run-plots"

@@ -14,7 +14,7 @@ steps: 100000
 train_options: "--hidden 64,64 --normalize --tau-h 0.05"
 eval_episodes: 20
 eval_seeds: "1,2,3"
-report_options: "--scatter-pairs 2000"
+report_options: "--no-run-plots"
 # The Figure 3 analogue: the critics of the standard target and of Eq. 12 on CarCircle's dataset pairs.
 critics_runs: [CarCircle/iql/base/seed1, CarCircle/gdcbf-smooth/base/seed1, CarCircle/gdcbf-smooth-table5/base/seed1]
 critics_pairs: 2000

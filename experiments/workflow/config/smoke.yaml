@@ -14,6 +14,6 @@ steps: 200
 train_options: "--hidden 16,16 --batch-size 64 --metrics-every 100 --checkpoint-every 100"
 eval_episodes: 2
 eval_seeds: "1,2"
-report_options: "--scatter-pairs 0"
+report_options: "--no-run-plots"
 critics_runs: [DoubleIntegrator/gdcbf-smooth/base/seed1, DoubleIntegrator/gdcbf-smooth-table5/base/seed1]
 critics_pairs: 100

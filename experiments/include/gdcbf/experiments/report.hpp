@@ -20,6 +20,10 @@ struct ReportOptions {
   std::vector<std::string> runs;  // run directories
   std::string out = "report";     // report.md, report.csv and the pictures go here
   bool plots = true;
+  // Each run's own pictures (curves, critics scatter, safe set, certification). Off, only the pictures
+  // that sum up several runs remain (by share, critics side by side): a report to publish without its
+  // runs' pictures then links no picture it does not publish.
+  bool run_plots = true;
   std::size_t scatter_pairs = 10000;  // dataset pairs in each run's critics scatter (0: none)
 };
 
