@@ -7,6 +7,7 @@ is the committed result's:
   <!-- table2:begin --> ... <!-- table2:end -->    experiments/results/table2/report.md, its tables
   <!-- figure2:begin --> ... <!-- figure2:end -->  experiments/results/figure2/TASK-by-share.csv, a table
                                                    per task: one row per method and share
+  <!-- pointgoal-constraint:begin --> ...           experiments/results/pointgoal-constraint/report.md
 Usage (from anywhere):  results-to-docs.py          rewrite the blocks
                         results-to-docs.py --check  exit 1, naming each stale block, if any differs
 """
@@ -53,7 +54,8 @@ def main():
     check = sys.argv[1:] == ["--check"]
     if sys.argv[1:] and not check:
         sys.exit(f"results-to-docs: unknown option {' '.join(sys.argv[1:])} (only --check)")
-    blocks = {"table1": report_tables("table1"), "table2": report_tables("table2"), "figure2": share_tables()}
+    blocks = {"table1": report_tables("table1"), "table2": report_tables("table2"), "figure2": share_tables(),
+              "pointgoal-constraint": report_tables("pointgoal-constraint")}
     doc = DOC.read_text()
     stale = []
     for name, body in blocks.items():
