@@ -172,8 +172,11 @@ Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(co
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
     a_[l].leftCols(n).colwise() = bias(l);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
-    multiply_add<Eigen::ColMajor, Eigen::ColMajor>(shape_.width(l), n, shape_.fan_in(l), weight(l).data(), shape_.width(l),
-                                                   in.data(), in.rows(), a_[l].data(), a_[l].rows(), *gemm_->forward[l]);
+    if (shape_.width(l) == 1)
+      a_[l].row(0).head(n).noalias() += weight(l).row(0) * in.leftCols(n);
+    else
+      multiply_add<Eigen::ColMajor, Eigen::ColMajor>(shape_.width(l), n, shape_.fan_in(l), weight(l).data(), shape_.width(l),
+                                                     in.data(), in.rows(), a_[l].data(), a_[l].rows(), *gemm_->forward[l]);
     const bool last = l + 1 == shape_.num_layers();
     activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, a_[l].data(), shape_.width(l) * n);
   }
@@ -204,12 +207,20 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
     // dW += delta in^T: `in` (f x n, column-major) read row-major is in^T.
-    multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta_[l].data(), delta_[l].rows(), in.data(), in.rows(),
-                                                   gradient.data() + offset_[l], w, *gemm_->weight[l]);
+    if (w == 1) {
+      Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>> grad_w(gradient.data() + offset_[l], f);
+      grad_w.noalias() += delta.row(0) * in.leftCols(n).transpose();
+    } else
+      multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta_[l].data(), delta_[l].rows(), in.data(), in.rows(),
+                                                     gradient.data() + offset_[l], w, *gemm_->weight[l]);
     grad_b.noalias() += delta.rowwise().sum();
     Matrix<S>* below = l > 0 ? &delta_[l - 1] : d_input;
     if (!below) continue;
     // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
+    if (w == 1) {
+      below->leftCols(n).noalias() = weight(l).row(0).transpose() * delta.row(0);
+      continue;
+    }
     below->leftCols(n).setZero();
     multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta_[l].data(), delta_[l].rows(),
                                                    below->data(), below->rows(), *gemm_->input[l]);
