@@ -171,12 +171,14 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   }
 }
 
-ExactSafeSet from_sweeps(const Model& m, Sweeps&& w) {
+// The result from every choice's and state's steps: safe where they are `never`.
+ExactSafeSet with_verdicts(std::vector<std::uint32_t>&& choice_steps, std::vector<std::uint32_t>&& state_steps) {
   ExactSafeSet r;
-  r.choice_steps = std::move(w.choice_steps);
-  r.state_steps = std::move(w.state_steps);
-  r.safe_choice.resize(m.num_choices());
-  r.safe_state.resize(m.num_states());
+  r.choice_steps = std::move(choice_steps);
+  r.state_steps = std::move(state_steps);
+  reserve_on_huge_pages(r.safe_choice, r.choice_steps.size());
+  r.safe_choice.resize(r.choice_steps.size());
+  r.safe_state.resize(r.state_steps.size());
   for (std::size_t c = 0; c < r.choice_steps.size(); ++c) r.num_safe_choices += r.safe_choice[c] = r.choice_steps[c] == ExactSafeSet::never;
   for (std::size_t s = 0; s < r.state_steps.size(); ++s) r.num_safe_states += r.safe_state[s] = r.state_steps[s] == ExactSafeSet::never;
   return r;
@@ -239,29 +241,19 @@ ExactSafeSet search(const Model& m, const Sweeps& w) {
       if (slot[entry[e]].b == never) doom_choice(entry[e], steps + 1);
   }
 
-  ExactSafeSet r;
-  reserve_on_huge_pages(r.safe_choice, nc);
-  reserve_on_huge_pages(r.choice_steps, nc);
-  r.safe_choice.resize(nc);
-  r.choice_steps.resize(nc);
-  r.safe_state.resize(n);
-  r.state_steps.resize(n);
+  std::vector<std::uint32_t> choice_steps, state_steps(n);
+  reserve_on_huge_pages(choice_steps, nc);
+  choice_steps.resize(nc);
   for (Index s = 0; s < n; ++s) {
-    r.state_steps[s] = slot[state_slot<Position>(m, s)].b;
-    r.safe_state[s] = r.state_steps[s] == never;
-    r.num_safe_states += r.safe_state[s];
-    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
-      r.choice_steps[c] = slot[choice_slot<Position>(c, s)].b;
-      r.safe_choice[c] = r.choice_steps[c] == never;
-      r.num_safe_choices += r.safe_choice[c];
-    }
+    state_steps[s] = slot[state_slot<Position>(m, s)].b;
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) choice_steps[c] = slot[choice_slot<Position>(c, s)].b;
   }
-  return r;
+  return with_verdicts(std::move(choice_steps), std::move(state_steps));
 }
 
 ExactSafeSet search_after_sweeps(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost, bool wide) {
   Sweeps w = sweep(m, max_sweeps, switch_by_cost);
-  if (w.fixed_point) return from_sweeps(m, std::move(w));
+  if (w.fixed_point) return with_verdicts(std::move(w.choice_steps), std::move(w.state_steps));
   // 4-byte slot numbers while they fit (every model up to about 1.4e9 states), 8-byte beyond.
   const std::size_t slots = 2 * m.num_states() + m.num_choices();
   return !wide && slots <= std::numeric_limits<std::uint32_t>::max() ? search<std::uint32_t>(m, w) : search<std::uint64_t>(m, w);
