@@ -41,9 +41,8 @@ class NameIndex {
       : names_(names), slots_(std::bit_ceil(std::max<std::size_t>(2 * names.size(), 2)), Slot{none, 0}) {
     const std::size_t mask = slots_.size() - 1;
     for (Index s = 0; s < names.size(); ++s) {
-      const std::size_t hash = std::hash<std::string_view>{}(names[s]);
-      const auto tag = static_cast<std::uint32_t>(hash >> 32);
-      for (std::size_t at = hash & mask;; at = (at + 1) & mask) {
+      const auto [first, tag] = probe(names[s]);
+      for (std::size_t at = first;; at = (at + 1) & mask) {
         Slot& slot = slots_[at];
         if (slot.state == none) {
           slot = {s, tag};
@@ -57,9 +56,8 @@ class NameIndex {
   // The first state named `name`, or `none`.
   Index find(std::string_view name) const {
     const std::size_t mask = slots_.size() - 1;
-    const std::size_t hash = std::hash<std::string_view>{}(name);
-    const auto tag = static_cast<std::uint32_t>(hash >> 32);
-    for (std::size_t at = hash & mask;; at = (at + 1) & mask) {
+    const auto [first, tag] = probe(name);
+    for (std::size_t at = first;; at = (at + 1) & mask) {
       const Slot& slot = slots_[at];
       if (slot.state == none) return none;
       if (slot.tag == tag && names_[slot.state] == name) return slot.state;
@@ -70,13 +68,11 @@ class NameIndex {
   // that knows its next names can start both early, in two stages some lines apart: the slot first,
   // then, once the slot is likely in cache, the name of the first state whose tag agrees. Neither
   // changes anything a lookup returns.
-  void prefetch_slot(std::string_view name) const {
-    __builtin_prefetch(&slots_[std::hash<std::string_view>{}(name) & (slots_.size() - 1)]);
-  }
+  void prefetch_slot(std::string_view name) const { __builtin_prefetch(&slots_[probe(name).first]); }
   void prefetch_name(std::string_view name) const {
-    const std::size_t hash = std::hash<std::string_view>{}(name);
-    const Slot& slot = slots_[hash & (slots_.size() - 1)];
-    if (slot.state != none && slot.tag == static_cast<std::uint32_t>(hash >> 32)) __builtin_prefetch(&names_[slot.state]);
+    const auto [first, tag] = probe(name);
+    const Slot& slot = slots_[first];
+    if (slot.state != none && slot.tag == tag) __builtin_prefetch(&names_[slot.state]);
   }
 
  private:
@@ -84,6 +80,15 @@ class NameIndex {
     Index state;
     std::uint32_t tag;
   };
+  // Where a name's probe starts, and the tag its slot would hold (the hash's high half).
+  struct Probe {
+    std::size_t first;
+    std::uint32_t tag;
+  };
+  Probe probe(std::string_view name) const {
+    const std::size_t hash = std::hash<std::string_view>{}(name);
+    return {hash & (slots_.size() - 1), static_cast<std::uint32_t>(hash >> 32)};
+  }
   const std::vector<std::string>& names_;
   std::vector<Slot> slots_;
 };
