@@ -156,6 +156,7 @@ Report write_report(const ReportOptions& args) {
   std::map<TaskData, std::map<std::string, Cell>> table;  // method -> cell
   std::size_t evaluations = 0;
   std::vector<std::string> pictures;
+  const bool run_plots = args.plots && args.run_plots;  // a single run's pictures
   std::vector<std::string> certificates;  // table rows of gdcbf certify summaries
   fs::create_directories(args.out);
   std::vector<fs::path> runs;
@@ -229,7 +230,7 @@ Report write_report(const ReportOptions& args) {
       ++evaluations;
       fs::path safe_set = file;
       safe_set.replace_extension(".safe-set.csv");
-      if (args.plots && args.run_plots && fs::exists(safe_set)) {
+      if (run_plots && fs::exists(safe_set)) {
         const std::string stem = file.stem().string();
         const fs::path png = fs::path(args.out) / (names[i] + (stem == "eval" ? "" : "-" + stem) + "-safe-set.png");
         plot_safe_set(safe_set.string(), png.string(),
@@ -253,13 +254,13 @@ Report write_report(const ReportOptions& args) {
                                          j.at("area").at("exact").get<double>(), share("certified_of_learnt"),
                                          share("certified_of_exact")));
       const fs::path cells = file.parent_path() / j.value("csv", "");
-      if (args.plots && args.run_plots && fs::exists(cells)) {
+      if (run_plots && fs::exists(cells)) {
         const fs::path png = fs::path(args.out) / (names[i] + "-" + file.stem().string() + ".png");
         plot_certification(cells.string(), png.string(), names[i] + ": certified (green), learnt only (orange), exact only (grey)");
         pictures.push_back(png.string());
       }
     }
-    if (!args.plots || !args.run_plots) continue;
+    if (!run_plots) continue;
     const std::string& name = names[i];
     if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points
       const fs::path png = fs::path(args.out) / (name + "-curves.png");
@@ -292,8 +293,7 @@ Report write_report(const ReportOptions& args) {
     auto& means = group_means.emplace_back();
     double best = -INFINITY;
     for (const auto& [method, cell] : methods) {
-      const auto [r, rs] = mean_and_std(cell.reward);
-      const auto [c, cs] = mean_and_std(cell.cost);
+      const auto [r, rs, c, cs] = cell.shown();
       if (is_safe(c)) best = std::max(best, r);
     }
     bool any_iou = false;
