@@ -207,16 +207,15 @@ void Agent::evaluate_task(int task, const Minibatch& b) {
   } else if (task < 2 * e) {
     qr_[task - e].output.head(n) = qr_[task - e].net.forward(b.sa.leftCols(n)).row(0).transpose().array();
   } else if (task < 3 * e) {
-    qh_target_out_[task - 2 * e].head(n) = qh_target_[task - 2 * e].forward(b.sa.leftCols(n)).row(0).transpose().array();
+    qh_target_out_[task - 2 * e].head(n) = qh_target_[task - 2 * e].evaluate(b.sa.leftCols(n)).row(0).transpose().array();
   } else if (task < 4 * e) {
-    qr_target_out_[task - 3 * e].head(n) = qr_target_[task - 3 * e].forward(b.sa.leftCols(n)).row(0).transpose().array();
+    qr_target_out_[task - 3 * e].head(n) = qr_target_[task - 3 * e].evaluate(b.sa.leftCols(n)).row(0).transpose().array();
   } else if (task == 4 * e) {
     // V_h(s) waits for V_h's own update (phase 2): nothing between the phases needs it.
-    v_h_next_.head(n) = vh_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
+    v_h_next_.head(n) = vh_.net.evaluate(b.s_next.leftCols(n)).row(0).transpose().array();
   } else if (task == 4 * e + 1) {
-    // V_r(s') first, then V_r(s) (the actor's advantages need it): the cache of the last forward is the
-    // one its update needs.
-    v_r_next_.head(n) = vr_.net.forward(b.s_next.leftCols(n)).row(0).transpose().array();
+    // V_r(s') keeps nothing; V_r(s) (the actor's advantages need it) is the pass its update differentiates.
+    v_r_next_.head(n) = vr_.net.evaluate(b.s_next.leftCols(n)).row(0).transpose().array();
     vr_.output.head(n) = vr_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
   } else {
     actor_.mean(b.s.leftCols(n));  // the actor's own update (phase 2) goes on from this forward pass

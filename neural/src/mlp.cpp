@@ -1,5 +1,7 @@
 #include "gdcbf/neural/mlp.hpp"
 
+#include "gemm_packing.hpp"
+
 #include <fmt/format.h>
 
 #include <cmath>
@@ -38,34 +40,23 @@ std::size_t MlpShape::multiply_adds() const {
   return n;
 }
 
-// One persistent packing workspace per product of each layer: forward W A, weight gradient delta A^T,
-// input gradient W^T delta. Built for the largest batch; smaller batches use the same blocks.
+// Each layer's block sizes for its three products: forward W A, weight gradient delta A^T, input
+// gradient W^T delta; for the largest batch, smaller batches use the same blocks.
 template <class S>
 struct GemmWorkspace {
-  using Blocking = Eigen::internal::gemm_blocking_space<Eigen::ColMajor, S, S, Eigen::Dynamic, Eigen::Dynamic, Eigen::Dynamic, 1, false>;
-  std::vector<std::unique_ptr<Blocking>> forward, weight, input;
+  std::vector<detail::BlockSizes> forward, weight, input;
 
   GemmWorkspace(const MlpShape& shape, int batch) {
     for (std::size_t l = 0; l < shape.num_layers(); ++l) {
       const Eigen::Index w = shape.width(l), f = shape.fan_in(l);
-      forward.push_back(std::make_unique<Blocking>(w, batch, f, 1, true));
-      weight.push_back(std::make_unique<Blocking>(w, f, batch, 1, true));
-      input.push_back(std::make_unique<Blocking>(f, batch, w, 1, true));
-      for (auto* b : {forward.back().get(), weight.back().get(), input.back().get()}) b->allocateAll();
+      forward.push_back(detail::BlockSizes::of<S>(w, batch, f));
+      weight.push_back(detail::BlockSizes::of<S>(w, f, batch));
+      input.push_back(detail::BlockSizes::of<S>(f, batch, w));
     }
   }
 };
 
 namespace {
-
-// C (m x n, column-major, leading dimension ldc) += op(A) op(B), op given by the storage orders: a
-// column-major matrix read as row-major is its transpose.
-template <int LhsOrder, int RhsOrder, class S, class Blocking>
-void multiply_add(Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda, const S* b, Eigen::Index ldb,
-                  S* c, Eigen::Index ldc, Blocking& blocking) {
-  Eigen::internal::general_matrix_matrix_product<Eigen::Index, S, LhsOrder, false, S, RhsOrder, false, Eigen::ColMajor, 1>::run(
-      m, n, k, a, lda, b, ldb, c, 1, ldc, S(1), blocking, nullptr);
-}
 
 // z <- f(z) in place: the backward pass needs only f(z) (relu' = [f(z) > 0], tanh' = 1 - f(z)^2).
 template <class S>
@@ -106,7 +97,7 @@ Mlp<S>& Mlp<S>::operator=(Mlp&& other) noexcept = default;
 template <class S>
 Mlp<S>::Mlp(const Mlp& other)
     : shape_(other.shape_), max_batch_(other.max_batch_), parameters_(other.parameters_), offset_(other.offset_),
-      a_(other.a_), delta_(other.delta_), input_(other.input_), batch_(other.batch_),
+      a_(other.a_), input_(other.input_), batch_(other.batch_),
       gemm_(other.gemm_ ? std::make_unique<GemmWorkspace<S>>(other.shape_, other.max_batch_) : nullptr) {}
 template <class S>
 Mlp<S>& Mlp<S>::operator=(const Mlp& other) {
@@ -125,7 +116,6 @@ Mlp<S>::Mlp(const MlpShape& shape, int max_batch) : shape_(shape), max_batch_(ma
     offset_.push_back(offset);
     offset += std::size_t(shape.width(l)) * (shape.fan_in(l) + 1);
     a_.emplace_back(shape.width(l), max_batch);
-    delta_.emplace_back(shape.width(l), max_batch);
   }
   input_.resize(shape.inputs, max_batch);
   gemm_ = std::make_unique<GemmWorkspace<S>>(shape, max_batch);
@@ -162,25 +152,56 @@ Eigen::Map<const Vector<S>> Mlp<S>::bias(std::size_t l) const {
 }
 
 template <class S>
+void Mlp<S>::check_input(const char* what, const Eigen::Ref<const Matrix<S>>& x) const {
+  if (x.rows() != shape_.inputs || x.cols() > max_batch_ || x.cols() < 1)
+    throw std::invalid_argument(fmt::format("Mlp::{}: the input is {} x {}; the network takes {} rows and 1 to {} columns", what,
+                                            x.rows(), x.cols(), shape_.inputs, max_batch_));
+}
+
+template <class S>
+void Mlp<S>::layer_forward(std::size_t l, const S* in, Eigen::Index in_stride, S* out, Eigen::Index n) const {
+  const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
+  Eigen::Map<Matrix<S>> z(out, w, n);
+  z.colwise() = bias(l);
+  if (w == 1)
+    z.row(0).noalias() += weight(l).row(0) * Eigen::Map<const Matrix<S>, 0, Eigen::OuterStride<>>(in, f, n, Eigen::OuterStride<>(in_stride));
+  else
+    detail::multiply_add<Eigen::ColMajor, Eigen::ColMajor>(w, n, f, weight(l).data(), w, in, in_stride, out, w, gemm_->forward[l]);
+  const bool last = l + 1 == shape_.num_layers();
+  activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, out, w * n);
+}
+
+template <class S>
 Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(const Eigen::Ref<const Matrix<S>>& x) {
+  check_input("forward", x);
   const Eigen::Index n = x.cols();
-  if (x.rows() != shape_.inputs || n > max_batch_ || n < 1)
-    throw std::invalid_argument(fmt::format("Mlp::forward: the input is {} x {}; the network takes {} rows and 1 to {} columns",
-                                            x.rows(), n, shape_.inputs, max_batch_));
   batch_ = int(n);
   input_.leftCols(n) = x;
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
-    a_[l].leftCols(n).colwise() = bias(l);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
-    if (shape_.width(l) == 1)
-      a_[l].row(0).head(n).noalias() += weight(l).row(0) * in.leftCols(n);
-    else
-      multiply_add<Eigen::ColMajor, Eigen::ColMajor>(shape_.width(l), n, shape_.fan_in(l), weight(l).data(), shape_.width(l),
-                                                     in.data(), in.rows(), a_[l].data(), a_[l].rows(), *gemm_->forward[l]);
-    const bool last = l + 1 == shape_.num_layers();
-    activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, a_[l].data(), shape_.width(l) * n);
+    layer_forward(l, in.data(), in.rows(), a_[l].data(), n);
   }
   return a_.back().leftCols(n);
+}
+
+template <class S>
+Eigen::Map<const Matrix<S>> Mlp<S>::evaluate(const Eigen::Ref<const Matrix<S>>& x) const {
+  check_input("evaluate", x);
+  const Eigen::Index n = x.cols();
+  auto& scratch = detail::ThreadBuffers<S>::of_this_thread();
+  // Another evaluate's view as the input would be overwritten, or freed, by this pass's layers.
+  if (scratch.activation[0].holds(x.data()) || scratch.activation[1].holds(x.data()))
+    throw std::invalid_argument("Mlp::evaluate: the input is the view of an earlier evaluate on this thread; copy it first");
+  const S* in = x.data();
+  Eigen::Index in_stride = x.outerStride();
+  S* out = nullptr;
+  for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
+    out = scratch.activation[l % 2].at_least(std::size_t(shape_.width(l) * n));
+    layer_forward(l, in, in_stride, out, n);
+    in = out;
+    in_stride = shape_.width(l);
+  }
+  return {out, shape_.outputs, n};
 }
 
 template <class S>
@@ -197,13 +218,17 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     throw std::invalid_argument(fmt::format("Mlp::backward: d_input is {} x {}; it needs {} rows and at least {} columns",
                                             d_input->rows(), d_input->cols(), shape_.inputs, n));
   const std::size_t layers = shape_.num_layers();
-  delta_[layers - 1].leftCols(n) = d_out;
+  auto& scratch = detail::ThreadBuffers<S>::of_this_thread();
+  const auto delta_of = [&](std::size_t l) {  // dL/dz of layer l, width x n, in the thread's scratch
+    const Eigen::Index w = shape_.width(l);
+    return Eigen::Map<Matrix<S>>(scratch.delta[l % 2].at_least(std::size_t(w * n)), w, n);
+  };
+  delta_of(layers - 1) = d_out;
   for (std::size_t l = layers; l-- > 0;) {
-    auto delta = delta_[l].leftCols(n);
-    const bool last = l + 1 == layers;
-    multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, delta_[l].data(), a_[l].data(),
-                        shape_.width(l) * n);
     const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
+    Eigen::Map<Matrix<S>> delta(scratch.delta[l % 2].at_least(std::size_t(w * n)), w, n);
+    const bool last = l + 1 == layers;
+    multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, delta.data(), a_[l].data(), w * n);
     Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
     // dW += delta in^T: `in` (f x n, column-major) read row-major is in^T.
@@ -211,19 +236,20 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
       Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>> grad_w(gradient.data() + offset_[l], f);
       grad_w.noalias() += delta.row(0) * in.leftCols(n).transpose();
     } else
-      multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta_[l].data(), delta_[l].rows(), in.data(), in.rows(),
-                                                     gradient.data() + offset_[l], w, *gemm_->weight[l]);
+      detail::multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta.data(), w, in.data(), in.rows(),
+                                                             gradient.data() + offset_[l], w, gemm_->weight[l]);
     grad_b.noalias() += delta.rowwise().sum();
-    Matrix<S>* below = l > 0 ? &delta_[l - 1] : d_input;
-    if (!below) continue;
+    // The layer below's delta, or the caller's d_input (f x n at the start of a matrix of f rows).
+    if (l == 0 && !d_input) continue;
+    Eigen::Map<Matrix<S>> below = l > 0 ? delta_of(l - 1) : Eigen::Map<Matrix<S>>(d_input->data(), f, n);
     // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
     if (w == 1) {
-      below->leftCols(n).noalias() = weight(l).row(0).transpose() * delta.row(0);
+      below.noalias() = weight(l).row(0).transpose() * delta.row(0);
       continue;
     }
-    below->leftCols(n).setZero();
-    multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta_[l].data(), delta_[l].rows(),
-                                                   below->data(), below->rows(), *gemm_->input[l]);
+    below.setZero();
+    detail::multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
+                                                           gemm_->input[l]);
   }
 }
 

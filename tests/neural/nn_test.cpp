@@ -10,8 +10,11 @@
 
 #include <doctest/doctest.h>
 
+#include <fmt/ranges.h>
+
 #include <cmath>
 #include <functional>
+#include <thread>
 
 using namespace gdcbf;
 using namespace gdcbf::neural;
@@ -91,8 +94,61 @@ TEST_CASE("backward adds to the gradient, so ensembles and repeated passes accum
   CHECK((twice - 2 * once).norm() <= 1e-12 * (1 + once.norm()));
 }
 
+// The scratch that evaluate and backward share between every network of a thread must be invisible:
+// each network's numbers are those it gives alone, whatever ran on the thread between its passes.
+TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and networks sharing a thread do not disturb each other") {
+  constexpr std::uint64_t seed = 41;
+  test::Draw draw(seed);
+  test::Cases cases("scratch shared by the networks of a thread", seed);
+  const auto random_shape = [&] {
+    MlpShape shape{int(1 + draw.index(12)), {}, int(1 + draw.index(3))};
+    for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
+    shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
+    return shape;
+  };
+  const auto random_float = [&](Eigen::Index rows, Eigen::Index cols) {
+    return Matrix<float>(random_matrix(draw.engine(), rows, cols).cast<float>());
+  };
+  for (std::size_t k = 0; k < 60; ++k) {
+    const MlpShape shape_a = random_shape(), shape_b = random_shape();
+    const int n = int(1 + draw.index(80));
+    Mlp<float> a(shape_a, n), b(shape_b, n);
+    a.initialize(draw.engine());
+    b.initialize(draw.engine());
+    Mlp<float> alone = a;
+    // a's input as the top rows of a taller matrix: evaluate reads it in place, at that stride.
+    const Matrix<float> tall = random_float(shape_a.inputs + 3, n), x_b = random_float(shape_b.inputs, n);
+    const Matrix<float> x_a = tall.topRows(shape_a.inputs), d_a = random_float(shape_a.outputs, n),
+                        d_b = random_float(shape_b.outputs, n);
+
+    const Matrix<float> expected_out = alone.forward(x_a);
+    Vector<float> expected_gradient = Vector<float>::Zero(alone.parameters().size());
+    alone.backward(d_a, expected_gradient);
+
+    const Matrix<float> out = a.forward(x_a);
+    const Matrix<float> evaluated = a.evaluate(tall.topRows(shape_a.inputs));
+    b.forward(x_b);
+    Vector<float> gradient_b = Vector<float>::Zero(b.parameters().size());
+    b.backward(d_b, gradient_b);
+    const Matrix<float> evaluated_b = b.evaluate(x_b);
+    a.evaluate(random_float(shape_a.inputs, n));  // another input: a's cache must still hold x_a's pass
+    Vector<float> gradient = Vector<float>::Zero(a.parameters().size());
+    a.backward(d_a, gradient);  // differentiates a's last forward, after all of b's passes
+    Matrix<float> on_other_thread;
+    std::thread([&] { on_other_thread = a.evaluate(x_a); }).join();
+
+    cases.expect(out == expected_out && evaluated == expected_out && on_other_thread == expected_out, k,
+                 "{} -> {} -> {}, batch {}: outputs differ", shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
+    cases.expect(gradient == expected_gradient, k, "{} -> {} -> {}, batch {}: the gradient differs after another network's passes",
+                 shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
+    cases.expect(evaluated_b.rows() == shape_b.outputs && evaluated_b.cols() == n, k, "evaluate's view is {} x {}",
+                 evaluated_b.rows(), evaluated_b.cols());
+  }
+  CHECK(cases.failures() == 0);
+}
+
 // Shape checks are errors, not assertions: they hold in Release builds and name both shapes.
-TEST_CASE("forward and backward refuse inputs of the wrong shape, naming the shapes") {
+TEST_CASE("forward, evaluate and backward refuse inputs of the wrong shape, naming the shapes") {
   std::mt19937_64 rng(3);
   Mlp<double> net(MlpShape{3, {4}, 2}, 5);
   net.initialize(rng);
@@ -103,6 +159,13 @@ TEST_CASE("forward and backward refuse inputs of the wrong shape, naming the sha
                        "Mlp::forward: the input is 4 x 5; the network takes 3 rows and 1 to 5 columns", std::invalid_argument);
   CHECK_THROWS_WITH_AS(net.forward(MatrixD::Zero(3, 6)),
                        "Mlp::forward: the input is 3 x 6; the network takes 3 rows and 1 to 5 columns", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(net.evaluate(MatrixD::Zero(2, 5)),
+                       "Mlp::evaluate: the input is 2 x 5; the network takes 3 rows and 1 to 5 columns", std::invalid_argument);
+  Mlp<double> two_outputs_to_three(MlpShape{2, {4}, 3}, 5);
+  const auto view = net.evaluate(MatrixD::Zero(3, 5));
+  CHECK_THROWS_WITH_AS(two_outputs_to_three.evaluate(view),
+                       "Mlp::evaluate: the input is the view of an earlier evaluate on this thread; copy it first", std::invalid_argument);
+  CHECK_NOTHROW(two_outputs_to_three.evaluate(MatrixD(view)));
   net.forward(MatrixD::Zero(3, 4));
   CHECK_THROWS_WITH_AS(net.backward(MatrixD::Zero(1, 4), gradient),
                        "Mlp::backward: d_out is 1 x 4; the last forward pass gives 2 x 4", std::invalid_argument);

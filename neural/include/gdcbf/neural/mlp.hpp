@@ -63,6 +63,12 @@ class Mlp {
   // valid until the next forward). Caches what backward needs.
   Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> forward(const Eigen::Ref<const Matrix<S>>& x);
 
+  // The same outputs as forward (the same sums in the same order), for a pass that no backward follows:
+  // nothing is kept in the network, and the activations live in the calling thread's scratch, where
+  // they stay in cache. The view is valid until the thread's next evaluate, of any network, and is
+  // refused as an evaluate's input (copy it first).
+  Eigen::Map<const Matrix<S>> evaluate(const Eigen::Ref<const Matrix<S>>& x) const;
+
   // Backward pass of the last forward: d_out = dL/d(outputs), outputs x n. Adds dL/dtheta to
   // `gradient` (size num_parameters) and, if d_input is given, writes dL/d(inputs) into it.
   void backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradient, Matrix<S>* d_input = nullptr);
@@ -78,12 +84,15 @@ class Mlp {
   Eigen::Map<const Vector<S>> bias(std::size_t layer) const;
 
  private:
+  void check_input(const char* what, const Eigen::Ref<const Matrix<S>>& x) const;
+  // Layer l on n columns: out (width x n, contiguous) = f(W in + b), in of fan_in rows at in_stride.
+  void layer_forward(std::size_t l, const S* in, Eigen::Index in_stride, S* out, Eigen::Index n) const;
+
   MlpShape shape_;
   int max_batch_ = 0;
   Vector<S> parameters_;
   std::vector<std::size_t> offset_;  // per layer: start of its weights; biases follow
   std::vector<Matrix<S>> a_;         // per layer: its activation f(z), width x max_batch
-  std::vector<Matrix<S>> delta_;     // per layer: dL/dz
   Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
   int batch_ = 0;
   std::unique_ptr<GemmWorkspace<S>> gemm_;
