@@ -163,7 +163,7 @@ const Model& dataset_model(bool other_names) {
   }();
   static const Model renamed = [] {
     Model m = plain;
-    for (Index s = 0; s < m.num_states(); ++s) m.state_names[s] = fmt::format("({})", s);
+    for (Index s = 0; s < m.num_states(); ++s) m.state_names.set(s, fmt::format("({})", s));
     return m;
   }();
   return other_names ? renamed : plain;

@@ -21,8 +21,7 @@ std::size_t Model::max_successors() const {
 }
 
 std::size_t Model::memory_bytes() const {
-  std::size_t bytes = 0;
-  for (const auto& n : state_names) bytes += sizeof(n) + n.capacity();
+  std::size_t bytes = state_names.memory_bytes();
   bytes += initial.capacity() + choice_begin.capacity() * sizeof(Index);
   bytes += choice_action.capacity() * sizeof(Index) + transition_begin.capacity() * sizeof(Index);
   bytes += (h.capacity() + reward.capacity() + cost.capacity()) * sizeof(double);

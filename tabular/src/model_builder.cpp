@@ -48,12 +48,7 @@ void ModelBuilder::reserve(std::size_t states, std::size_t choices, std::size_t 
 
 Index ModelBuilder::add_state(std::string name, bool initial) {
   const auto s = num_states();
-  if (name.empty()) {  // once per state of a file without names: fmt::format would cost 5x more
-    char digits[16] = {'s'};
-    model_.state_names.emplace_back(digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr);
-  } else {
-    model_.state_names.push_back(std::move(name));
-  }
+  model_.state_names.push_back(std::move(name));  // empty: the default name, not stored
   model_.initial.push_back(initial ? 1 : 0);
   model_.choice_begin.push_back(model_.choice_begin.back());
   return s;

@@ -180,7 +180,7 @@ TEST_CASE("triples resolve state fields as the first state of that name, else th
     };
     if (draw.coin())  // half the models keep every default name
       for (Index s = 0; s < n; ++s)
-        if (const std::string name = some_name(); !name.empty()) m.state_names[s] = name;
+        if (const std::string name = some_name(); !name.empty()) m.state_names.set(s, name);
     const auto reference = [&](const std::string& field) -> std::optional<Index> {
       for (Index s = 0; s < n; ++s)
         if (m.state_names[s] == field) return s;
@@ -213,7 +213,7 @@ TEST_CASE("triples resolve state fields as the first state of that name, else th
       const bool expect_unresolved = !s || !s2;
       const bool agrees = expect_unresolved ? unresolved
                                             : !unresolved && (!sample || (m.state_of_choice(sample->choice) == *s && sample->successor == *s2));
-      cases.expect(agrees, i, "names [{}], line '{}': expected {} -> {}, got {}", fmt::join(m.state_names, " "), text.substr(0, text.size() - 1),
+      cases.expect(agrees, i, "names [{}], line '{}': expected {} -> {}, got {}", fmt::join(m.state_names.to_vector(), " "), text.substr(0, text.size() - 1),
                    s ? fmt::format("{}", *s) : "none", s2 ? fmt::format("{}", *s2) : "none",
                    sample ? fmt::format("choice {} -> {}", sample->choice, sample->successor) : got);
     }
@@ -233,7 +233,7 @@ TEST_CASE("a long file of named triples reads as its lines one by one, errors at
     spec.actions = 1 + Index(draw.index(3));
     spec.seed = draw.engine()();
     Model m = random_mdp(spec);
-    for (Index s = 0; s < m.num_states(); ++s) m.state_names[s] = fmt::format("state-{}-{}", s, draw.index(1000));
+    for (Index s = 0; s < m.num_states(); ++s) m.state_names.set(s, fmt::format("state-{}-{}", s, draw.index(1000)));
     // Index fields first (no name index needed yet), then names; comments and blank lines between.
     const std::size_t lines = 20 + draw.index(300), by_index = draw.index(30);
     std::vector<std::string> line(lines);

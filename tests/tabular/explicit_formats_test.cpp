@@ -101,6 +101,13 @@ TEST_CASE("a PRISM DTMC (two-number header, rows without a choice column) loads 
   CHECK(m.num_states() == 3);
   CHECK(m.num_choices() == 3);
   CHECK(m.num_transitions() == 4);
+  // Without a .sta every state has its default name, and none is stored.
+  CHECK(m.state_names.all_default());
+  CHECK(m.state_names.size() == 3);
+  CHECK(m.state_names[2] == "s2");
+  CHECK(m.state_names == std::vector<std::string>{"s0", "s1", "s2"});
+  CHECK(parse_drn("@type: DTMC\n@parameters\n\n@reward_models\n\n@nr_states\n2\n@model\nstate 0 init\n\t1 : 1\nstate 1\n\t1 : 1\n",
+                  "c.drn").model.state_names.all_default());
 }
 
 TEST_CASE("models written as PRISM files and as DRN read back bit for bit") {

@@ -4,11 +4,16 @@
 #include "gdcbf/tabular/mdp_json.hpp"
 
 #include "support/model_checks.hpp"
+#include "support/property.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
+#include <fmt/ranges.h>
+
+#include <algorithm>
 
 #include <sstream>
+#include <vector>
 #include <string>
 
 using namespace gdcbf::tabular;
@@ -166,7 +171,7 @@ TEST_CASE("random models with their own state names, listed out of order, read b
     Model original = random_mdp(spec);
     // Names that are not s<i> (the hash path) and some that look like s<j> of another state.
     for (Index s = 0; s < original.num_states(); ++s)
-      original.state_names[s] = s % 3 == 0 ? fmt::format("s{}", (s * 7 + seed) % 1000 + 1000) : fmt::format("state-{}", s);
+      original.state_names.set(s, s % 3 == 0 ? fmt::format("s{}", (s * 7 + seed) % 1000 + 1000) : fmt::format("state-{}", s));
     std::ostringstream out;
     write_mdp_json(original, out);
     const Model again = parse_mdp_json(out.str(), "round-trip");
@@ -208,4 +213,47 @@ TEST_CASE("ASCII maps report the line and column of a bad cell") {
   const Model m = grid_world(spec);
   CHECK(m.num_states() == 5);  // the wall is not a state
   CHECK(m.initial[0] == 1);
+}
+
+// Default names are not stored until a state is named; every sequence of appends and renames must give
+// the names a plain vector gives, whichever form the names are kept in.
+TEST_CASE("state names kept as defaults or stored give the names of a plain vector, under any appends and renames") {
+  constexpr std::uint64_t seed = 20261220;
+  gdcbf::test::Draw draw(seed);
+  gdcbf::test::Cases cases("state names against a vector", seed);
+  for (std::size_t k = 0; k < 300; ++k) {
+    StateNames names;
+    std::vector<std::string> expected;
+    if (draw.coin()) names.reserve(draw.index(20));
+    for (std::size_t op = 0, ops = draw.index(40); op < ops; ++op) {
+      const bool named = draw.index(6) == 0;
+      if (!expected.empty() && draw.index(8) == 0) {
+        const std::size_t s = draw.index(expected.size());
+        expected[s] = fmt::format("renamed-{}", op);
+        names.set(s, expected[s]);
+      } else {
+        const std::string name = named ? fmt::format("state-{}", op) : "";
+        expected.push_back(named ? name : fmt::format("s{}", expected.size()));
+        names.push_back(name);
+      }
+    }
+    bool same = names.size() == expected.size() && names.to_vector() == expected;
+    for (std::size_t s = 0; same && s < expected.size(); ++s) same = names[s] == expected[s];
+    cases.expect(same, k, "names [{}], expected [{}]", fmt::join(names.to_vector(), " "), fmt::join(expected, " "));
+    const bool any_named = std::any_of(expected.begin(), expected.end(), [&](const std::string& n) {
+      return n != fmt::format("s{}", &n - expected.data());
+    });
+    // Stored once, and only once, a state was named (no name drawn here is a default one).
+    cases.expect(any_named == !names.all_default(), k, "named: {}, stored: {}", any_named, !names.all_default());
+    cases.expect(names == StateNames(expected) && StateNames(expected) == names, k, "not equal to the same names stored");
+  }
+  CHECK(cases.failures() == 0);
+  StateNames unnamed;
+  for (int s = 0; s < 3; ++s) unnamed.push_back("");
+  CHECK(unnamed.all_default());
+  CHECK(unnamed.memory_bytes() == 0);
+  CHECK(unnamed == std::vector<std::string>{"s0", "s1", "s2"});
+  CHECK_FALSE(unnamed == std::vector<std::string>{"s0", "s1", "x"});
+  CHECK_FALSE(unnamed == std::vector<std::string>{"s0", "s1"});
+  CHECK_THROWS_AS(unnamed.set(3, "x"), std::out_of_range);
 }

@@ -95,8 +95,8 @@ TEST_CASE("the streamed solution is byte for byte the whole-tree document") {
     const Model base = generate(fmt::format("gen:random:{}:actions={}:branching={}:unsafe=0.3:seed={}", states,
                                             1 + draw.index(3), 1 + draw.index(3), k + 1));
     Model m = base;
-    for (auto& name : m.state_names)
-      if (draw.index(3) == 0) name = names[draw.index(std::size(names))];
+    for (Index s = 0; s < m.num_states(); ++s)
+      if (draw.index(3) == 0) m.state_names.set(s, names[draw.index(std::size(names))]);
     if (draw.coin()) m.name = names[draw.index(std::size(names))];
     for (auto& action : m.action_names)
       if (draw.index(3) == 0) action = names[draw.index(std::size(names))];

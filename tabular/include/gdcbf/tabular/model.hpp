@@ -3,6 +3,8 @@
 // offset arrays keep 1e7 transitions in about 160 MB (12 bytes a transition, 32 a choice).
 #pragma once
 
+#include "gdcbf/tabular/state_names.hpp"
+
 #include <array>
 #include <cstdint>
 #include <span>
@@ -18,7 +20,7 @@ struct Model {
   double gamma = 0.99;
   double cost_scale = 1.0;
 
-  std::vector<std::string> state_names;  // one per state
+  StateNames state_names;                // one per state
   std::vector<std::uint8_t> initial;     // one per state, 0/1
   std::vector<Index> choice_begin;       // n_states + 1 offsets into the choice arrays
 
