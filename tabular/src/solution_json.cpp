@@ -48,9 +48,10 @@ void write_solution_json(const Model& m, const Solution& solution, const Solutio
   json.key("error_bound").value(solution.error_bound);
   json.key("converged").value(solution.converged);
   json.key("states").begin_array();
+  std::string default_name;
   for (Index s = 0; s < m.num_states(); ++s) {
     json.begin_object();
-    json.key("name").value(m.state_names[s]);
+    json.key("name").value(m.state_names.view(s, default_name));
     json.key("V").value(solution.v[s]);
     json.key("persistently_safe").value(solution.v[s] <= 0.0);
     if (header.exact) {

@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gdcbf::tabular {
@@ -23,6 +24,13 @@ class StateNames {
   // A copy, since a default name is made when asked for; const, so that `names[s] = x` does not compile
   // (it would assign to the copy): set() names a state.
   const std::string operator[](std::size_t s) const { return stored_.empty() ? default_state_name(s) : stored_[s]; }
+  // State s's name without a copy where it is stored (for writers, once per state): a view of the
+  // stored name, or of `scratch` holding the default one. Valid while both are unchanged.
+  std::string_view view(std::size_t s, std::string& scratch) const {
+    if (!stored_.empty()) return stored_[s];
+    scratch = default_state_name(s);
+    return scratch;
+  }
   // True while no name is stored: state i is then named default_state_name(i).
   bool all_default() const { return stored_.empty(); }
   // The stored names, one per state; empty while all_default().
