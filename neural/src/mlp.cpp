@@ -226,7 +226,7 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
   delta_of(layers - 1) = d_out;
   for (std::size_t l = layers; l-- > 0;) {
     const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
-    Eigen::Map<Matrix<S>> delta(scratch.delta[l % 2].at_least(std::size_t(w * n)), w, n);
+    Eigen::Map<Matrix<S>> delta = delta_of(l);
     const bool last = l + 1 == layers;
     multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, delta.data(), a_[l].data(), w * n);
     Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);

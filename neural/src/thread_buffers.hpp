@@ -1,7 +1,8 @@
 // Scratch memory of one thread, shared by every network the thread runs: the packing blocks of Eigen's
-// matrix products, the deltas of a backward pass and the activations of a forward pass that keeps none. A training step touches a dozen networks; scratch
-// kept per network (as it was: tens of megabytes) was cold whenever a network's turn came, so each
-// packing and each delta first waited for memory. Per thread, it stays in that core's cache.
+// matrix products, the deltas of a backward pass and the activations of a forward pass that keeps none.
+// A training step touches a dozen networks; scratch kept per network (as it was: tens of megabytes) was
+// cold whenever a network's turn came, so each packing and each delta first waited for memory. Per
+// thread, it stays in that core's cache.
 #pragma once
 
 #include <Eigen/Core>

@@ -56,6 +56,7 @@ std::size_t StateNames::memory_bytes() const {
 bool operator==(const StateNames& a, const StateNames& b) {
   if (a.size_ != b.size_) return false;
   if (a.all_default() && b.all_default()) return true;
+  if (!a.all_default() && !b.all_default()) return a.stored_ == b.stored_;
   for (std::size_t s = 0; s < a.size_; ++s)
     if (a[s] != b[s]) return false;
   return true;
