@@ -165,7 +165,7 @@ class Reader {
   void check_name(const json& state, std::size_t s) {
     const auto path = [&] { return fmt::format("states[{}]", s); };
     if (!state.is_object()) fail(path(), "expected an object");
-    std::string state_name = fmt::format("s{}", s);
+    std::string state_name = default_state_name(s);
     if (const auto it = state.find("name"); it != state.end()) {
       if (!it->is_string() || it->get<std::string>().empty()) fail(path() + ".name", "expected a non-empty string");
       state_name = it->get<std::string>();

@@ -1,5 +1,7 @@
 #include "gdcbf/tabular/state_names.hpp"
 
+#include "name_index.hpp"
+
 #include <algorithm>
 #include <charconv>
 #include <stdexcept>
@@ -24,7 +26,9 @@ void StateNames::store_defaults() {
 }
 
 void StateNames::push_back(std::string name) {
-  if (name.empty()) {
+  // A file that spells a state's default name (as gdcbf's writers do) names it no more than one that
+  // leaves it out.
+  if (name.empty() || default_name_index(name) == size_) {
     if (!stored_.empty()) stored_.push_back(default_state_name(size_));
   } else {
     if (stored_.empty()) store_defaults();

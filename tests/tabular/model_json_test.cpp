@@ -232,7 +232,8 @@ TEST_CASE("state names kept as defaults or stored give the names of a plain vect
         expected[s] = fmt::format("renamed-{}", op);
         names.set(s, expected[s]);
       } else {
-        const std::string name = named ? fmt::format("state-{}", op) : "";
+        // Unnamed states come as an empty name or as their default spelled out.
+        const std::string name = named ? fmt::format("state-{}", op) : draw.coin() ? fmt::format("s{}", expected.size()) : "";
         expected.push_back(named ? name : fmt::format("s{}", expected.size()));
         names.push_back(name);
       }
@@ -256,4 +257,12 @@ TEST_CASE("state names kept as defaults or stored give the names of a plain vect
   CHECK_FALSE(unnamed == std::vector<std::string>{"s0", "s1", "x"});
   CHECK_FALSE(unnamed == std::vector<std::string>{"s0", "s1"});
   CHECK_THROWS_AS(unnamed.set(3, "x"), std::out_of_range);
+  // gdcbf-mdp/1 spells every name out; the defaults among them are read back as defaults, not stored.
+  const Model random = generate("gen:random:40:seed=3");
+  REQUIRE(random.state_names.all_default());
+  std::ostringstream json;
+  write_mdp_json(random, json);
+  const Model again = parse_mdp_json(json.str(), "random.json");
+  CHECK(again.state_names.all_default());
+  CHECK(again.state_names == random.state_names);
 }

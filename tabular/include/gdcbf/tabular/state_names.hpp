@@ -37,7 +37,7 @@ class StateNames {
   const std::vector<std::string>& stored() const { return stored_; }
 
   void reserve(std::size_t n);
-  // Appends a state's name; an empty name is the state's default.
+  // Appends a state's name; an empty name, or the state's default spelled out, is its default.
   void push_back(std::string name);
   void set(std::size_t s, std::string name);
   std::vector<std::string> to_vector() const;
