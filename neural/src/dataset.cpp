@@ -41,40 +41,73 @@ H5::DataSet open(const H5::H5File& file, const std::string& path, const char* na
   return file.openDataSet(name);
 }
 
+// The memory limit bounds what the whole file makes the reader allocate, not each array on its own: a
+// file of 3 KB can declare seven arrays of fill values (storage never allocated) that each fit under
+// the limit and together take seven times it (found by fuzzing: 1.8 GB under a limit of 256 MiB).
+class ArrayBudget {
+ public:
+  explicit ArrayBudget(const std::string& path) : path_(path) {}
+
+  // Before allocating `count` items of `bytes_each` for `name`, the largest chunk HDF5 may decompress
+  // for it included.
+  void claim(const H5::DataSet& ds, const char* name, double count, double bytes_each, const std::string& what) {
+    const double bytes = count * bytes_each + chunk_bytes(ds);
+    check_memory(used_ + bytes, 1, path_, name, used_ > 0 ? what + " (with the arrays read before it)" : what);
+    used_ += bytes;
+  }
+
+ private:
+  static double chunk_bytes(const H5::DataSet& ds) {
+    const H5::DSetCreatPropList plist = ds.getCreatePlist();
+    if (plist.getLayout() != H5D_CHUNKED) return 0;
+    hsize_t dims[H5S_MAX_RANK];
+    const int rank = plist.getChunk(H5S_MAX_RANK, dims);
+    double bytes = double(ds.getDataType().getSize());
+    for (int i = 0; i < rank; ++i) bytes *= double(dims[i]);
+    return bytes;
+  }
+
+  const std::string& path_;
+  double used_ = 0;
+};
+
 // A [N, width] float matrix, stored transposed (one transition per column); rank 1 counts as width 1.
-FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, const char* name, bool allow_rank1) {
+FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, ArrayBudget& budget, const char* name,
+                        bool allow_rank1) {
   const H5::DataSet ds = open(file, path, name);
   const Shape s = shape_of(ds);
   if (!(s.rank == 2 || (allow_rank1 && s.rank == 1)))
     throw InputError(path, name, fmt::format("expected rank 2 [N, dim], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
-  check_memory(double(s.rows) * double(s.cols), sizeof(float), path, name, fmt::format("{} x {} values", s.rows, s.cols));
+  budget.claim(ds, name, double(s.rows) * double(s.cols), sizeof(float), fmt::format("{} x {} values", s.rows, s.cols));
   FloatMatrix m(Eigen::Index(s.cols), Eigen::Index(s.rows));
   if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_FLOAT);
   return m;
 }
 
-FloatVector read_vector(const H5::H5File& file, const std::string& path, const char* name) {
+FloatVector read_vector(const H5::H5File& file, const std::string& path, ArrayBudget& budget, const char* name) {
   const H5::DataSet ds = open(file, path, name);
   const Shape s = shape_of(ds);
   if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
-  check_memory(double(s.rows), sizeof(float), path, name, fmt::format("{} values", s.rows));
+  budget.claim(ds, name, double(s.rows), sizeof(float), fmt::format("{} values", s.rows));
   FloatVector v(Eigen::Index(s.rows));
   if (v.size() > 0) ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
   return v;
 }
 
 // Flags as numbers or as h5py's booleans (an enum over a one-byte integer).
-std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& path, const char* name) {
+std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& path, ArrayBudget& budget,
+                                     const char* name) {
   const H5::DataSet ds = open(file, path, name);
   const Shape s = shape_of(ds);
   if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
-  check_memory(double(s.rows), sizeof(double) + 1, path, name, fmt::format("{} flags", s.rows));
+  // The flags, the values they are read as, and an enum's raw bytes.
+  budget.claim(ds, name, double(s.rows), sizeof(double) + 2, fmt::format("{} flags", s.rows));
   std::vector<std::uint8_t> flags(s.rows);
   std::vector<double> values(s.rows);
   if (ds.getTypeClass() == H5T_ENUM) {
@@ -177,14 +210,15 @@ namespace {
 Dataset read_from(const H5::H5File& file, const std::string& path) {
   Dataset d;
   d.source = path;
-  d.observations = read_matrix(file, path, "observations", false);
-  d.next_observations = read_matrix(file, path, "next_observations", false);
-  d.actions = read_matrix(file, path, "actions", true);
-  d.rewards = read_vector(file, path, "rewards");
-  d.costs = read_vector(file, path, "costs");
-  if (file.nameExists("constraints")) d.constraints = read_vector(file, path, "constraints");
-  d.terminals = read_flags(file, path, "terminals");
-  d.timeouts = read_flags(file, path, "timeouts");
+  ArrayBudget budget(path);
+  d.observations = read_matrix(file, path, budget, "observations", false);
+  d.next_observations = read_matrix(file, path, budget, "next_observations", false);
+  d.actions = read_matrix(file, path, budget, "actions", true);
+  d.rewards = read_vector(file, path, budget, "rewards");
+  d.costs = read_vector(file, path, budget, "costs");
+  if (file.nameExists("constraints")) d.constraints = read_vector(file, path, budget, "constraints");
+  d.terminals = read_flags(file, path, budget, "terminals");
+  d.timeouts = read_flags(file, path, budget, "timeouts");
   for (const H5Attribute& a : read_root_attributes(file, path))
     if (a.text) d.attributes[a.name] = a.value;
   return d;

@@ -12,6 +12,7 @@
 #include <doctest/doctest.h>
 
 #include <algorithm>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -260,6 +261,29 @@ TEST_CASE("malformed datasets give one error naming the file, the dataset and th
     f.createDataSet("observations", H5::PredType::IEEE_F32LE, H5::DataSpace(2, dims), plist);
   }, "observations: 1000000000000 x 2 values would need 7.3 TiB, more than the memory limit of " +
          memory_text(double(memory_limit())) + " (set GDCBF_MAX_MEMORY to change it)");
+  // The limit bounds the file's arrays together: each of these fits under 1 MiB, the first two take
+  // 960,000 bytes and the actions bring them to 1,200,000. Nothing is stored (fill values only).
+  setenv("GDCBF_MAX_MEMORY", "1M", 1);
+  const auto unstored = [](H5::H5File& f, const char* name, std::vector<hsize_t> dims) {
+    f.createDataSet(name, H5::PredType::IEEE_F32LE, H5::DataSpace(int(dims.size()), dims.data()));
+  };
+  expect([&](H5::H5File& f) {
+    put_valid(f, {"observations", "next_observations", "actions"});
+    unstored(f, "observations", {60'000, 2});
+    unstored(f, "next_observations", {60'000, 2});
+    unstored(f, "actions", {60'000, 1});
+  }, "actions: 60000 x 1 values (with the arrays read before it) would need 1.1 MiB, more than the memory limit "
+     "of 1.0 MiB (set GDCBF_MAX_MEMORY to change it)");
+  // A chunk HDF5 would decompress whole counts too, though the array itself is small.
+  expect([](H5::H5File& f) {
+    put_valid(f, {"rewards"});
+    const hsize_t dims[1] = {4}, most[1] = {H5S_UNLIMITED}, chunk[1] = {1'000'000};
+    H5::DSetCreatPropList plist;
+    plist.setChunk(1, chunk);
+    f.createDataSet("rewards", H5::PredType::IEEE_F32LE, H5::DataSpace(1, dims, most), plist);
+  }, "rewards: 4 values (with the arrays read before it) would need 3.8 MiB, more than the memory limit of "
+     "1.0 MiB (set GDCBF_MAX_MEMORY to change it)");
+  unsetenv("GDCBF_MAX_MEMORY");
   std::filesystem::remove(path);
   { std::ofstream(path) << "not hdf5"; }
   CHECK(error_of(path).rfind(path + ": not a readable HDF5 file", 0) == 0);
