@@ -1,5 +1,5 @@
 // Readers and writers against the machine's own file speed, measured in the same run. The reference for
-// reading is a plain read of the same file (1 MiB blocks, newlines counted: what `wc -l` does); for
+// reading is a plain read of the same file (128 KiB blocks, newlines counted: what `wc -l` does); for
 // writing, one write of a buffer of the same size through the atomic writer (temporary file, rename).
 //
 // Models: a csma3_4-like MDP (1.46e6 states, one choice each, two successors of probability 0.5, 10 %
@@ -25,6 +25,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -84,13 +85,29 @@ std::size_t file_bytes(const std::string& path) {
   return bytes;
 }
 
-// `wc -l`: 1 MiB reads, newlines counted.
+// Newlines counted 64 bytes at a time into byte counters, emptied before they can wrap: a loop the
+// compiler vectorizes, as fast as `wc -l`'s own. std::count's 64-bit counter is not, and made the
+// reference twice the time of `wc -l` on the Intel machine (26-34 ms against 13-16 ms for the .tra).
+std::size_t count_newlines(const char* at, std::size_t bytes) {
+  std::size_t total = 0;
+  while (bytes >= 64) {
+    const std::size_t rounds = std::min<std::size_t>(bytes / 64, 255);
+    std::uint8_t lanes[64] = {};
+    for (std::size_t r = 0; r < rounds; ++r, at += 64)
+      for (int i = 0; i < 64; ++i) lanes[i] += at[i] == '\n';
+    for (const std::uint8_t lane : lanes) total += lane;
+    bytes -= rounds * 64;
+  }
+  return total + static_cast<std::size_t>(std::count(at, at + bytes, '\n'));
+}
+
+// `wc -l`: 128 KiB reads (inside the L2 cache), newlines counted.
 std::size_t count_lines(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
-  std::vector<char> block(1 << 20);
+  std::vector<char> block(1 << 17);
   std::size_t lines = 0;
   for (ssize_t got; (got = ::read(fd, block.data(), block.size())) > 0;)
-    lines += static_cast<std::size_t>(std::count(block.data(), block.data() + got, '\n'));
+    lines += count_newlines(block.data(), static_cast<std::size_t>(got));
   ::close(fd);
   return lines;
 }

@@ -12,6 +12,7 @@ gdcbf_add_library(tabular
   src/drn.cpp
   src/exact_safe_set.cpp
   src/file_io.cpp
+  src/line_pieces.cpp
   src/generators.cpp
   src/huge_pages.cpp
   src/load_model.cpp

@@ -15,48 +15,68 @@
 namespace gdcbf::tabular {
 namespace {
 
-struct Descriptor {
-  int fd;
-  ~Descriptor() { ::close(fd); }
-};
-
 [[noreturn]] void fail(const std::string& path, const char* what) {
   throw InputError(path, "", std::string(what) + std::strerror(errno));
 }
 
 }  // namespace
 
-FileText::FileText(const std::string& path) {
-  const Descriptor file{::open(path.c_str(), O_RDONLY | O_CLOEXEC)};
-  if (file.fd < 0) fail(path, "cannot open: ");
+OpenedFile::OpenedFile(const std::string& path) : path_(path), fd_(::open(path.c_str(), O_RDONLY | O_CLOEXEC)) {
+  if (fd_ < 0) fail(path, "cannot open: ");
   struct stat info {};
-  if (::fstat(file.fd, &info) != 0) fail(path, "cannot open: ");
-  if (S_ISDIR(info.st_mode)) {
-    errno = EISDIR;
+  if (::fstat(fd_, &info) != 0 || S_ISDIR(info.st_mode)) {
+    if (S_ISDIR(info.st_mode)) errno = EISDIR;
+    const int error = errno;
+    ::close(fd_);
+    errno = error;
     fail(path, "cannot open: ");
   }
-  constexpr std::size_t huge = std::size_t{2} << 20;
-  const auto read_all = [&](char* into, std::size_t capacity) {  // up to capacity or the end; returns the count
-    std::size_t got = 0;
-    while (got < capacity) {
-      const ssize_t n = ::read(file.fd, into + got, capacity - got);
-      if (n == 0) break;
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        fail(path, "read error: ");
-      }
-      got += static_cast<std::size_t>(n);
+  regular_ = S_ISREG(info.st_mode);
+  size_ = regular_ ? static_cast<std::size_t>(info.st_size) : 0;
+}
+
+OpenedFile::~OpenedFile() { ::close(fd_); }
+
+std::size_t read_fully(const OpenedFile& file, char* into, std::size_t capacity) {
+  std::size_t got = 0;
+  while (got < capacity) {
+    const ssize_t n = ::read(file.descriptor(), into + got, capacity - got);
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(file.path(), "read error: ");
     }
-    return got;
-  };
-  if (S_ISREG(info.st_mode) && static_cast<std::size_t>(info.st_size) >= huge) {
-    const auto size = static_cast<std::size_t>(info.st_size);
+    got += static_cast<std::size_t>(n);
+  }
+  return got;
+}
+
+std::size_t read_fully_at(const OpenedFile& file, char* into, std::size_t capacity, std::uint64_t offset) {
+  std::size_t got = 0;
+  while (got < capacity) {
+    const ssize_t n = ::pread(file.descriptor(), into + got, capacity - got, static_cast<off_t>(offset + got));
+    if (n == 0) break;
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      fail(file.path(), "read error: ");
+    }
+    got += static_cast<std::size_t>(n);
+  }
+  return got;
+}
+
+FileText::FileText(const std::string& path) : FileText(OpenedFile(path)) {}
+
+FileText::FileText(const OpenedFile& file) {
+  constexpr std::size_t huge = std::size_t{2} << 20;
+  if (file.regular() && file.size() >= huge) {
+    const std::size_t size = file.size();
     const std::size_t capacity = (size + huge - 1) & ~(huge - 1);
     buffer_ = static_cast<char*>(std::aligned_alloc(huge, capacity));
     if (!buffer_) throw std::bad_alloc();
     advise_huge_pages(buffer_, capacity);
     try {
-      size_ = read_all(buffer_, size);  // a file that shrank meanwhile ends where its bytes do
+      size_ = read_fully(file, buffer_, size);  // a file that shrank meanwhile ends where its bytes do
     } catch (...) {
       std::free(buffer_);
       throw;
@@ -64,9 +84,9 @@ FileText::FileText(const std::string& path) {
     data_ = buffer_;
     return;
   }
-  if (S_ISREG(info.st_mode)) copy_.reserve(static_cast<std::size_t>(info.st_size));
+  if (file.regular()) copy_.reserve(file.size());
   char block[1 << 16];
-  for (std::size_t got; (got = read_all(block, sizeof block)) > 0;) copy_.append(block, got);
+  for (std::size_t got; (got = read_fully(file, block, sizeof block)) > 0;) copy_.append(block, got);
   data_ = copy_.data();
   size_ = copy_.size();
 }

@@ -3,8 +3,9 @@
 #include "gdcbf/core/block_output.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
-#include "text_lines.hpp"
+#include "line_pieces.hpp"
 #include "pending_choice.hpp"
+#include "text_lines.hpp"
 
 #include <fmt/format.h>
 
@@ -15,6 +16,9 @@
 #include <limits>
 #include <mutex>
 #include <thread>
+#include <unordered_map>
+#include <utility>
+#include <optional>
 #include <filesystem>
 #include <ostream>
 
@@ -90,15 +94,18 @@ StateLabels read_labels(std::string_view text, const std::string& path, Index nu
   return labels;
 }
 
+constexpr std::string_view tra_header = "states choices transitions";
+// Pieces of a large .tra: some ten thousand rows, inside the L2 cache with the rows made from them.
+constexpr std::size_t tra_piece_bytes = std::size_t(1) << 18;
+
 struct TraHeader {
   Index states = 0;
   std::size_t choices = 0, transitions = 0;
   bool nondeterministic = true;
 };
 
-TraHeader read_header(TextLines& lines, std::string_view what) {
-  std::string_view line;
-  if (!lines.next_content(line, "#")) lines.fail(fmt::format("empty file, expected the header `{}`", what));
+// The header `line`, which `lines` has just read.
+TraHeader parse_header(const TextLines& lines, std::string_view line, std::string_view what) {
   TraHeader header;
   const auto a = next_field(line), b = next_field(line), c = next_field(line);
   if (!next_field(line).empty() || b.empty()) lines.fail(fmt::format("expected the header `{}`", what));
@@ -118,13 +125,62 @@ TraHeader read_header(TextLines& lines, std::string_view what) {
   return header;
 }
 
+TraHeader read_header(TextLines& lines, std::string_view what) {
+  std::string_view line;
+  if (!lines.next_content(line, "#")) lines.fail(fmt::format("empty file, expected the header `{}`", what));
+  return parse_header(lines, line, what);
+}
+
 // One row of a .tra as the parsing thread hands it to the building one.
 struct TraRow {
   Index src = 0, dst = 0;
   std::size_t choice = 0;
   double probability = 0.0;
-  std::string_view action;  // into the file's text
+  const std::string* action = nullptr;  // none given: nullptr
   std::size_t line = 0;
+};
+
+// The action names one parser met, each kept once: rows point at them, since the text they came from
+// is overwritten by the file's next piece. The building thread reads them through those pointers
+// only, never this table, which the parser keeps adding to meanwhile (a deque's elements stay put).
+class ActionNames {
+ public:
+  const std::string* intern(std::string_view text) {
+    if (text.empty()) return nullptr;
+    // Rows repeat their choice's action, and choices often alternate between two.
+    for (const std::string* recent : recent_)
+      if (recent && same_text(text, *recent)) return recent;
+    auto it = index_.find(text);
+    if (it == index_.end()) {
+      const std::string& name = names_.emplace_back(text);
+      it = index_.emplace(name, &name).first;
+    }
+    recent_[1] = recent_[0];
+    recent_[0] = it->second;
+    return it->second;
+  }
+
+ private:
+  std::deque<std::string> names_;
+  std::unordered_map<std::string_view, const std::string*> index_;
+  const std::string* recent_[2] = {nullptr, nullptr};
+};
+
+// A parser's text: a view of text in memory (one piece), or a range of a file read in pieces.
+class RowText {
+ public:
+  explicit RowText(std::string_view text) : text_(text) {}
+  explicit RowText(LinePieces pieces) : pieces_(std::move(pieces)) {}
+  bool next(std::string_view& piece) {
+    if (pieces_) return pieces_->next(piece);
+    if (text_.empty()) return false;
+    piece = std::exchange(text_, std::string_view{});
+    return true;
+  }
+
+ private:
+  std::string_view text_;
+  std::optional<LinePieces> pieces_;
 };
 
 // Rows go from the thread that parses them to the one that builds the model in blocks, at most a few
@@ -196,55 +252,61 @@ class TraPipe {
 
 // The parsing half: every content line of the rows into blocks of TraRow, the checked helpers taking
 // over from the fast path wherever a row is not plain numbers (so that they name the problem).
-void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
-  constexpr std::size_t rows_per_block = 1 << 15;  // 1.5 MB: on huge pages (huge_page_new.cpp)
+// `lines_before`: the lines of the file before `text`.
+void parse_tra_rows(RowText& text, const std::string& path, std::size_t lines_before, bool nondeterministic,
+                    ActionNames& actions, TraPipe& pipe) {
+  constexpr std::size_t rows_per_block = 1 << 15;  // 1.3 MB: on huge pages (huge_page_new.cpp)
   TraBlock block;
   block.rows = pipe.spare_rows(rows_per_block);
-  RepeatedProbability probability_field;
+  TextLines lines({}, path, lines_before);
   try {
-    for (;;) {
-      // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
-      // memory field by field and then copied whole waits on those stores (store forwarding), which
-      // was most of the parser's time.
-      Index src = 0, dst = 0;
-      std::size_t k = 0;
-      double probability = 0.0;
-      std::string_view action;
-      // A plain row (numbers, one blank or more between fields, an action or none, then the line's
-      // end) is parsed straight from the text, finding the line's end on the way; anything else (a
-      // comment, a blank line, '\r', surplus fields, a malformed number) goes through the line reader
-      // and the checked helpers below, which name the problem exactly as they always have.
-      const std::string_view text = lines.rest();
-      const char* at = text.data();
-      const char* const text_end = at + text.size();
-      bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
-                   (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
-                   probability_field.take(at, text_end, probability);
-      if (plain) {
-        const char* action_end = at;
-        while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;
-        plain = action_end == text_end || *action_end == '\n';
+    for (std::string_view piece; text.next(piece);) {
+      lines = TextLines(piece, path, lines.line_number());
+      RepeatedProbability probability_field;  // it remembers a view into this piece
+      for (;;) {
+        // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
+        // memory field by field and then copied whole waits on those stores (store forwarding), which
+        // was most of the parser's time.
+        Index src = 0, dst = 0;
+        std::size_t k = 0;
+        double probability = 0.0;
+        std::string_view action;
+        // A plain row (numbers, one blank or more between fields, an action or none, then the line's
+        // end) is parsed straight from the text, finding the line's end on the way; anything else (a
+        // comment, a blank line, '\r', surplus fields, a malformed number) goes through the line reader
+        // and the checked helpers below, which name the problem exactly as they always have.
+        const std::string_view rest = lines.rest();
+        const char* at = rest.data();
+        const char* const text_end = at + rest.size();
+        bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
+                     (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
+                     probability_field.take(at, text_end, probability);
         if (plain) {
-          action = std::string_view(at, static_cast<std::size_t>(action_end - at));
-          lines.skip_line(action_end);
+          const char* action_end = at;
+          while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;
+          plain = action_end == text_end || *action_end == '\n';
+          if (plain) {
+            action = std::string_view(at, static_cast<std::size_t>(action_end - at));
+            lines.skip_line(action_end);
+          }
         }
-      }
-      if (!plain) {
-        std::string_view line;
-        if (!lines.next_content(line, "#")) break;
-        k = 0;
-        src = parse_integer<Index>(lines, next_field(line), "the source state");
-        if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
-        dst = parse_integer<Index>(lines, next_field(line), "the successor state");
-        probability = parse_real(lines, next_field(line), "the probability");
-        action = next_field(line);
-        if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
-      }
-      block.rows.push_back(TraRow{src, dst, k, probability, action, lines.line_number()});
-      if (block.rows.size() == rows_per_block) {
-        if (!pipe.put(std::move(block))) return;
-        block = TraBlock{};
-        block.rows = pipe.spare_rows(rows_per_block);
+        if (!plain) {
+          std::string_view line;
+          if (!lines.next_content(line, "#")) break;
+          k = 0;
+          src = parse_integer<Index>(lines, next_field(line), "the source state");
+          if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
+          dst = parse_integer<Index>(lines, next_field(line), "the successor state");
+          probability = parse_real(lines, next_field(line), "the probability");
+          action = next_field(line);
+          if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
+        }
+        block.rows.push_back(TraRow{src, dst, k, probability, actions.intern(action), lines.line_number()});
+        if (block.rows.size() == rows_per_block) {
+          if (!pipe.put(std::move(block))) return;
+          block = TraBlock{};
+          block.rows = pipe.spare_rows(rows_per_block);
+        }
       }
     }
   } catch (...) {
@@ -256,20 +318,41 @@ void parse_tra_rows(TextLines& lines, bool nondeterministic, TraPipe& pipe) {
   pipe.put(std::move(block));
 }
 
-// Where the second parsing thread starts: the line after the middle of `rows`, or nothing if there is
-// none.
-std::size_t second_half_start(std::string_view rows) {
-  const std::size_t newline = rows.find('\n', rows.size() / 2);
-  return newline == std::string_view::npos || newline + 1 == rows.size() ? std::string_view::npos : newline + 1;
+// A .tra's rows for read_transitions: the first half's text, from line lines_before + 1 on, and the
+// second half's (empty unless `two_parsers`), from a line start after the middle of the rows; its line
+// numbers count from its own start until the first half's end is known.
+struct TraRows {
+  RowText first, second;
+  std::size_t lines_before = 0;
+  bool threads = false, two_parsers = false;
+};
+
+// Files of 1 MiB and more are parsed on other threads than the one that builds: not smaller ones (the
+// fuzzer reads thousands of them a second), and by two parsers where there are two cores.
+constexpr std::size_t threaded_bytes = std::size_t(1) << 20;
+bool two_cores() { return std::thread::hardware_concurrency() >= 2; }
+
+// The rows of `text` after the header, which `lines` has read.
+TraRows rows_in_memory(const TextLines& lines, std::size_t text_bytes) {
+  const std::string_view rows = lines.rest();
+  const bool threads = text_bytes >= threaded_bytes;
+  std::size_t split = std::string_view::npos;
+  if (threads && two_cores()) {
+    const std::size_t newline = rows.find('\n', rows.size() / 2);
+    if (newline != std::string_view::npos && newline + 1 != rows.size()) split = newline + 1;
+  }
+  const bool two_parsers = split != std::string_view::npos;
+  return TraRows{RowText(rows.substr(0, two_parsers ? split : rows.size())),
+                 RowText(two_parsers ? rows.substr(split) : std::string_view{}), lines.line_number(), threads,
+                 two_parsers};
 }
 
-// The rows of a .tra whose header `lines` has already read. Parsing the rows takes about twice as
-// long as building the model from them, so on large files two threads parse (one the first half of
-// the rows, one the second, holding its rows until the builder reaches them) while this one builds;
-// the result, and the error of a bad file, are those of one pass (bench/io_bench.cpp measures it).
-Model read_transitions(TextLines& lines, const TraHeader& header, const std::vector<std::string>& names,
-                       const StateLabels& labels, std::size_t text_bytes) {
-  const std::string& path = lines.source();
+// The rows of a .tra. Parsing the rows takes about twice as long as building the model from them, so
+// on large files two threads parse (one the first half of the rows, one the second, holding its rows
+// until the builder reaches them) while this one builds; the result, and the error of a bad file, are
+// those of one pass (bench/io_bench.cpp measures it).
+Model read_transitions(TraRows& rows, const std::string& path, const TraHeader& header,
+                       const std::vector<std::string>& names, const StateLabels& labels) {
   const Index n = header.states;
   std::vector<std::uint8_t> initial(n, 0);
   if (const auto* init = labels.find("init"))
@@ -285,21 +368,18 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
   // without an action match without formatting that name again.
   bool choice_unnamed = false;
 
-  // Small files are parsed first and then built, on this thread: no thread for a few rows (the fuzzer
-  // reads thousands of them a second).
-  const bool threads = text_bytes >= (std::size_t(1) << 20);
-  const std::string_view rows = lines.rest();
-  const std::size_t split = threads && std::thread::hardware_concurrency() >= 2 ? second_half_start(rows) : std::string_view::npos;
-  const bool two_parsers = split != std::string_view::npos;
-  // The second half's line numbers count from its own start until the first half's end is known.
-  TextLines first_half(rows.substr(0, two_parsers ? split : rows.size()), path, lines.line_number());
-  TextLines second_half(two_parsers ? rows.substr(split) : std::string_view{}, path);
+  // Small files are parsed first and then built, on this thread.
+  const bool threads = rows.threads, two_parsers = rows.two_parsers;
+  ActionNames first_actions, second_actions;  // outlive the parsers and every row that points into them
   TraPipe first(threads ? 4 : std::numeric_limits<std::size_t>::max());
   TraPipe second(std::numeric_limits<std::size_t>::max());
   std::thread first_parser, second_parser;
-  if (two_parsers) second_parser = std::thread([&] { parse_tra_rows(second_half, header.nondeterministic, second); });
-  if (threads) first_parser = std::thread([&] { parse_tra_rows(first_half, header.nondeterministic, first); });
-  else parse_tra_rows(first_half, header.nondeterministic, first);
+  const bool nondeterministic = header.nondeterministic;
+  if (two_parsers)
+    second_parser = std::thread([&] { parse_tra_rows(rows.second, path, 0, nondeterministic, second_actions, second); });
+  const auto parse_first = [&] { parse_tra_rows(rows.first, path, rows.lines_before, nondeterministic, first_actions, first); };
+  if (threads) first_parser = std::thread(parse_first);
+  else parse_first();
   // Whatever ends the building (an error included), the parsers are told to stop and are waited for.
   struct Join {
     TraPipe& pipe;
@@ -320,7 +400,7 @@ Model read_transitions(TextLines& lines, const TraHeader& header, const std::vec
       const auto fail = [&](std::string problem) { throw InputError(path, line_position(line), std::move(problem)); };
       const Index src = row.src;
       const std::size_t k = row.choice;
-      const std::string_view action = row.action;
+      const std::string_view action = row.action ? std::string_view(*row.action) : std::string_view{};
       if (src >= n) fail(fmt::format("state {} is not in the model (the header says {} states)", src, n));
       const bool same_choice = any && src == state && k == choice;
       if (!same_choice) {
@@ -396,7 +476,7 @@ void add_state_rewards(std::string_view text, const std::string& path, Model& mo
 // choices earn their transition rewards weighted by the probabilities.
 void add_transition_rewards(std::string_view text, const std::string& path, Model& model) {
   TextLines lines(text, path);
-  const TraHeader header = read_header(lines, "states choices transitions");
+  const TraHeader header = read_header(lines, tra_header);
   if (header.states != model.num_states())
     throw InputError(path, "line 1", fmt::format("the header says {} states, the .tra has {}", header.states, model.num_states()));
   const std::size_t nc = model.num_choices();
@@ -432,19 +512,15 @@ bool writable_action(const std::string& name) {
   return !name.empty() && name.find_first_of(" \t\r\n") == std::string::npos;
 }
 
-}  // namespace
-
-LabelledModel parse_prism_explicit(const PrismTexts& files) {
+// The rest of one model's files once the .tra's header is read (files.tra itself is not read again).
+LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& header, TraRows& rows) {
   LabelledModel result;
-  // The state count comes from the .tra header; the labels and names must be known before its rows.
-  TextLines lines(files.tra, files.tra_path);
-  const TraHeader header = read_header(lines, "states choices transitions");
   const Index n = header.states;
   const auto path_of = [&](std::string_view extension) { return sibling(files.tra_path, extension); };
   std::vector<std::string> names;
   if (files.sta) names = read_state_names(*files.sta, path_of(".sta"), n, result.state_variables);
   if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
-  result.model = read_transitions(lines, header, names, result.labels, files.tra.size());
+  result.model = read_transitions(rows, files.tra_path, header, names, result.labels);
   // The builder has validated the model; only rewards added from files need checking again.
   if (files.srew) add_state_rewards(*files.srew, path_of(".srew"), result.model);
   if (files.trew) add_transition_rewards(*files.trew, path_of(".trew"), result.model);
@@ -452,11 +528,25 @@ LabelledModel parse_prism_explicit(const PrismTexts& files) {
   return result;
 }
 
+}  // namespace
+
+LabelledModel parse_prism_explicit(const PrismTexts& files) {
+  // The state count comes from the .tra header; the labels and names must be known before its rows.
+  TextLines lines(files.tra, files.tra_path);
+  const TraHeader header = read_header(lines, tra_header);
+  TraRows rows = rows_in_memory(lines, files.tra.size());
+  return parse_after_header(files, header, rows);
+}
+
 LabelledModel read_prism_explicit(const std::string& tra_path) {
+  return detail::read_prism_explicit(tra_path, tra_piece_bytes, threaded_bytes);
+}
+
+LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size_t piece_bytes,
+                                          std::size_t pieces_from_bytes) {
   PrismTexts files;
   files.tra_path = tra_path;
-  const FileText tra(tra_path);
-  files.tra = tra.text();
+  const OpenedFile tra(tra_path);
   std::vector<FileText> siblings;  // kept open while the views are parsed
   siblings.reserve(4);
   const auto optional_file = [&](std::string_view extension) -> std::optional<std::string_view> {
@@ -468,7 +558,31 @@ LabelledModel read_prism_explicit(const std::string& tra_path) {
   files.lab = optional_file(".lab");
   files.srew = optional_file(".srew");
   files.trew = optional_file(".trew");
-  return parse_prism_explicit(files);
+  if (!tra.regular() || tra.size() < pieces_from_bytes) {
+    const FileText text(tra);
+    files.tra = text.text();
+    return parse_prism_explicit(files);
+  }
+
+  // A large .tra is parsed as it is read, in pieces: the header from the first ones, then each half of
+  // the rows by its own parser.
+  const std::uint64_t size = tra.size();
+  LinePieces head(tra, 0, size, piece_bytes);
+  TextLines lines({}, tra_path);
+  std::string_view piece, line;
+  bool found = false;
+  while (!found && head.next(piece)) {
+    lines = TextLines(piece, tra_path, lines.line_number());
+    found = lines.next_content(line, "#");
+  }
+  if (!found) lines.fail(fmt::format("empty file, expected the header `{}`", tra_header));
+  const TraHeader header = parse_header(lines, line, tra_header);
+  const std::string_view after = lines.rest();
+  const std::uint64_t rows_begin = head.offset_of(after.empty() ? piece.data() + piece.size() : after.data());
+  const std::uint64_t split = two_cores() ? line_start_after(tra, rows_begin + (size - rows_begin) / 2, size) : size;
+  TraRows rows{RowText(LinePieces(tra, rows_begin, split, piece_bytes)), RowText(LinePieces(tra, split, size, piece_bytes)),
+               lines.line_number(), true, split < size};
+  return parse_after_header(files, header, rows);
 }
 
 void write_prism_explicit(const Model& m, const StateLabels& labels, const std::string& state_variables,

@@ -454,6 +454,32 @@ bool same_transitions(const Model& a, const Model& b) {
          a.probability == b.probability;
 }
 
+// A .tra of `m` with every row laid out at random (as described below); `expected_action` gets the
+// name each choice reads back as.
+std::string random_layout_tra(test::Draw& draw, const Model& m, std::vector<std::string>& expected_action) {
+  const auto blanks = [&] { return random_blanks(draw, 1); };
+  const auto maybe_blanks = [&] { return draw.index(4) == 0 ? blanks() : std::string(); };
+  std::string text = fmt::format("{} {} {}\n", m.num_states(), m.num_choices(), m.num_transitions());
+  expected_action.assign(m.num_choices(), "");
+  for (Index s = 0; s < m.num_states(); ++s)
+    for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+      const Index k = c - m.first_choice(s);
+      const bool named = draw.coin();
+      expected_action[c] = named ? fmt::format("go_{}", m.choice_action[c]) : unnamed_action(k);
+      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) {
+        if (draw.index(8) == 0) text += draw.coin() ? "# a comment\n" : maybe_blanks() + "\n";
+        const double p = m.probability[t];
+        const std::string probability = random_probability_text(draw, p);
+        const bool written = named || (t > m.first_transition(c) && draw.coin());
+        const std::string action = written ? blanks() + expected_action[c] : std::string();
+        text += fmt::format("{}{}{}{}{}{}{}{}{}{}{}", maybe_blanks(), s, blanks(), c - m.first_choice(s), blanks(),
+                            m.successor[t], blanks(), probability, action, maybe_blanks(), draw.index(5) == 0 ? "\r\n" : "\n");
+      }
+    }
+  if (draw.coin()) text.pop_back();  // no newline after the last row
+  return text;
+}
+
 }  // namespace
 
 // The parser reads plain rows straight from the text and hands every other line to the checked line
@@ -468,26 +494,8 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
   test::Cases cases("PRISM rows in random layouts", seed);
   for (std::size_t i = 0; i < 200; ++i) {
     const Model m = small_random_model(draw);
-    const auto blanks = [&] { return random_blanks(draw, 1); };
-    const auto maybe_blanks = [&] { return draw.index(4) == 0 ? blanks() : std::string(); };
-    std::string text = fmt::format("{} {} {}\n", m.num_states(), m.num_choices(), m.num_transitions());
-    std::vector<std::string> expected_action(m.num_choices());
-    for (Index s = 0; s < m.num_states(); ++s)
-      for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
-        const Index k = c - m.first_choice(s);
-        const bool named = draw.coin();
-        expected_action[c] = named ? fmt::format("go_{}", m.choice_action[c]) : unnamed_action(k);
-        for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) {
-          if (draw.index(8) == 0) text += draw.coin() ? "# a comment\n" : maybe_blanks() + "\n";
-          const double p = m.probability[t];
-          const std::string probability = random_probability_text(draw, p);
-          const bool written = named || (t > m.first_transition(c) && draw.coin());
-          const std::string action = written ? blanks() + expected_action[c] : std::string();
-          text += fmt::format("{}{}{}{}{}{}{}{}{}{}{}", maybe_blanks(), s, blanks(), c - m.first_choice(s), blanks(),
-                              m.successor[t], blanks(), probability, action, maybe_blanks(), draw.index(5) == 0 ? "\r\n" : "\n");
-        }
-      }
-    if (draw.coin()) text.pop_back();  // no newline after the last row
+    std::vector<std::string> expected_action;
+    const std::string text = random_layout_tra(draw, m, expected_action);
     LabelledModel read;
     try {
       read = parse_prism_explicit(PrismTexts{"r.tra", text, {}, {}, {}, {}});
@@ -499,6 +507,51 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
     bool same = same_transitions(r, m);
     for (Index c = 0; same && c < m.num_choices(); ++c) same = r.action_name(c) == expected_action[c];
     cases.expect(same, i, "a different model from\n{}", text);
+  }
+}
+
+// Large .tra files are parsed as they are read, in pieces that end at line ends, by two parsers that
+// start at the rows' first line and at a line after their middle (prism_explicit.cpp). Whatever the
+// piece size (down to a byte, so that every line outgrows its piece), the model, and the first error
+// of a damaged file with its line, must be those of the whole text parsed at once. Random layouts as
+// above, a quarter of them with one line damaged at random.
+TEST_CASE("a .tra read in pieces of any size by two parsers reads as the whole text does") {
+  const std::uint64_t seed = 20261220;
+  test::Draw draw(seed);
+  test::Cases cases("PRISM .tra in random pieces", seed);
+  Scratch dir;
+  const std::string path = dir.path("pieces.tra");
+  const auto outcome = [](const auto& read) {
+    try {
+      const Model m = read().model;
+      std::vector<std::string> actions;
+      for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
+      return fmt::format("{} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "), fmt::join(m.transition_begin, " "),
+                         fmt::join(m.successor, " "), fmt::join(m.probability, " "), fmt::join(actions, " "));
+    } catch (const InputError& e) {
+      return std::string("error: ") + e.what();
+    }
+  };
+  const std::vector<std::string> damages = {"1 0 x 0.5", "0 0 1 1.5", "0 0 1 0.5 a b", "", "# late comment", "7 0 0 0.25"};
+  for (std::size_t i = 0; i < 200; ++i) {
+    const Model m = small_random_model(draw);
+    std::vector<std::string> expected_action;
+    std::string text = random_layout_tra(draw, m, expected_action);
+    if (draw.index(4) == 0) {  // one line (not the header) replaced
+      std::vector<std::string> lines;
+      for (std::size_t at = 0; at <= text.size();) {
+        const std::size_t end = std::min(text.find('\n', at), text.size());
+        lines.push_back(text.substr(at, end - at));
+        at = end + 1;
+      }
+      if (lines.size() > 1) lines[1 + draw.index(lines.size() - 1)] = damages[draw.index(damages.size())];
+      text = fmt::format("{}", fmt::join(lines, "\n"));
+    }
+    { std::ofstream(path, std::ios::binary) << text; }
+    const std::string whole = outcome([&] { return parse_prism_explicit(PrismTexts{path, text, {}, {}, {}, {}}); });
+    const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(200);
+    const std::string pieces = outcome([&] { return detail::read_prism_explicit(path, piece, 0); });
+    cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
   }
 }
 

@@ -9,6 +9,7 @@
 
 #include "gdcbf/tabular/state_labels.hpp"
 
+#include <cstddef>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -26,6 +27,13 @@ LabelledModel parse_prism_explicit(const PrismTexts& files);
 
 // Reads `tra_path` and the .lab, .sta, .srew and .trew files of the same stem beside it, where present.
 LabelledModel read_prism_explicit(const std::string& tra_path);
+
+namespace detail {
+// As read_prism_explicit, which reads a .tra of 1 MiB or more in pieces of 256 KiB as it parses, by two
+// parser threads where there are two cores. Tests read small files so, in tiny pieces, so that lines
+// straddle pieces and outgrow them everywhere.
+LabelledModel read_prism_explicit(const std::string& tra_path, std::size_t piece_bytes, std::size_t pieces_from_bytes);
+}  // namespace detail
 
 // Writes stem.tra, stem.lab (init, deadlock and `labels`), stem.trew when a reward is non-zero and
 // stem.sta when `state_variables` is set. Costs have no place in these files: give them as a label.
