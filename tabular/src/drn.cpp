@@ -4,8 +4,9 @@
 
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
-#include "text_lines.hpp"
+#include "line_pieces.hpp"
 #include "pending_choice.hpp"
+#include "text_lines.hpp"
 
 #include <fmt/format.h>
 
@@ -29,7 +30,7 @@ struct Header {
 
 class DrnReader {
  public:
-  DrnReader(std::string_view text, const std::string& source) : lines_(text, source) {}
+  DrnReader(TextPieces text, const std::string& source) : lines_(std::move(text), source) {}
 
   LabelledModel read() {
     read_header();
@@ -116,12 +117,21 @@ class DrnReader {
   void read_body() {
     const Index n = static_cast<Index>(header_.states);
     ModelBuilder builder(std::filesystem::path(lines_.source()).stem().string());
+    // The header's counts (checked against the memory limit) size the arrays once; the transitions,
+    // which it does not count, grow as they come.
+    const std::size_t choices_hint = header_.choices.value_or(header_.states);
+    builder.reserve(header_.states, choices_hint, 0);
     detail::PendingChoice pending;
     std::vector<double> state_reward, choice_reward;
+    state_reward.reserve(header_.states);
+    choice_reward.reserve(choices_hint);
     Index state = 0;
     bool any_state = false;
     std::size_t choices_of_state = 0;
-    std::vector<std::string> valuations;  // Storm writes a state's variable values as a comment under it
+    // Storm writes a state's variable values as a comment under it. They name the states only when
+    // every state has one, so they are kept while each state so far has had one (an empty string
+    // per state of a file without them was 47 MB on the csma-like model).
+    std::vector<std::string> valuations;
     bool after_state_line = false;
     RepeatedProbability probability_field;
     std::string_view line;
@@ -146,7 +156,7 @@ class DrnReader {
         }
       }
       if (line.starts_with("//")) {
-        if (after_state_line) valuations.back() = std::string(trim(line.substr(2)));
+        if (after_state_line && valuations.size() == state) valuations.emplace_back(trim(line.substr(2)));
         after_state_line = false;
         continue;
       }
@@ -178,7 +188,6 @@ class DrnReader {
           if (members.empty() || members.back() != id) members.push_back(id);
         }
         builder.add_state({}, initial);
-        valuations.emplace_back();
         after_state_line = true;
         state = id;
         any_state = true;
@@ -221,12 +230,13 @@ class DrnReader {
           throw InputError(lines_.source(), fmt::format("state {}", s), "a DTMC state must have exactly one action");
     for (Index s = 0; s < n; ++s)
       for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) m.reward[c] = state_reward[s] + choice_reward[c];
-    if (std::none_of(valuations.begin(), valuations.end(), [](const std::string& v) { return v.empty(); }))
+    if (valuations.size() == n &&
+        std::none_of(valuations.begin(), valuations.end(), [](const std::string& v) { return v.empty(); }))
       m.state_names = std::move(valuations);
     validate(m, lines_.source());
   }
 
-  TextLines lines_;
+  PieceLines lines_;
   Header header_;
   LabelledModel result_;
 };
@@ -235,9 +245,19 @@ bool plain_word(const std::string& s) { return !s.empty() && s.find_first_of(" \
 
 }  // namespace
 
-LabelledModel parse_drn(std::string_view text, const std::string& source) { return DrnReader(text, source).read(); }
+LabelledModel parse_drn(std::string_view text, const std::string& source) {
+  return DrnReader(TextPieces(text), source).read();
+}
 
-LabelledModel read_drn(const std::string& path) { return parse_drn(FileText(path).text(), path); }
+LabelledModel read_drn(const std::string& path) { return detail::read_drn(path, default_piece_bytes, pieces_from_bytes); }
+
+// A large file is parsed as it is read, in pieces of whole lines (as the PRISM reader does): no view
+// of a line outlives the next, since names, labels and placeholders are copied.
+LabelledModel detail::read_drn(const std::string& path, std::size_t piece_bytes, std::size_t pieces_from) {
+  const OpenedFile file(path);
+  if (!file.regular() || file.size() < pieces_from) return parse_drn(FileText(file).text(), path);
+  return DrnReader(TextPieces(LinePieces(file, 0, file.size(), piece_bytes)), path).read();
+}
 
 void write_drn(const Model& m, const StateLabels& labels, std::ostream& out) {
   std::vector<std::vector<std::string>> of_state(m.num_states());

@@ -4,13 +4,22 @@
 #pragma once
 
 #include "gdcbf/tabular/file_io.hpp"
+#include "text_lines.hpp"
 
 #include <cstddef>
 #include <cstdint>
 #include <memory>
+#include <optional>
+#include <string>
 #include <string_view>
+#include <utility>
 
 namespace gdcbf::tabular {
+
+// The readers read files of pieces_from_bytes and more in pieces of default_piece_bytes: some ten
+// thousand lines, inside the L2 cache with what is made from them. Smaller files are read whole.
+inline constexpr std::size_t default_piece_bytes = std::size_t(1) << 18;
+inline constexpr std::size_t pieces_from_bytes = std::size_t(1) << 20;
 
 class LinePieces {
  public:
@@ -31,6 +40,54 @@ class LinePieces {
   std::uint64_t piece_offset_;    // the file offset of buffer_[0]
   std::unique_ptr<char[]> buffer_;
   std::size_t capacity_, kept_begin_ = 0, kept_end_ = 0;  // the partial line after the last piece
+};
+
+// A reader's text: a view of text in memory (one piece), or a range of a file read in pieces.
+class TextPieces {
+ public:
+  explicit TextPieces(std::string_view text) : text_(text) {}
+  explicit TextPieces(LinePieces pieces) : pieces_(std::move(pieces)) {}
+  bool next(std::string_view& piece) {
+    if (pieces_) return pieces_->next(piece);
+    if (text_.empty()) return false;
+    piece = std::exchange(text_, std::string_view{});
+    return true;
+  }
+
+ private:
+  std::string_view text_;
+  std::optional<LinePieces> pieces_;
+};
+
+// TextLines over text in pieces, for a reader that keeps no view of a line once it has read the next:
+// the same line numbers, and the checked helpers fail through the current piece's TextLines.
+class PieceLines {
+ public:
+  PieceLines(TextPieces pieces, std::string source) : pieces_(std::move(pieces)), lines_({}, std::move(source)) {}
+
+  bool next(std::string_view& line) {
+    while (!lines_.next(line)) {
+      std::string_view piece;
+      if (!pieces_.next(piece)) return false;
+      lines_ = TextLines(piece, lines_.source(), lines_.line_number());
+    }
+    return true;
+  }
+  bool next_content(std::string_view& line, std::string_view comment) {
+    while (next(line))
+      if (!line.empty() && !line.starts_with(comment)) return true;
+    return false;
+  }
+
+  operator const TextLines&() const { return lines_; }  // NOLINT(google-explicit-constructor): for the helpers
+  std::size_t line_number() const { return lines_.line_number(); }
+  const std::string& source() const { return lines_.source(); }
+  std::string where() const { return lines_.where(); }
+  [[noreturn]] void fail(const std::string& problem) const { lines_.fail(problem); }
+
+ private:
+  TextPieces pieces_;
+  TextLines lines_;
 };
 
 // The offset just after the first '\n' at or after `from` in [from, end), or `end` when there is none

@@ -95,8 +95,6 @@ StateLabels read_labels(std::string_view text, const std::string& path, Index nu
 }
 
 constexpr std::string_view tra_header = "states choices transitions";
-// Pieces of a large .tra: some ten thousand rows, inside the L2 cache with the rows made from them.
-constexpr std::size_t tra_piece_bytes = std::size_t(1) << 18;
 
 struct TraHeader {
   Index states = 0;
@@ -166,22 +164,6 @@ class ActionNames {
   const std::string* recent_[2] = {nullptr, nullptr};
 };
 
-// A parser's text: a view of text in memory (one piece), or a range of a file read in pieces.
-class RowText {
- public:
-  explicit RowText(std::string_view text) : text_(text) {}
-  explicit RowText(LinePieces pieces) : pieces_(std::move(pieces)) {}
-  bool next(std::string_view& piece) {
-    if (pieces_) return pieces_->next(piece);
-    if (text_.empty()) return false;
-    piece = std::exchange(text_, std::string_view{});
-    return true;
-  }
-
- private:
-  std::string_view text_;
-  std::optional<LinePieces> pieces_;
-};
 
 // Rows go from the thread that parses them to the one that builds the model in blocks, at most a few
 // in flight. A block may end with the exception the parser met on the row after its last one: the
@@ -253,16 +235,16 @@ class TraPipe {
 // The parsing half: every content line of the rows into blocks of TraRow, the checked helpers taking
 // over from the fast path wherever a row is not plain numbers (so that they name the problem).
 // `lines_before`: the lines of the file before `text`.
-void parse_tra_rows(RowText& text, const std::string& path, std::size_t lines_before, bool nondeterministic,
+void parse_tra_rows(TextPieces& text, const std::string& path, std::size_t lines_before, bool nondeterministic,
                     ActionNames& actions, TraPipe& pipe) {
   constexpr std::size_t rows_per_block = 1 << 15;  // 1.3 MB: on huge pages (huge_page_new.cpp)
   TraBlock block;
   block.rows = pipe.spare_rows(rows_per_block);
   TextLines lines({}, path, lines_before);
+  RepeatedProbability probability_field;
   try {
     for (std::string_view piece; text.next(piece);) {
       lines = TextLines(piece, path, lines.line_number());
-      RepeatedProbability probability_field;  // it remembers a view into this piece
       for (;;) {
         // Fields go to scalar locals and the row is stored once, from registers: a row assembled in
         // memory field by field and then copied whole waits on those stores (store forwarding), which
@@ -322,7 +304,7 @@ void parse_tra_rows(RowText& text, const std::string& path, std::size_t lines_be
 // second half's (empty unless `two_parsers`), from a line start after the middle of the rows; its line
 // numbers count from its own start until the first half's end is known.
 struct TraRows {
-  RowText first, second;
+  TextPieces first, second;
   std::size_t lines_before = 0;
   bool threads = false, two_parsers = false;
 };
@@ -342,8 +324,8 @@ TraRows rows_in_memory(const TextLines& lines, std::size_t text_bytes) {
     if (newline != std::string_view::npos && newline + 1 != rows.size()) split = newline + 1;
   }
   const bool two_parsers = split != std::string_view::npos;
-  return TraRows{RowText(rows.substr(0, two_parsers ? split : rows.size())),
-                 RowText(two_parsers ? rows.substr(split) : std::string_view{}), lines.line_number(), threads,
+  return TraRows{TextPieces(rows.substr(0, two_parsers ? split : rows.size())),
+                 TextPieces(two_parsers ? rows.substr(split) : std::string_view{}), lines.line_number(), threads,
                  two_parsers};
 }
 
@@ -539,7 +521,7 @@ LabelledModel parse_prism_explicit(const PrismTexts& files) {
 }
 
 LabelledModel read_prism_explicit(const std::string& tra_path) {
-  return detail::read_prism_explicit(tra_path, tra_piece_bytes, threaded_bytes);
+  return detail::read_prism_explicit(tra_path, default_piece_bytes, pieces_from_bytes);
 }
 
 LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size_t piece_bytes,
@@ -580,7 +562,7 @@ LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size
   const std::string_view after = lines.rest();
   const std::uint64_t rows_begin = head.offset_of(after.empty() ? piece.data() + piece.size() : after.data());
   const std::uint64_t split = two_cores() ? line_start_after(tra, rows_begin + (size - rows_begin) / 2, size) : size;
-  TraRows rows{RowText(LinePieces(tra, rows_begin, split, piece_bytes)), RowText(LinePieces(tra, split, size, piece_bytes)),
+  TraRows rows{TextPieces(LinePieces(tra, rows_begin, split, piece_bytes)), TextPieces(LinePieces(tra, split, size, piece_bytes)),
                lines.line_number(), true, split < size};
   return parse_after_header(files, header, rows);
 }

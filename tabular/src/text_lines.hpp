@@ -152,16 +152,19 @@ bool take_field(const char*& at, const char* end, Number& value, bool may_end_li
 // A probability field for the fast paths above, for files that repeat a few probabilities over and
 // over (every row of the benchmark's model says 0.5): a field whose text equals the last one's takes
 // the last value without converting again (std::from_chars is a function of the text alone, and
-// converting a double was a fifth of a .tra load).
+// converting a double was a fifth of a .tra load). It keeps its own copy of that text, since readers
+// that read a file in pieces overwrite the text of the last one.
 class RepeatedProbability {
  public:
   bool take(const char*& at, const char* end, double& value) {
     const char* field_end = at;
     while (field_end != end && !is_blank(*field_end) && *field_end != '\n') ++field_end;
     const std::string_view text(at, static_cast<std::size_t>(field_end - at));
-    if (text.empty() || !same_text(text, last_text_)) {
+    if (text.empty() || !same_text(text, {last_text_, last_size_})) {
       if (!take_field(at, end, value, true)) return false;
-      last_text_ = text;
+      // A longer text is converted every time (none is remembered).
+      last_size_ = text.size() <= sizeof last_text_ ? text.size() : 0;
+      std::copy_n(text.data(), last_size_, last_text_);
       last_value_ = value;
       return true;
     }
@@ -170,7 +173,8 @@ class RepeatedProbability {
   }
 
  private:
-  std::string_view last_text_;
+  char last_text_[32] = {};
+  std::size_t last_size_ = 0;
   double last_value_ = 0.0;
 };
 

@@ -179,6 +179,16 @@ TEST_CASE("a DRN file as Storm exports it loads with rewards, labels, valuations
   CHECK(m.action_name(2) == "flip");
   REQUIRE(loaded.labels.find("bad place"));
   CHECK(*loaded.labels.find("bad place") == std::vector<Index>{1});
+  // Valuations name the states only when every state has one: here the first, a middle or the last
+  // state lacks its own.
+  for (const char* missing : {"//[x=0]\n", "//[x=1]\n", "//[x=2]\n"}) {
+    CAPTURE(missing);
+    std::string without = text;
+    without.erase(without.find(missing), std::string_view(missing).size());
+    const Model partly = parse_drn(without, "m.drn").model;
+    CHECK(partly.state_names.all_default());
+    CHECK(partly.state_names[1] == "s1");
+  }
 }
 
 TEST_CASE("a DRN DTMC may leave out the action line of its single choice") {
@@ -589,5 +599,60 @@ TEST_CASE("DRN transition lines in any layout read as the same model") {
       continue;
     }
     cases.expect(same_transitions(read.model, m), i, "a different model from\n{}", text);
+  }
+}
+
+// A DRN file of 1 MiB or more is parsed as it is read, in pieces of whole lines. Whatever the piece
+// size, the model (names from valuations, labels and rewards included), and the first error of a
+// damaged file with its line, must be those of the whole text parsed at once. Random models as
+// write_drn writes them, with a valuation under most state lines, a third of them with one line
+// damaged.
+TEST_CASE("a DRN file read in pieces of any size reads as the whole text does") {
+  const std::uint64_t seed = 20261220;
+  test::Draw draw(seed);
+  test::Cases cases("DRN in random pieces", seed);
+  Scratch dir;
+  const std::string path = dir.path("pieces.drn");
+  const auto outcome = [](const auto& read) {
+    try {
+      const LabelledModel loaded = read();
+      const Model& m = loaded.model;
+      std::vector<std::string> actions, names;
+      for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
+      for (Index s = 0; s < m.num_states(); ++s) names.push_back(m.state_names[s]);
+      return fmt::format("{} | {} | {} | {} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "),
+                         fmt::join(m.transition_begin, " "), fmt::join(m.successor, " "), fmt::join(m.probability, " "),
+                         fmt::join(m.reward, " "), fmt::join(actions, " "), fmt::join(names, " "),
+                         fmt::join(loaded.labels.names, " "));
+    } catch (const InputError& e) {
+      return std::string("error: ") + e.what();
+    }
+  };
+  const std::vector<std::string> damages = {"\t\t1 : x", "\t\t9 : 0.5", "state 7", "\taction", "// late", "", "@model"};
+  for (std::size_t i = 0; i < 200; ++i) {
+    const Model m = small_random_model(draw);
+    StateLabels labels;
+    add_unsafe_label(m, labels, "unsafe");
+    std::ostringstream written;
+    write_drn(m, labels, written);
+    const bool all_valued = draw.coin();
+    std::vector<std::string> lines;
+    {
+      std::istringstream in(written.str());
+      for (std::string line; std::getline(in, line);) {
+        lines.push_back(line);
+        if (line.starts_with("state ") && (all_valued || draw.index(10) != 0))
+          lines.push_back(fmt::format("//[x={}]", line.substr(6, line.find(' ', 6) - 6)));
+      }
+    }
+    if (draw.index(3) == 0) lines[draw.index(lines.size())] = damages[draw.index(damages.size())];
+    std::string text;
+    for (const std::string& line : lines) text += line + (draw.index(6) == 0 ? "\r\n" : "\n");
+    if (draw.coin()) text.pop_back();
+    { std::ofstream(path, std::ios::binary) << text; }
+    const std::string whole = outcome([&] { return parse_drn(text, path); });
+    const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(300);
+    const std::string pieces = outcome([&] { return detail::read_drn(path, piece, 0); });
+    cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
   }
 }
