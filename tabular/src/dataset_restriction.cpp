@@ -25,9 +25,11 @@ bool all_digits(std::string_view s) {
 class StateFields {
  public:
   explicit StateFields(const Model& m) : m_(m) {
+    std::string scratch;
     for (Index s = 0; !m.state_names.all_default() && s < m.num_states() && (default_names_ || !digit_names_); ++s) {
-      default_names_ = default_names_ && default_name_index(m.state_names[s]) == s;
-      digit_names_ = digit_names_ || all_digits(m.state_names[s]);
+      const std::string_view name = m.state_names.view(s, scratch);
+      default_names_ = default_names_ && default_name_index(name) == s;
+      digit_names_ = digit_names_ || all_digits(name);
     }
   }
 
@@ -41,7 +43,7 @@ class StateFields {
     if (default_names_) {
       if (const std::size_t s = default_name_index(field); s < m_.num_states()) return static_cast<Index>(s);
     } else if (!digits || digit_names_) {
-      if (!by_name_) by_name_.emplace(m_.state_names.stored());
+      if (!by_name_) by_name_.emplace(m_.state_names);
       if (const Index s = by_name_->find(field); s != NameIndex::none) return s;
     }
     if (digits) {

@@ -129,9 +129,10 @@ class DrnReader {
     bool any_state = false;
     std::size_t choices_of_state = 0;
     // Storm writes a state's variable values as a comment under it. They name the states only when
-    // every state has one, so they are kept while each state so far has had one (an empty string
-    // per state of a file without them was 47 MB on the csma-like model).
-    std::vector<std::string> valuations;
+    // every state has a non-empty one, so they are kept while each state so far has had one (an
+    // empty string per state of a file without them was 47 MB on the csma-like model).
+    StateNames valuations;
+    bool every_valuation = true;
     bool after_state_line = false;
     RepeatedProbability probability_field;
     std::string_view line;
@@ -156,7 +157,11 @@ class DrnReader {
         }
       }
       if (line.starts_with("//")) {
-        if (after_state_line && valuations.size() == state) valuations.emplace_back(trim(line.substr(2)));
+        if (after_state_line && valuations.size() == state) {
+          const std::string_view valuation = trim(line.substr(2));
+          every_valuation = every_valuation && !valuation.empty();
+          valuations.push_back(valuation);
+        }
         after_state_line = false;
         continue;
       }
@@ -230,9 +235,7 @@ class DrnReader {
           throw InputError(lines_.source(), fmt::format("state {}", s), "a DTMC state must have exactly one action");
     for (Index s = 0; s < n; ++s)
       for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) m.reward[c] = state_reward[s] + choice_reward[c];
-    if (valuations.size() == n &&
-        std::none_of(valuations.begin(), valuations.end(), [](const std::string& v) { return v.empty(); }))
-      m.state_names = std::move(valuations);
+    if (valuations.size() == n && every_valuation) m.state_names = std::move(valuations);
     validate(m, lines_.source());
   }
 

@@ -9,6 +9,7 @@
 
 #include <charconv>
 #include <limits>
+#include <stdexcept>
 #include <string>
 
 namespace gdcbf::tabular {
@@ -46,12 +47,17 @@ void ModelBuilder::reserve(std::size_t states, std::size_t choices, std::size_t 
   model_.probability.reserve(transitions);
 }
 
-Index ModelBuilder::add_state(std::string name, bool initial) {
+Index ModelBuilder::add_state(std::string_view name, bool initial) {
   const auto s = num_states();
-  model_.state_names.push_back(std::move(name));  // empty: the default name, not stored
+  model_.state_names.push_back(name);  // empty: the default name, not stored
   model_.initial.push_back(initial ? 1 : 0);
   model_.choice_begin.push_back(model_.choice_begin.back());
   return s;
+}
+
+void ModelBuilder::set_state_names(StateNames names) {
+  if (names.size() != num_states()) throw std::logic_error("ModelBuilder: set_state_names needs one name per state");
+  model_.state_names = std::move(names);
 }
 
 Index ModelBuilder::add_choice(std::string_view action, double reward, double cost, std::optional<double> h) {

@@ -37,18 +37,21 @@ class NameIndex {
   static constexpr Index none = std::numeric_limits<Index>::max();
 
   // Where names repeat, a name finds the first state that has it.
-  explicit NameIndex(const std::vector<std::string>& names)
-      : names_(names), slots_(std::bit_ceil(std::max<std::size_t>(2 * names.size(), 2)), Slot{none, 0}) {
+  explicit NameIndex(const StateNames& names)
+      : names_(names), slots_(std::bit_ceil(std::max<std::size_t>(2 * names.size(), 2)), Slot{none, 0, 0}) {
     const std::size_t mask = slots_.size() - 1;
+    std::string scratch, other_scratch;
     for (Index s = 0; s < names.size(); ++s) {
-      const auto [first, tag] = probe(names[s]);
+      const std::uint64_t handle = names.handle(s);
+      const std::string_view name = names.name_of(handle, s, scratch);
+      const auto [first, tag] = probe(name);
       for (std::size_t at = first;; at = (at + 1) & mask) {
         Slot& slot = slots_[at];
         if (slot.state == none) {
-          slot = {s, tag};
+          slot = {s, tag, handle};
           break;
         }
-        if (slot.tag == tag && names[slot.state] == names[s]) break;  // a repeat: the first keeps the name
+        if (slot.tag == tag && name_in(slot, other_scratch) == name) break;  // a repeat: the first keeps the name
       }
     }
   }
@@ -57,10 +60,11 @@ class NameIndex {
   Index find(std::string_view name) const {
     const std::size_t mask = slots_.size() - 1;
     const auto [first, tag] = probe(name);
+    std::string scratch;
     for (std::size_t at = first;; at = (at + 1) & mask) {
       const Slot& slot = slots_[at];
       if (slot.state == none) return none;
-      if (slot.tag == tag && names_[slot.state] == name) return slot.state;
+      if (slot.tag == tag && name_in(slot, scratch) == name) return slot.state;
     }
   }
 
@@ -72,14 +76,18 @@ class NameIndex {
   void prefetch_name(std::string_view name) const {
     const auto [first, tag] = probe(name);
     const Slot& slot = slots_[first];
-    if (slot.state != none && slot.tag == tag) __builtin_prefetch(&names_[slot.state]);
+    if (slot.state != none && slot.tag == tag) names_.prefetch_name(slot.name);
   }
 
  private:
+  // A slot holds its state's name handle too, so that a probe goes from the slot to the name's text
+  // directly: one miss fewer than through the names' own entries.
   struct Slot {
     Index state;
     std::uint32_t tag;
+    std::uint64_t name;
   };
+  std::string_view name_in(const Slot& slot, std::string& scratch) const { return names_.name_of(slot.name, slot.state, scratch); }
   // Where a name's probe starts, and the tag its slot would hold (the hash's high half).
   struct Probe {
     std::size_t first;
@@ -89,7 +97,7 @@ class NameIndex {
     const std::size_t hash = std::hash<std::string_view>{}(name);
     return {hash & (slots_.size() - 1), static_cast<std::uint32_t>(hash >> 32)};
   }
-  const std::vector<std::string>& names_;
+  const StateNames& names_;
   std::vector<Slot> slots_;
 };
 

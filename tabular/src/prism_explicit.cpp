@@ -42,21 +42,23 @@ std::pair<Index, std::string_view> split_state_prefix(const TextLines& lines, st
 }
 
 // .sta: the header names the variables, every row gives one state's values: `12:(3,0,true)`.
-std::vector<std::string> read_state_names(std::string_view text, const std::string& path, Index num_states,
-                                          std::string& variables) {
+StateNames read_state_names(std::string_view text, const std::string& path, Index num_states, std::string& variables) {
   TextLines lines(text, path);
   std::string_view line;
   if (!lines.next_content(line, "#")) lines.fail("empty file, expected the variables line `(x,y,...)`");
   if (!line.starts_with('(') || !line.ends_with(')'))
     lines.fail(fmt::format("expected the variables line `(x,y,...)`, got '{}'", line));
   variables = std::string(line);
-  std::vector<std::string> names(num_states);
+  StateNames names;
+  names.reserve(num_states);
+  for (Index s = 0; s < num_states; ++s) names.push_back({});
+  names.reserve_text(text.size());  // the names are part of the text
   std::vector<std::uint8_t> seen(num_states, 0);
   while (lines.next_content(line, "#")) {
     const auto [s, values] = split_state_prefix(lines, line, num_states, "state:(values)");
     if (seen[s]) lines.fail(fmt::format("state {} is listed twice", s));
     seen[s] = 1;
-    names[s] = std::string(values);
+    names.set(s, values);
   }
   for (Index s = 0; s < num_states; ++s)
     if (!seen[s]) throw InputError(path, "", fmt::format("state {} has no values (the .tra has {} states)", s, num_states));
@@ -333,8 +335,8 @@ TraRows rows_in_memory(const TextLines& lines, std::size_t text_bytes) {
 // on large files two threads parse (one the first half of the rows, one the second, holding its rows
 // until the builder reaches them) while this one builds; the result, and the error of a bad file, are
 // those of one pass (bench/io_bench.cpp measures it).
-Model read_transitions(TraRows& rows, const std::string& path, const TraHeader& header,
-                       const std::vector<std::string>& names, const StateLabels& labels) {
+Model read_transitions(TraRows& rows, const std::string& path, const TraHeader& header, StateNames&& names,
+                       const StateLabels& labels) {
   const Index n = header.states;
   std::vector<std::uint8_t> initial(n, 0);
   if (const auto* init = labels.find("init"))
@@ -396,7 +398,7 @@ Model read_transitions(TraRows& rows, const std::string& path, const TraHeader& 
         }
         pending.close(builder, path);
         if (next_state) {
-          builder.add_state(src < names.size() ? names[src] : std::string{}, initial[src] != 0);
+          builder.add_state({}, initial[src] != 0);  // the names, if any, are handed over whole below
           state = src;
         }
         choice = k;
@@ -430,6 +432,7 @@ Model read_transitions(TraRows& rows, const std::string& path, const TraHeader& 
   if (builder.num_states() != n)
     throw InputError(path, "", fmt::format("the header says {} states but rows stop at state {} (every state needs a choice)",
                                            n, builder.num_states()));
+  if (!names.empty()) builder.set_state_names(std::move(names));
   Model model = builder.finish(path);
   if (model.num_choices() != header.choices || transitions != header.transitions)
     throw InputError(path, "line 1", fmt::format("the header says {} choices and {} transitions, the rows have {} and {}",
@@ -499,10 +502,10 @@ LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& heade
   LabelledModel result;
   const Index n = header.states;
   const auto path_of = [&](std::string_view extension) { return sibling(files.tra_path, extension); };
-  std::vector<std::string> names;
+  StateNames names;
   if (files.sta) names = read_state_names(*files.sta, path_of(".sta"), n, result.state_variables);
   if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
-  result.model = read_transitions(rows, files.tra_path, header, names, result.labels);
+  result.model = read_transitions(rows, files.tra_path, header, std::move(names), result.labels);
   // The builder has validated the model; only rewards added from files need checking again.
   if (files.srew) add_state_rewards(*files.srew, path_of(".srew"), result.model);
   if (files.trew) add_transition_rewards(*files.trew, path_of(".trew"), result.model);

@@ -13,56 +13,73 @@ std::string default_state_name(std::size_t s) {
   return {digits, std::to_chars(digits + 1, digits + sizeof digits, s).ptr};
 }
 
-StateNames::StateNames(std::vector<std::string> names) : stored_(std::move(names)), size_(stored_.size()) {}
+StateNames::StateNames(const std::vector<std::string>& names) {
+  reserve(names.size());
+  for (const std::string& name : names) {
+    push_back({});
+    set(size_ - 1, name);
+  }
+}
 
 void StateNames::reserve(std::size_t n) {
   reserved_ = std::max(reserved_, n);
-  if (!stored_.empty()) stored_.reserve(n);
+  if (!entries_.empty()) entries_.reserve(n);
 }
 
-void StateNames::store_defaults() {
-  stored_.reserve(std::max(reserved_, size_ + 1));
-  for (std::size_t s = 0; s < size_; ++s) stored_.push_back(default_state_name(s));
+std::uint64_t StateNames::append(std::string_view name) {
+  // Entries hold 40 bits of position and 24 of length: 1 TiB of names, 16 MiB each.
+  if (name.size() >= (std::size_t(1) << (64 - length_shift)) || text_.size() + name.size() >= (std::uint64_t(1) << length_shift) - 1)
+    throw std::length_error("StateNames: a state name longer than 16 MiB, or 1 TiB of names");
+  const std::uint64_t entry = std::uint64_t(text_.size()) | (std::uint64_t(name.size()) << length_shift);
+  text_.append(name);
+  return entry;
 }
 
-void StateNames::push_back(std::string name) {
+void StateNames::start_storing() {
+  entries_.reserve(std::max(reserved_, size_ + 1));
+  entries_.assign(size_, default_entry);
+}
+
+void StateNames::push_back(std::string_view name) {
   // A file that spells a state's default name (as gdcbf's writers do) names it no more than one that
   // leaves it out.
   if (name.empty() || default_name_index(name) == size_) {
-    if (!stored_.empty()) stored_.push_back(default_state_name(size_));
+    if (!entries_.empty()) entries_.push_back(default_entry);
   } else {
-    if (stored_.empty()) store_defaults();
-    stored_.push_back(std::move(name));
+    if (entries_.empty()) start_storing();
+    entries_.push_back(append(name));
   }
   ++size_;
 }
 
-void StateNames::set(std::size_t s, std::string name) {
+void StateNames::set(std::size_t s, std::string_view name) {
   if (s >= size_) throw std::out_of_range("StateNames::set: no such state");
-  if (stored_.empty()) store_defaults();
-  stored_[s] = std::move(name);
+  if (default_name_index(name) == s) {
+    if (!entries_.empty()) entries_[s] = default_entry;
+    return;
+  }
+  if (entries_.empty()) start_storing();
+  entries_[s] = append(name);  // a renamed state's old text stays, unused: renaming is rare
 }
 
 std::vector<std::string> StateNames::to_vector() const {
-  if (!stored_.empty()) return stored_;
   std::vector<std::string> names;
   names.reserve(size_);
-  for (std::size_t s = 0; s < size_; ++s) names.push_back(default_state_name(s));
+  std::string scratch;
+  for (std::size_t s = 0; s < size_; ++s) names.emplace_back(view(s, scratch));
   return names;
 }
 
 std::size_t StateNames::memory_bytes() const {
-  std::size_t bytes = stored_.capacity() * sizeof(std::string);
-  for (const auto& n : stored_) bytes += n.capacity() > 15 ? n.capacity() : 0;  // beyond the string's own buffer
-  return bytes;
+  return all_default() ? 0 : text_.capacity() + entries_.capacity() * sizeof(std::uint64_t);
 }
 
 bool operator==(const StateNames& a, const StateNames& b) {
   if (a.size_ != b.size_) return false;
   if (a.all_default() && b.all_default()) return true;
-  if (!a.all_default() && !b.all_default()) return a.stored_ == b.stored_;
+  std::string scratch_a, scratch_b;
   for (std::size_t s = 0; s < a.size_; ++s)
-    if (a[s] != b[s]) return false;
+    if (a.view(s, scratch_a) != b.view(s, scratch_b)) return false;
   return true;
 }
 

@@ -224,28 +224,33 @@ TEST_CASE("state names kept as defaults or stored give the names of a plain vect
   for (std::size_t k = 0; k < 300; ++k) {
     StateNames names;
     std::vector<std::string> expected;
+    bool ever_named = false;
     if (draw.coin()) names.reserve(draw.index(20));
     for (std::size_t op = 0, ops = draw.index(40); op < ops; ++op) {
       const bool named = draw.index(6) == 0;
       if (!expected.empty() && draw.index(8) == 0) {
+        // A rename to a new name, to the empty name (stored as given) or back to the default.
         const std::size_t s = draw.index(expected.size());
-        expected[s] = fmt::format("renamed-{}", op);
+        const std::size_t kind = draw.index(4);
+        expected[s] = kind == 0 ? std::string() : kind == 1 ? fmt::format("s{}", s) : fmt::format("renamed-{}", op);
+        ever_named = ever_named || kind != 1;
         names.set(s, expected[s]);
       } else {
         // Unnamed states come as an empty name or as their default spelled out.
         const std::string name = named ? fmt::format("state-{}", op) : draw.coin() ? fmt::format("s{}", expected.size()) : "";
         expected.push_back(named ? name : fmt::format("s{}", expected.size()));
+        ever_named = ever_named || named;
         names.push_back(name);
       }
     }
     bool same = names.size() == expected.size() && names.to_vector() == expected;
-    for (std::size_t s = 0; same && s < expected.size(); ++s) same = names[s] == expected[s];
+    std::string scratch;
+    for (std::size_t s = 0; same && s < expected.size(); ++s)
+      same = names[s] == expected[s] && names.view(s, scratch) == expected[s] &&
+             names.name_of(names.handle(s), s, scratch) == expected[s];
     cases.expect(same, k, "names [{}], expected [{}]", fmt::join(names.to_vector(), " "), fmt::join(expected, " "));
-    const bool any_named = std::any_of(expected.begin(), expected.end(), [&](const std::string& n) {
-      return n != fmt::format("s{}", &n - expected.data());
-    });
-    // Stored once, and only once, a state was named (no name drawn here is a default one).
-    cases.expect(any_named == !names.all_default(), k, "named: {}, stored: {}", any_named, !names.all_default());
+    // Stored once, and only once, a state was named.
+    cases.expect(ever_named == !names.all_default(), k, "named: {}, stored: {}", ever_named, !names.all_default());
     cases.expect(names == StateNames(expected) && StateNames(expected) == names, k, "not equal to the same names stored");
   }
   CHECK(cases.failures() == 0);

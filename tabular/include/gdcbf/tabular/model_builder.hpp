@@ -23,7 +23,10 @@ class ModelBuilder {
 
   void reserve(std::size_t states, std::size_t choices, std::size_t transitions);
   // States must be added in index order; choices belong to the last state added.
-  Index add_state(std::string name, bool initial = false);
+  Index add_state(std::string_view name, bool initial = false);
+  // Every state's name at once, replacing those add_state gave (a reader that reads the names apart
+  // from the states, as PRISM's .sta): one per state added.
+  void set_state_names(StateNames names);
   // h defaults to the safety indicator of `cost` with the model's cost scale (core/indicator.hpp).
   Index add_choice(std::string_view action, double reward, double cost, std::optional<double> h = std::nullopt);
   void add_successor(Index state, double probability);
