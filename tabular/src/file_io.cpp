@@ -37,10 +37,15 @@ OpenedFile::OpenedFile(const std::string& path) : path_(path), fd_(::open(path.c
 
 OpenedFile::~OpenedFile() { ::close(fd_); }
 
-std::size_t read_fully(const OpenedFile& file, char* into, std::size_t capacity) {
+namespace {
+
+// Up to `capacity` bytes, one system call `read_some(done)` after another (each given the bytes done so
+// far), retried where a signal interrupted it, until the capacity or the file's end.
+template <class ReadSome>
+std::size_t read_until_full(const OpenedFile& file, std::size_t capacity, ReadSome read_some) {
   std::size_t got = 0;
   while (got < capacity) {
-    const ssize_t n = ::read(file.descriptor(), into + got, capacity - got);
+    const ssize_t n = read_some(got);
     if (n == 0) break;
     if (n < 0) {
       if (errno == EINTR) continue;
@@ -51,18 +56,16 @@ std::size_t read_fully(const OpenedFile& file, char* into, std::size_t capacity)
   return got;
 }
 
+}  // namespace
+
+std::size_t read_fully(const OpenedFile& file, char* into, std::size_t capacity) {
+  return read_until_full(file, capacity, [&](std::size_t got) { return ::read(file.descriptor(), into + got, capacity - got); });
+}
+
 std::size_t read_fully_at(const OpenedFile& file, char* into, std::size_t capacity, std::uint64_t offset) {
-  std::size_t got = 0;
-  while (got < capacity) {
-    const ssize_t n = ::pread(file.descriptor(), into + got, capacity - got, static_cast<off_t>(offset + got));
-    if (n == 0) break;
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      fail(file.path(), "read error: ");
-    }
-    got += static_cast<std::size_t>(n);
-  }
-  return got;
+  return read_until_full(file, capacity, [&](std::size_t got) {
+    return ::pread(file.descriptor(), into + got, capacity - got, static_cast<off_t>(offset + got));
+  });
 }
 
 FileText::FileText(const std::string& path) : FileText(OpenedFile(path)) {}

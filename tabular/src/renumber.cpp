@@ -81,9 +81,10 @@ Renumbering renumber_states(const Model& m, std::span<const Index> new_to_old) {
   d.choice_begin.push_back(0);
   d.transition_begin.reserve(m.num_choices() + 1);
   d.transition_begin.push_back(0);
+  std::string name;  // a default name's text
   for (Index k = 0; k < n; ++k) {
     const Index s = new_to_old[k];
-    d.state_names.push_back(m.state_names[s]);
+    d.state_names.push_back(m.state_names.view(s, name));
     d.initial.push_back(m.initial[s]);
     if (!m.position.empty()) d.position.push_back(m.position[s]);
     for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
