@@ -41,9 +41,10 @@ std::pair<Index, std::string_view> split_state_prefix(const TextLines& lines, st
   return {s, trim(line.substr(colon + 1))};
 }
 
-// .sta: the header names the variables, every row gives one state's values: `12:(3,0,true)`.
-StateNames read_state_names(std::string_view text, const std::string& path, Index num_states, std::string& variables) {
-  TextLines lines(text, path);
+// .sta: the header names the variables, every row gives one state's values: `12:(3,0,true)`. The
+// values are copied, so the text may come in pieces; `text_bytes` bounds the names' text.
+StateNames read_state_names(PieceLines& lines, std::size_t text_bytes, Index num_states, std::string& variables) {
+  const std::string& path = lines.source();
   std::string_view line;
   if (!lines.next_content(line, "#")) lines.fail("empty file, expected the variables line `(x,y,...)`");
   if (!line.starts_with('(') || !line.ends_with(')'))
@@ -52,7 +53,7 @@ StateNames read_state_names(std::string_view text, const std::string& path, Inde
   StateNames names;
   names.reserve(num_states);
   for (Index s = 0; s < num_states; ++s) names.push_back({});
-  names.reserve_text(text.size());  // the names are part of the text
+  names.reserve_text(text_bytes);  // the names are part of the text
   std::vector<std::uint8_t> seen(num_states, 0);
   while (lines.next_content(line, "#")) {
     const auto [s, values] = split_state_prefix(lines, line, num_states, "state:(values)");
@@ -498,12 +499,20 @@ bool writable_action(const std::string& name) {
 }
 
 // The rest of one model's files once the .tra's header is read (files.tra itself is not read again).
-LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& header, TraRows& rows) {
+// A large .sta comes as `sta_pieces` rather than as files.sta.
+struct StaPieces {
+  PieceLines lines;
+  std::size_t bytes;
+};
+
+LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& header, TraRows& rows,
+                                 std::optional<StaPieces> sta_pieces) {
   LabelledModel result;
   const Index n = header.states;
   const auto path_of = [&](std::string_view extension) { return sibling(files.tra_path, extension); };
+  if (files.sta) sta_pieces.emplace(StaPieces{PieceLines(TextPieces(*files.sta), path_of(".sta")), files.sta->size()});
   StateNames names;
-  if (files.sta) names = read_state_names(*files.sta, path_of(".sta"), n, result.state_variables);
+  if (sta_pieces) names = read_state_names(sta_pieces->lines, sta_pieces->bytes, n, result.state_variables);
   if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
   result.model = read_transitions(rows, files.tra_path, header, std::move(names), result.labels);
   // The builder has validated the model; only rewards added from files need checking again.
@@ -513,15 +522,18 @@ LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& heade
   return result;
 }
 
-}  // namespace
-
-LabelledModel parse_prism_explicit(const PrismTexts& files) {
+// A .tra whose whole text is in files.tra.
+LabelledModel parse_whole_tra(const PrismTexts& files, std::optional<StaPieces> sta_pieces) {
   // The state count comes from the .tra header; the labels and names must be known before its rows.
   TextLines lines(files.tra, files.tra_path);
   const TraHeader header = read_header(lines, tra_header);
   TraRows rows = rows_in_memory(lines, files.tra.size());
-  return parse_after_header(files, header, rows);
+  return parse_after_header(files, header, rows, std::move(sta_pieces));
 }
+
+}  // namespace
+
+LabelledModel parse_prism_explicit(const PrismTexts& files) { return parse_whole_tra(files, std::nullopt); }
 
 LabelledModel read_prism_explicit(const std::string& tra_path) {
   return detail::read_prism_explicit(tra_path, default_piece_bytes, pieces_from_bytes);
@@ -539,14 +551,23 @@ LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size
     if (!exists(path)) return std::nullopt;
     return siblings.emplace_back(path).text();
   };
-  files.sta = optional_file(".sta");
+  // A large .sta (a name per state, often as large as half the .tra) is read in pieces too.
+  std::optional<OpenedFile> sta;
+  std::optional<StaPieces> sta_pieces;
+  if (const std::string sta_path = sibling(tra_path, ".sta"); exists(sta_path)) {
+    sta.emplace(sta_path);
+    if (sta->regular() && sta->size() >= pieces_from_bytes)
+      sta_pieces.emplace(StaPieces{PieceLines(TextPieces(LinePieces(*sta, 0, sta->size(), piece_bytes)), sta_path), sta->size()});
+    else
+      files.sta = siblings.emplace_back(*sta).text();
+  }
   files.lab = optional_file(".lab");
   files.srew = optional_file(".srew");
   files.trew = optional_file(".trew");
   if (!tra.regular() || tra.size() < pieces_from_bytes) {
     const FileText text(tra);
     files.tra = text.text();
-    return parse_prism_explicit(files);
+    return parse_whole_tra(files, std::move(sta_pieces));
   }
 
   // A large .tra is parsed as it is read, in pieces: the header from the first ones, then each half of
@@ -567,7 +588,7 @@ LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size
   const std::uint64_t split = two_cores() ? line_start_after(tra, rows_begin + (size - rows_begin) / 2, size) : size;
   TraRows rows{TextPieces(LinePieces(tra, rows_begin, split, piece_bytes)), TextPieces(LinePieces(tra, split, size, piece_bytes)),
                lines.line_number(), true, split < size};
-  return parse_after_header(files, header, rows);
+  return parse_after_header(files, header, rows, std::move(sta_pieces));
 }
 
 void write_prism_explicit(const Model& m, const StateLabels& labels, const std::string& state_variables,

@@ -17,7 +17,10 @@
 #include <charconv>
 #include <filesystem>
 #include <fstream>
+#include <algorithm>
 #include <functional>
+#include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 #include <unistd.h>
@@ -524,20 +527,22 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
 // start at the rows' first line and at a line after their middle (prism_explicit.cpp). Whatever the
 // piece size (down to a byte, so that every line outgrows its piece), the model, and the first error
 // of a damaged file with its line, must be those of the whole text parsed at once. Random layouts as
-// above, a quarter of them with one line damaged at random.
+// above, a quarter of them with one line damaged at random; half with a .sta, read in pieces too.
 TEST_CASE("a .tra read in pieces of any size by two parsers reads as the whole text does") {
   const std::uint64_t seed = 20261220;
   test::Draw draw(seed);
   test::Cases cases("PRISM .tra in random pieces", seed);
   Scratch dir;
-  const std::string path = dir.path("pieces.tra");
+  const std::string path = dir.path("pieces.tra"), sta_path = dir.path("pieces.sta");
   const auto outcome = [](const auto& read) {
     try {
       const Model m = read().model;
-      std::vector<std::string> actions;
+      std::vector<std::string> actions, names;
       for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
-      return fmt::format("{} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "), fmt::join(m.transition_begin, " "),
-                         fmt::join(m.successor, " "), fmt::join(m.probability, " "), fmt::join(actions, " "));
+      for (Index s = 0; s < m.num_states(); ++s) names.push_back(m.state_names[s]);
+      return fmt::format("{} | {} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "), fmt::join(m.transition_begin, " "),
+                         fmt::join(m.successor, " "), fmt::join(m.probability, " "), fmt::join(actions, " "),
+                         fmt::join(names, " "));
     } catch (const InputError& e) {
       return std::string("error: ") + e.what();
     }
@@ -558,7 +563,21 @@ TEST_CASE("a .tra read in pieces of any size by two parsers reads as the whole t
       text = fmt::format("{}", fmt::join(lines, "\n"));
     }
     { std::ofstream(path, std::ios::binary) << text; }
-    const std::string whole = outcome([&] { return parse_prism_explicit(PrismTexts{path, text, {}, {}, {}, {}}); });
+    // Half the models come with a .sta, its states in random order, now and then one listed twice,
+    // left out or without values.
+    std::optional<std::string> sta;
+    if (draw.coin()) {
+      std::vector<Index> order(m.num_states());
+      std::iota(order.begin(), order.end(), Index(0));
+      std::shuffle(order.begin(), order.end(), draw.engine());
+      sta = "(x,k)\n";
+      for (const Index s : order) *sta += draw.index(30) == 0 ? "" : fmt::format("{}:({},{})\n", s, s, draw.index(9));
+      if (draw.index(10) == 0) *sta += fmt::format("{}:\n", order.front());
+    }
+    if (sta) std::ofstream(sta_path, std::ios::binary) << *sta;
+    else fs::remove(sta_path);
+    const auto sta_text = sta ? std::optional<std::string_view>(*sta) : std::nullopt;
+    const std::string whole = outcome([&] { return parse_prism_explicit(PrismTexts{path, text, sta_text, {}, {}, {}}); });
     const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(200);
     const std::string pieces = outcome([&] { return detail::read_prism_explicit(path, piece, 0); });
     cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
