@@ -53,6 +53,8 @@ class TextPieces {
     piece = std::exchange(text_, std::string_view{});
     return true;
   }
+  // Where in the file a byte of the last piece is (a range of a file only).
+  std::uint64_t offset_of(const char* byte) const { return pieces_->offset_of(byte); }
 
  private:
   std::string_view text_;
@@ -67,9 +69,8 @@ class PieceLines {
 
   bool next(std::string_view& line) {
     while (!lines_.next(line)) {
-      std::string_view piece;
-      if (!pieces_.next(piece)) return false;
-      lines_ = TextLines(piece, lines_.source(), lines_.line_number());
+      if (!pieces_.next(piece_)) return false;
+      lines_ = TextLines(piece_, lines_.source(), lines_.line_number());
     }
     return true;
   }
@@ -84,9 +85,15 @@ class PieceLines {
   const std::string& source() const { return lines_.source(); }
   std::string where() const { return lines_.where(); }
   [[noreturn]] void fail(const std::string& problem) const { lines_.fail(problem); }
+  // Where in the file the line after the last one read starts (a range of a file only, once a line is read).
+  std::uint64_t offset_of_next_line() const {
+    const std::string_view rest = lines_.rest();
+    return pieces_.offset_of(rest.empty() ? piece_.data() + piece_.size() : rest.data());
+  }
 
  private:
   TextPieces pieces_;
+  std::string_view piece_;  // the current piece
   TextLines lines_;
 };
 

@@ -167,7 +167,6 @@ class ActionNames {
   const std::string* recent_[2] = {nullptr, nullptr};
 };
 
-
 // Rows go from the thread that parses them to the one that builds the model in blocks, at most a few
 // in flight. A block may end with the exception the parser met on the row after its last one: the
 // builder rethrows it once it has checked every row before it, so that the error reported is the
@@ -573,21 +572,14 @@ LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size
   // A large .tra is parsed as it is read, in pieces: the header from the first ones, then each half of
   // the rows by its own parser.
   const std::uint64_t size = tra.size();
-  LinePieces head(tra, 0, size, piece_bytes);
-  TextLines lines({}, tra_path);
-  std::string_view piece, line;
-  bool found = false;
-  while (!found && head.next(piece)) {
-    lines = TextLines(piece, tra_path, lines.line_number());
-    found = lines.next_content(line, "#");
-  }
-  if (!found) lines.fail(fmt::format("empty file, expected the header `{}`", tra_header));
-  const TraHeader header = parse_header(lines, line, tra_header);
-  const std::string_view after = lines.rest();
-  const std::uint64_t rows_begin = head.offset_of(after.empty() ? piece.data() + piece.size() : after.data());
+  PieceLines head(TextPieces(LinePieces(tra, 0, size, piece_bytes)), tra_path);
+  std::string_view line;
+  if (!head.next_content(line, "#")) head.fail(fmt::format("empty file, expected the header `{}`", tra_header));
+  const TraHeader header = parse_header(head, line, tra_header);
+  const std::uint64_t rows_begin = head.offset_of_next_line();
   const std::uint64_t split = two_cores() ? line_start_after(tra, rows_begin + (size - rows_begin) / 2, size) : size;
   TraRows rows{TextPieces(LinePieces(tra, rows_begin, split, piece_bytes)), TextPieces(LinePieces(tra, split, size, piece_bytes)),
-               lines.line_number(), true, split < size};
+               head.line_number(), true, split < size};
   return parse_after_header(files, header, rows, std::move(sta_pieces));
 }
 
