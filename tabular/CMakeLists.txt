@@ -23,6 +23,7 @@ gdcbf_add_library(tabular
   src/model.cpp
   src/model_builder.cpp
   src/prism_explicit.cpp
+  src/tra_rows.cpp
   src/state_labels.cpp
   src/state_names.cpp
   src/solution_json.cpp

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdint>
 #include <limits>
+#include <memory>
 #include <numeric>
 #include <thread>
 #include <utility>
@@ -102,7 +103,6 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
 // takes over from that round's states.
 struct Sweeps {
   std::vector<std::uint32_t> choice_steps, state_steps;  // ExactSafeSet::never while live
-  std::vector<Index> last_round;  // the states that fell in round `round`, not yet followed back
   std::uint32_t round = 0;
   bool fixed_point = false;  // no state fell in the last round: the live ones are the safe set
 };
@@ -115,37 +115,64 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   reserve_on_huge_pages(w.choice_steps, m.num_choices());
   w.choice_steps.assign(m.num_choices(), never);
   w.state_steps.assign(n, never);
-  // Round 0 is a sweep too: every state is live, and a choice falls where h > 0.
-  std::vector<Index> live(n);
-  std::iota(live.begin(), live.end(), Index(0));
+  // The live states, and the states that fell in the last round (not yet followed back), in buffers
+  // made once and never cleared: every round writes each of its states to one of them.
+  const auto buffer = [&] { return std::make_unique_for_overwrite<Index[]>(std::max<std::size_t>(n, 1)); };
+  std::unique_ptr<Index[]> live = buffer(), still_live = buffer(), last_round = buffer();
+  std::size_t num_live = n, num_last = 0;
+  std::iota(live.get(), live.get() + n, Index(0));
   std::size_t live_transitions = 0;
   // One round over the live states: a live choice for which `falls` holds falls in `round`, a state
   // with no live choice left falls with it; the rest stay live, their transitions counted.
-  const auto sweep_round = [&](std::uint32_t round, auto&& falls) {
-    w.last_round.clear();
-    std::vector<Index> still_live;
-    still_live.reserve(live.size());
-    live_transitions = 0;
-    for (Index s : live) {
+  //
+  // States [from, to) of the live ones: the live ones stay at still_live[from ..], the fallen ones go
+  // to last_round[from ..]; their counts and the transitions still live are returned.
+  struct Outcome {
+    std::size_t kept = 0, fell = 0, live_transitions = 0;
+  };
+  const auto sweep_part = [&](std::uint32_t round, auto&& falls, std::size_t from, std::size_t to) {
+    Outcome o;
+    for (std::size_t i = from; i < to; ++i) {
+      const Index s = live[i];
       bool alive = false;
       for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
-        if (w.choice_steps[c] != never) continue;
-        if (falls(c)) {
-          w.choice_steps[c] = round;
-          continue;
-        }
-        alive = true;
-        live_transitions += m.end_transition(c) - m.first_transition(c);
+        const bool was_live = w.choice_steps[c] == never;
+        const bool fell_now = was_live & falls(c);
+        w.choice_steps[c] = fell_now ? round : w.choice_steps[c];
+        const bool stays = was_live & !fell_now;
+        alive |= stays;
+        o.live_transitions += stays ? m.end_transition(c) - m.first_transition(c) : 0;
       }
-      if (alive)
-        still_live.push_back(s);
-      else {
-        w.state_steps[s] = round;
-        w.last_round.push_back(s);
-      }
+      still_live[from + o.kept] = s;
+      last_round[from + o.fell] = s;
+      o.kept += alive;
+      o.fell += !alive;
+      w.state_steps[s] = alive ? never : round;
     }
-    live.swap(still_live);
+    return o;
   };
+  // On two threads each takes half the live states of a round, and the second's are moved after the
+  // first's: the states, in the same order, that one thread leaves. A round waits on its loads (the
+  // fallen bits, the choices' steps), not on memory bandwidth: the csma-like model's sweeps went from
+  // 57.5 to 43.5 ms on the Intel machine (an earlier try measured two threads slower, 52-84 ms against
+  // 43, on the AMD one).
+  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
+  const auto sweep_round = [&](std::uint32_t round, auto&& falls) {
+    const std::size_t middle = two_threads ? num_live / 2 : num_live;
+    Outcome second;
+    std::thread other;
+    if (middle < num_live) other = std::thread([&] { second = sweep_part(round, falls, middle, num_live); });
+    const Outcome first = sweep_part(round, falls, 0, middle);
+    if (other.joinable()) other.join();
+    // The second part's states after the first's, as one pass leaves them.
+    std::copy_n(still_live.get() + middle, second.kept, still_live.get() + first.kept);
+    std::copy_n(last_round.get() + middle, second.fell, last_round.get() + first.fell);
+    live.swap(still_live);
+    num_live = first.kept + second.kept;
+    num_last = first.fell + second.fell;
+    live_transitions = first.live_transitions + second.live_transitions;
+  };
+  // Round 0 is a sweep too: every state is live, and a choice falls where h > 0.
   sweep_round(0, [&](Index c) { return m.h[c] > 0.0; });
   std::vector<std::uint64_t> fallen((std::size_t(n) + 63) / 64, 0);
   const auto has_fallen = [&](Index s) { return (fallen[s / 64] >> (s % 64)) & 1u; };
@@ -153,20 +180,18 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   // scattered passes over the transitions); a sweep costs a cache hit per live transition.
   constexpr std::size_t live_transitions_per_fallen_state = 64;
   for (;; ++w.round) {
-    if (w.last_round.empty()) {
+    if (num_last == 0) {
       w.fixed_point = true;
       return w;
     }
     if (w.round >= max_sweeps ||
-        (switch_by_cost && w.last_round.size() * live_transitions_per_fallen_state < live_transitions))
+        (switch_by_cost && num_last * live_transitions_per_fallen_state < live_transitions))
       return w;
-    for (Index s : w.last_round) fallen[s / 64] |= std::uint64_t(1) << (s % 64);
-    // One thread: two, each on half the live states, were slower here (52-84 ms against 43 on the
-    // csma-like model), the sweep being bound by the memory traffic rather than the core.
+    for (std::size_t i = 0; i < num_last; ++i) fallen[last_round[i] / 64] |= std::uint64_t(1) << (last_round[i] % 64);
     sweep_round(w.round + 1, [&](Index c) {
-      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
-        if (has_fallen(m.successor[t])) return true;
-      return false;
+      bool any = false;
+      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) any |= has_fallen(m.successor[t]);
+      return any;
     });
   }
 }

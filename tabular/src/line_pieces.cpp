@@ -6,7 +6,7 @@
 namespace gdcbf::tabular {
 
 LinePieces::LinePieces(const OpenedFile& file, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes)
-    : file_(&file), at_(begin), end_(std::max(begin, end)), piece_offset_(begin),
+    : file_(&file), begin_(begin), at_(begin), end_(std::max(begin, end)), piece_offset_(begin),
       buffer_(std::make_unique_for_overwrite<char[]>(std::max<std::size_t>(piece_bytes, 1))),
       capacity_(std::max<std::size_t>(piece_bytes, 1)) {}
 

@@ -31,11 +31,13 @@ class LinePieces {
   // file ends early, as a file that shrank meanwhile does). The piece stays valid until the next call.
   bool next(std::string_view& piece);
 
-  // Where in the file a byte of the last piece is.
+  // Where in the file a byte of the last piece is, and where the range starts.
   std::uint64_t offset_of(const char* byte) const { return piece_offset_ + std::uint64_t(byte - buffer_.get()); }
+  std::uint64_t range_begin() const { return begin_; }
 
  private:
   const OpenedFile* file_;
+  std::uint64_t begin_;
   std::uint64_t at_, end_;        // the range's part not read yet
   std::uint64_t piece_offset_;    // the file offset of buffer_[0]
   std::unique_ptr<char[]> buffer_;
@@ -45,7 +47,7 @@ class LinePieces {
 // A reader's text: a view of text in memory (one piece), or a range of a file read in pieces.
 class TextPieces {
  public:
-  explicit TextPieces(std::string_view text) : text_(text) {}
+  explicit TextPieces(std::string_view text) : text_(text), text_begin_(text.data()) {}
   explicit TextPieces(LinePieces pieces) : pieces_(std::move(pieces)) {}
   bool next(std::string_view& piece) {
     if (pieces_) return pieces_->next(piece);
@@ -55,9 +57,14 @@ class TextPieces {
   }
   // Where in the file a byte of the last piece is (a range of a file only).
   std::uint64_t offset_of(const char* byte) const { return pieces_->offset_of(byte); }
+  // Where a byte of the last piece is from the start of the text, or of the file's range.
+  std::uint64_t offset_in_range(const char* byte) const {
+    return pieces_ ? pieces_->offset_of(byte) - pieces_->range_begin() : std::uint64_t(byte - text_begin_);
+  }
 
  private:
   std::string_view text_;
+  const char* text_begin_ = nullptr;
   std::optional<LinePieces> pieces_;
 };
 
@@ -86,12 +93,16 @@ class PieceLines {
   std::string where() const { return lines_.where(); }
   [[noreturn]] void fail(const std::string& problem) const { lines_.fail(problem); }
   // Where in the file the line after the last one read starts (a range of a file only, once a line is read).
-  std::uint64_t offset_of_next_line() const {
-    const std::string_view rest = lines_.rest();
-    return pieces_.offset_of(rest.empty() ? piece_.data() + piece_.size() : rest.data());
-  }
+  std::uint64_t offset_of_next_line() const { return pieces_.offset_of(next_line_start()); }
+  // The same from the start of the text, or of the file's range: for text in memory too.
+  std::uint64_t range_offset_of_next_line() const { return pieces_.offset_in_range(next_line_start()); }
 
  private:
+  const char* next_line_start() const {
+    const std::string_view rest = lines_.rest();
+    return rest.empty() ? piece_.data() + piece_.size() : rest.data();
+  }
+
   TextPieces pieces_;
   std::string_view piece_;  // the current piece
   TextLines lines_;

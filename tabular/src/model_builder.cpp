@@ -85,6 +85,30 @@ void ModelBuilder::add_successor(Index state, double probability) {
   ++model_.transition_begin.back();
 }
 
+void ModelBuilder::append(ModelBuilder&& rest) {
+  Model& tail = rest.model_;
+  Model& m = model_;
+  const Index choices = static_cast<Index>(m.h.size()), transitions = static_cast<Index>(m.successor.size());
+  m.state_names.append(tail.state_names);
+  m.initial.insert(m.initial.end(), tail.initial.begin(), tail.initial.end());
+  for (auto it = tail.choice_begin.begin() + 1; it != tail.choice_begin.end(); ++it) m.choice_begin.push_back(*it + choices);
+  std::vector<Index> action_of(tail.action_names.size());
+  for (std::size_t a = 0; a < action_of.size(); ++a) {
+    auto [it, inserted] = action_index_.try_emplace(tail.action_names[a], static_cast<Index>(m.action_names.size()));
+    if (inserted) m.action_names.push_back(tail.action_names[a]);
+    action_of[a] = it->second;
+  }
+  for (const Index a : tail.choice_action) m.choice_action.push_back(action_of[a]);
+  m.h.insert(m.h.end(), tail.h.begin(), tail.h.end());
+  m.reward.insert(m.reward.end(), tail.reward.begin(), tail.reward.end());
+  m.cost.insert(m.cost.end(), tail.cost.begin(), tail.cost.end());
+  for (auto it = tail.transition_begin.begin() + 1; it != tail.transition_begin.end(); ++it)
+    m.transition_begin.push_back(*it + transitions);
+  m.successor.insert(m.successor.end(), tail.successor.begin(), tail.successor.end());
+  m.probability.insert(m.probability.end(), tail.probability.begin(), tail.probability.end());
+  rest = ModelBuilder(std::move(tail.name), tail.gamma, tail.cost_scale);
+}
+
 Model ModelBuilder::finish(const std::string& source) {
   Model done = std::move(model_);
   model_ = Model{};

@@ -13,6 +13,11 @@
 
 namespace gdcbf::tabular::detail {
 
+// A transition's probability as the readers accept it, before its choice's sum is checked.
+inline bool acceptable_probability(double probability) {
+  return probability > 0.0 && probability <= 1.0 + explicit_probability_tolerance;
+}
+
 class PendingChoice {
  public:
   void start(std::string_view action, std::size_t line) {
@@ -24,6 +29,7 @@ class PendingChoice {
   }
   bool open() const { return open_; }
   const std::string& action() const { return action_; }
+  std::size_t line() const { return line_; }  // the choice's first line, which close() names in errors
 
   void add(const TextLines& lines, Index successor, Index num_states, double probability) {
     add(lines.source(), lines.line_number(), successor, num_states, probability);
@@ -32,7 +38,7 @@ class PendingChoice {
   void add(const std::string& source, std::size_t line, Index successor, Index num_states, double probability) {
     const auto fail = [&](std::string problem) { throw InputError(source, line_position(line), std::move(problem)); };
     if (successor >= num_states) fail(fmt::format("successor {} is not a state (there are {})", successor, num_states));
-    if (!(probability > 0.0 && probability <= 1.0 + explicit_probability_tolerance))
+    if (!acceptable_probability(probability))
       fail(fmt::format("probability {} is not in (0, 1]", probability));
     successors_.push_back(successor);
     probabilities_.push_back(probability);

@@ -62,6 +62,18 @@ void StateNames::set(std::size_t s, std::string_view name) {
   entries_[s] = append(name);  // a renamed state's old text stays, unused: renaming is rare
 }
 
+void StateNames::append(const StateNames& rest) {
+  if (rest.all_default() && all_default()) {
+    size_ += rest.size_;
+    return;
+  }
+  reserve(size_ + rest.size_);
+  for (std::size_t s = 0; s < rest.size_; ++s) {
+    push_back({});
+    if (!rest.entries_.empty() && rest.entries_[s] != default_entry) set(size_ - 1, rest.stored(rest.entries_[s]));
+  }
+}
+
 std::vector<std::string> StateNames::to_vector() const {
   std::vector<std::string> names;
   names.reserve(size_);

@@ -358,9 +358,10 @@ TEST_CASE("the PRISM, DRN and gdcbf-mdp/1 writers give byte for byte the committ
   CHECK(bytes(dir.path("random30.json")) == bytes(golden / "random30.json"));
 }
 
-// Files of 1 MiB and more are parsed on one thread and built on another (prism_explicit.cpp): the model
-// and the first error in file order must be those of the single pass that small files get.
-TEST_CASE("a large .tra read on three threads gives the same model, and the first error in file order") {
+// The rows of files of 1 MiB and more are cut in two parts at a state's first row after their middle,
+// each part parsed and built on its own thread (tra_rows.cpp): the model and the first error in file
+// order must be those of the single pass that small files get.
+TEST_CASE("a large .tra read in two parts gives the same model, and the first error in file order") {
   const Model original = gdcbf::test::large_random_model(2, 11);
   Scratch dir;
   StateLabels labels;
@@ -411,20 +412,48 @@ TEST_CASE("a large .tra read on three threads gives the same model, and the firs
   // Rows out of order, past the first block of rows the parser hands over.
   CHECK(error_with(late, "0 0 1 0.5 a0") == bad + fmt::format(": line {}: rows must be sorted by state, then choice", late));
 
-  // Two threads parse, one from the line after the middle of the rows' text (whose line numbers are
-  // known only once the first half is parsed): errors on the lines around that seam, found by
-  // either parser or by the builder, name their own lines.
+  // The second part starts at the first state after the middle of the rows' text (its line numbers
+  // are known only once the first part is parsed): errors on the lines around that seam, and in the
+  // states on either side of it, name their own lines. Two states of 2 choices of up to 11 rows each
+  // past the middle cover the seam.
   std::size_t middle = 0;  // the line holding the middle byte of the rows' text
   {
     const std::size_t header_bytes = rows[0].size() + 1;
     const std::size_t middle_byte = header_bytes + (fs::file_size(dir.path("big.tra")) - header_bytes) / 2;
     for (std::size_t bytes = 0; bytes <= middle_byte; ++middle) bytes += rows[middle].size() + 1;
   }
-  for (std::size_t at = middle - 3; at <= middle + 3; ++at) {
+  // The first line of the choice that line `at` (1-based) belongs to: where a sum's error points.
+  const auto choice_start = [&](std::size_t at) {
+    const auto choice_of = [&](std::size_t line) {
+      std::istringstream fields(rows[line - 1]);
+      std::string src, k;
+      fields >> src >> k;
+      return src + " " + k;
+    };
+    std::size_t first = at;
+    while (first > 2 && choice_of(first - 1) == choice_of(at)) --first;
+    return first;
+  };
+  for (std::size_t at = middle - 3; at <= middle + 50; ++at) {
     CAPTURE(at);
     CHECK(error_with(at, "1 0 x 0.5") == bad + fmt::format(": line {}: expected the successor state (a non-negative integer), got 'x'", at));
     CHECK(error_with(at, row_with(at, "", "1.5")) == bad + fmt::format(": line {}: probability 1.5 is not in (0, 1]", at));
     CHECK(error_with(at, "0 0 1 0.5 a0") == bad + fmt::format(": line {}: rows must be sorted by state, then choice", at));
+    CHECK(error_with(at, row_with(at, "", "1e-3")).starts_with(bad + fmt::format(": line {}: the probabilities of this choice sum to ", choice_start(at))));
+  }
+  // Where the second part starts: the first row after the middle whose state is not that of the first
+  // row after the middle. A single pass reaching that row checks its place, then closes the choice
+  // before it, then goes on: with errors at two of those steps, the earlier step's is reported.
+  {
+    const auto state_of = [&](std::size_t line) { return rows[line - 1].substr(0, rows[line - 1].find(' ')); };
+    std::size_t cut = middle + 2;
+    while (state_of(cut) == state_of(middle + 1)) ++cut;
+    CAPTURE(cut);
+    const std::string sum_error = bad + fmt::format(": line {}: the probabilities of this choice sum to ", choice_start(cut - 1));
+    CHECK(error_with(cut - 1, row_with(cut - 1, "", "1e-3"), cut + 2, "1 0 x 0.5").starts_with(sum_error));
+    CHECK(error_with(cut - 1, row_with(cut - 1, "", "1e-3"), cut, "0 0 1 0.5 a0") ==
+          bad + fmt::format(": line {}: rows must be sorted by state, then choice", cut));
+    CHECK(error_with(cut - 1, row_with(cut - 1, "", "1e-3"), cut, row_with(cut, "", "1.5")).starts_with(sum_error));
   }
   // Comments and empty lines in the second half shift the lines after them, there as everywhere.
   {
@@ -523,12 +552,13 @@ TEST_CASE("PRISM rows in any layout the format allows read as the same model") {
   }
 }
 
-// Large .tra files are parsed as they are read, in pieces that end at line ends, by two parsers that
-// start at the rows' first line and at a line after their middle (prism_explicit.cpp). Whatever the
+// Large .tra files are parsed as they are read, in pieces that end at line ends, in two parts: from
+// the rows' first line, and from the first state after their middle (tra_rows.cpp). Whatever the
 // piece size (down to a byte, so that every line outgrows its piece), the model, and the first error
-// of a damaged file with its line, must be those of the whole text parsed at once. Random layouts as
-// above, a quarter of them with one line damaged at random; half with a .sta, read in pieces too.
-TEST_CASE("a .tra read in pieces of any size by two parsers reads as the whole text does") {
+// of a damaged file with its line, must be those of the whole text parsed at once in one part. Random
+// layouts as above, a third of them with one line damaged at random; half with a .sta, read in pieces
+// too.
+TEST_CASE("a .tra read in pieces of any size and in two parts reads as the whole text does") {
   const std::uint64_t seed = 20261220;
   test::Draw draw(seed);
   test::Cases cases("PRISM .tra in random pieces", seed);
@@ -547,19 +577,24 @@ TEST_CASE("a .tra read in pieces of any size by two parsers reads as the whole t
       return std::string("error: ") + e.what();
     }
   };
-  const std::vector<std::string> damages = {"1 0 x 0.5", "0 0 1 1.5", "0 0 1 0.5 a b", "", "# late comment", "7 0 0 0.25"};
-  for (std::size_t i = 0; i < 200; ++i) {
+  // A damage is one of these lines, or a copy of another line of the file (a row repeated, or out of
+  // order: a choice's sum, or the rows' order, broken where a part starts or ends).
+  const std::vector<std::string> damages = {"1 0 x 0.5", "0 0 1 1.5", "0 0 1 0.5 a b", "", "# late comment", "7 0 0 0.25", "copy"};
+  for (std::size_t i = 0; i < 400; ++i) {
     const Model m = small_random_model(draw);
     std::vector<std::string> expected_action;
     std::string text = random_layout_tra(draw, m, expected_action);
-    if (draw.index(4) == 0) {  // one line (not the header) replaced
+    if (draw.index(3) == 0) {  // one line (not the header) replaced
       std::vector<std::string> lines;
       for (std::size_t at = 0; at <= text.size();) {
         const std::size_t end = std::min(text.find('\n', at), text.size());
         lines.push_back(text.substr(at, end - at));
         at = end + 1;
       }
-      if (lines.size() > 1) lines[1 + draw.index(lines.size() - 1)] = damages[draw.index(damages.size())];
+      if (lines.size() > 1) {
+        const std::string& damage = damages[draw.index(damages.size())];
+        lines[1 + draw.index(lines.size() - 1)] = damage == "copy" ? lines[1 + draw.index(lines.size() - 1)] : damage;
+      }
       text = fmt::format("{}", fmt::join(lines, "\n"));
     }
     { std::ofstream(path, std::ios::binary) << text; }

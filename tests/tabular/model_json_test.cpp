@@ -2,6 +2,7 @@
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
+#include "gdcbf/tabular/model_builder.hpp"
 
 #include "support/model_checks.hpp"
 #include "support/property.hpp"
@@ -270,4 +271,84 @@ TEST_CASE("state names kept as defaults or stored give the names of a plain vect
   const Model again = parse_mdp_json(json.str(), "random.json");
   CHECK(again.state_names.all_default());
   CHECK(again.state_names == random.state_names);
+}
+
+// A reader may build a file's parts on separate threads and append the second builder to the first
+// (prism_explicit.cpp's .tra reader does); the model must be the one a single builder makes. Random
+// models with actions drawn from a small pool (so that the parts share some names and not others),
+// rewards, costs and names, cut at a random state, the second part empty now and then.
+TEST_CASE("a model built in two parts and appended is the model one builder makes") {
+  constexpr std::uint64_t seed = 20261221;
+  gdcbf::test::Draw draw(seed);
+  gdcbf::test::Cases cases("ModelBuilder::append against one builder", seed);
+  for (std::size_t k = 0; k < 300; ++k) {
+    RandomMdpSpec spec;
+    spec.states = 1 + std::uint32_t(draw.index(15));
+    spec.actions = 1 + std::uint32_t(draw.index(3));
+    spec.branching = 1 + std::uint32_t(draw.index(std::min<std::size_t>(3, spec.states)));
+    spec.seed = draw.engine()();
+    const Model m = random_mdp(spec);
+    std::vector<std::string> action(m.num_choices()), name(m.num_states());
+    for (std::string& a : action) a = fmt::format("act{}", draw.index(5));
+    for (std::size_t s = 0; s < name.size(); ++s) name[s] = draw.index(4) == 0 ? fmt::format("n{}", draw.index(9)) : "";
+    const auto build = [&](ModelBuilder& b, Index from, Index to) {
+      for (Index s = from; s < to; ++s) {
+        b.add_state(name[s], m.initial[s] != 0);
+        for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
+          b.add_choice(action[c], m.reward[c], m.cost[c], m.h[c]);
+          for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) b.add_successor(m.successor[t], m.probability[t]);
+        }
+      }
+    };
+    const Index n = Index(m.num_states()), cut = Index(draw.index(n + 1));
+    ModelBuilder one("m"), first("m"), second("other");
+    build(one, 0, n);
+    build(first, 0, cut);
+    build(second, cut, n);
+    first.append(std::move(second));
+    const Model whole = one.finish(), joined = first.finish();
+    const bool same = joined.state_names == whole.state_names && joined.initial == whole.initial &&
+                      joined.choice_begin == whole.choice_begin && joined.action_names == whole.action_names &&
+                      joined.choice_action == whole.choice_action && joined.h == whole.h && joined.reward == whole.reward &&
+                      joined.cost == whole.cost && joined.transition_begin == whole.transition_begin &&
+                      joined.successor == whole.successor && joined.probability == whole.probability;
+    cases.expect(same, k, "cut at state {} of {}: actions [{}] against [{}]", cut, n, fmt::join(joined.action_names, " "),
+                 fmt::join(whole.action_names, " "));
+    cases.expect(second.num_states() == 0, k, "the appended builder still has {} states", second.num_states());
+  }
+  CHECK(cases.failures() == 0);
+}
+
+// Appending names: a default stays the default of its new index, a stored name (the empty one too)
+// stays as it was.
+TEST_CASE("state names appended are the names of the two vectors one after the other") {
+  constexpr std::uint64_t seed = 20261221;
+  gdcbf::test::Draw draw(seed);
+  gdcbf::test::Cases cases("StateNames::append against vectors", seed);
+  const auto random_names = [&](std::size_t first_index) {
+    std::vector<std::string> v(draw.index(6));
+    for (std::size_t i = 0; i < v.size(); ++i) {
+      const std::size_t kind = draw.index(4);
+      v[i] = kind == 0 ? "" : kind == 1 ? fmt::format("name{}", draw.index(5)) : fmt::format("s{}", first_index + i);
+    }
+    return v;
+  };
+  for (std::size_t k = 0; k < 300; ++k) {
+    const std::vector<std::string> a = random_names(0), b = random_names(draw.coin() ? 0 : a.size());
+    StateNames joined(a);
+    if (draw.coin()) {  // the first part's defaults not stored
+      joined = StateNames();
+      for (const std::string& x : a) {
+        joined.push_back({});
+        if (x != fmt::format("s{}", joined.size() - 1)) joined.set(joined.size() - 1, x);
+      }
+    }
+    joined.append(StateNames(b));
+    std::vector<std::string> expected = a;
+    for (std::size_t i = 0; i < b.size(); ++i)
+      expected.push_back(b[i] == fmt::format("s{}", i) ? fmt::format("s{}", a.size() + i) : b[i]);
+    cases.expect(joined.to_vector() == expected && joined == StateNames(expected), k, "[{}] + [{}] gave [{}]", fmt::join(a, " "),
+                 fmt::join(b, " "), fmt::join(joined.to_vector(), " "));
+  }
+  CHECK(cases.failures() == 0);
 }

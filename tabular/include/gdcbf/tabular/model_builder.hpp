@@ -32,6 +32,13 @@ class ModelBuilder {
   void add_successor(Index state, double probability);
   Index num_states() const { return static_cast<Index>(model_.initial.size()); }
 
+  // Appends what `rest` built: its first state becomes this builder's next, its action names are
+  // merged into this builder's (new ones in the order `rest` met them), and its successors are taken
+  // as they are, so `rest` must have named them in this builder's numbering. The result is the model
+  // one builder adding both parts in turn would have made; `rest` is left empty. For readers that
+  // build the parts of a file on separate threads.
+  void append(ModelBuilder&& rest);
+
   // Closes the model; `validate` runs on it with `source` named in errors.
   Model finish(const std::string& source = "model");
 

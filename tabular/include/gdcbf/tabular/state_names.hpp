@@ -59,6 +59,9 @@ class StateNames {
   void push_back(std::string_view name);
   // Names state s; its default spelled out is its default, an empty name is stored as given.
   void set(std::size_t s, std::string_view name);
+  // Appends rest's states: a default name stays a default (of the state's new index), a stored one is
+  // set as above.
+  void append(const StateNames& rest);
   std::vector<std::string> to_vector() const;
   std::size_t memory_bytes() const;
 

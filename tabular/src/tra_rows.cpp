@@ -1,0 +1,306 @@
+#include "tra_rows.hpp"
+
+#include "gdcbf/tabular/model_builder.hpp"
+#include "pending_choice.hpp"
+#include "text_lines.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <exception>
+#include <filesystem>
+#include <optional>
+#include <thread>
+#include <utility>
+#include <vector>
+
+namespace gdcbf::tabular::detail {
+
+TraRowsText::TraRowsText(std::string_view text, std::size_t lines_before)
+    : text_(text), size_(text.size()), lines_before_(lines_before), may_cut_(text.size() >= (std::size_t(1) << 20)) {}
+
+TraRowsText::TraRowsText(const OpenedFile& file, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes,
+                         std::size_t lines_before)
+    : file_(&file), begin_(begin), size_(end - begin), piece_bytes_(piece_bytes), lines_before_(lines_before), may_cut_(true) {}
+
+TextPieces TraRowsText::pieces(std::uint64_t from, std::uint64_t to) const {
+  if (!file_) return TextPieces(text_.substr(std::size_t(from), std::size_t(to - from)));
+  return TextPieces(LinePieces(*file_, begin_ + from, begin_ + to, piece_bytes_));
+}
+
+std::uint64_t TraRowsText::line_start_after(std::uint64_t from) const {
+  if (file_) return tabular::line_start_after(*file_, begin_ + from, begin_ + size_) - begin_;
+  const std::size_t newline = text_.find('\n', std::size_t(from));
+  return newline == std::string_view::npos || newline + 1 >= text_.size() ? size_ : newline + 1;
+}
+
+namespace {
+
+// One part of the rows, parsed and built on one thread into a builder of its own: the states from
+// `first_state` on. Every check a single pass makes between rows is made here, but for two, which the
+// join makes once the part before is known: how the part's first row follows the rows before it, and
+// the sum of the last choice of a part that is not the last (left open by parse()).
+class TraPart {
+ public:
+  TraPart(const std::string& path, const TraHeader& header, const std::vector<std::uint8_t>& initial, Index first_state)
+      : path_(&path), n_(header.states), nondeterministic_(header.nondeterministic), initial_(&initial),
+        first_state_(first_state), builder_(std::filesystem::path(path).stem().string()) {}
+
+  ModelBuilder& builder() { return builder_; }
+  std::size_t end_line() const { return end_line_; }  // the last line of the part's text
+
+  // Every row of `text`, whose first line is line lines_before + 1 (0 for a part whose place in the
+  // file is not known yet: its errors then name lines counted from its own start, as error_line()
+  // does). The first error ends the part, kept for rethrow_error; so does `stop`, between pieces. The
+  // last part closes its last choice, as a single pass does at the end of the file.
+  void parse(TextPieces& text, std::size_t lines_before, bool last_part, const std::atomic<bool>* stop);
+
+  // The error that ended parse(), if any, rethrown with its line moved on by `lines_before` (the
+  // lines before the part, when its own count started at 0).
+  bool failed() const { return error_ != nullptr; }
+  void rethrow_error(std::size_t lines_before) const;
+
+  // Whether a row of state `src`, choice `k`, on `line`, may start a choice after the part's rows, as
+  // a single pass checks it: true when it starts the next state; an error otherwise.
+  bool check_next_choice(Index src, std::size_t k, std::size_t line) const;
+  void close_choice();
+
+ private:
+  [[noreturn]] void fail(std::size_t line, std::string problem) const {
+    throw InputError(*path_, line_position(line), std::move(problem));
+  }
+  void take_row(Index src, std::size_t k, Index dst, double probability, std::string_view action, std::size_t line);
+
+  const std::string* path_;
+  Index n_;
+  bool nondeterministic_;
+  const std::vector<std::uint8_t>* initial_;
+  Index first_state_;
+  ModelBuilder builder_;
+  PendingChoice pending_;
+  Index state_ = 0;
+  std::size_t choice_ = 0;
+  bool any_ = false;
+  // Whether the choice's first row left its action out: the choice is then named a<k>, and later rows
+  // without an action match without formatting that name again.
+  bool choice_unnamed_ = false;
+  std::exception_ptr error_;
+  std::size_t error_line_ = 0, end_line_ = 0;
+  std::optional<std::size_t> closing_line_;  // set while a choice's closing fails: the line it names
+};
+
+bool TraPart::check_next_choice(Index src, std::size_t k, std::size_t line) const {
+  const bool next_choice = any_ && src == state_ && k == choice_ + 1;
+  const bool next_state = (!any_ && src == first_state_) || (any_ && src == state_ + 1);
+  if (!next_choice && !(next_state && k == 0)) {
+    if (any_ && (src < state_ || (src == state_ && k < choice_))) fail(line, "rows must be sorted by state, then choice");
+    fail(line, fmt::format("expected state {} choice {} or state {} choice 0 (every state needs a choice, "
+                           "choices count up from 0), got state {} choice {}",
+                           state_, choice_ + 1, any_ ? state_ + 1 : first_state_, src, k));
+  }
+  return next_state;
+}
+
+void TraPart::close_choice() {
+  try {
+    pending_.close(builder_, *path_);
+  } catch (const InputError&) {
+    closing_line_ = pending_.line();
+    throw;
+  }
+}
+
+void TraPart::take_row(Index src, std::size_t k, Index dst, double probability, std::string_view action, std::size_t line) {
+  if (src >= n_) fail(line, fmt::format("state {} is not in the model (the header says {} states)", src, n_));
+  const bool same_choice = any_ && src == state_ && k == choice_;
+  if (!same_choice) {
+    const bool next_state = check_next_choice(src, k, line);
+    close_choice();
+    if (next_state) {
+      builder_.add_state({}, (*initial_)[src] != 0);  // the names, if any, are handed over whole later
+      state_ = src;
+    }
+    choice_ = k;
+    any_ = true;
+    choice_unnamed_ = action.empty();
+    if (action.empty()) pending_.start(unnamed_action(k), line);
+    else pending_.start(action, line);
+  } else if (!same_text(action, pending_.action()) &&
+             !(action.empty() && (choice_unnamed_ || pending_.action() == unnamed_action(k)))) {
+    fail(line, fmt::format("action '{}' differs from '{}' given earlier for this choice", action, pending_.action()));
+  }
+  pending_.add(*path_, line, dst, n_, probability);
+}
+
+// A plain row (numbers, one blank or more between fields, an action or none, then the line's end) is
+// parsed straight from the text, finding the line's end on the way; anything else (a comment, a blank
+// line, '\r', surplus fields, a malformed number) goes through the line reader and the checked
+// helpers, which name the problem exactly as they always have.
+void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, const std::atomic<bool>* stop) {
+  TextLines lines({}, *path_, lines_before);
+  RepeatedProbability probability_field;
+  const bool nondeterministic = nondeterministic_;
+  try {
+    for (std::string_view piece; text.next(piece);) {
+      if (stop && stop->load(std::memory_order_relaxed)) return;
+      lines = TextLines(piece, *path_, lines.line_number());
+      for (;;) {
+        // Fields go to scalar locals, not to a row in memory: a row assembled field by field and then
+        // read back whole waits on those stores (store forwarding).
+        Index src = 0, dst = 0;
+        std::size_t k = 0;
+        double probability = 0.0;
+        std::string_view action;
+        const std::string_view rest = lines.rest();
+        const char* at = rest.data();
+        const char* const text_end = at + rest.size();
+        bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
+                     (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
+                     probability_field.take(at, text_end, probability);
+        if (plain) {
+          const char* action_end = at;
+          while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;
+          plain = action_end == text_end || *action_end == '\n';
+          if (plain) {
+            action = std::string_view(at, static_cast<std::size_t>(action_end - at));
+            lines.skip_line(action_end);
+          }
+        }
+        if (!plain) {
+          std::string_view line;
+          if (!lines.next_content(line, "#")) break;
+          k = 0;
+          src = parse_integer<Index>(lines, next_field(line), "the source state");
+          if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
+          dst = parse_integer<Index>(lines, next_field(line), "the successor state");
+          probability = parse_real(lines, next_field(line), "the probability");
+          action = next_field(line);
+          if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
+        }
+        // The action is a view of the piece: the pending choice copies it before the next piece.
+        take_row(src, k, dst, probability, action, lines.line_number());
+      }
+    }
+    if (last_part) close_choice();
+  } catch (...) {
+    error_ = std::current_exception();
+    error_line_ = closing_line_ ? *closing_line_ : lines.line_number();
+  }
+  end_line_ = lines.line_number();
+}
+
+void TraPart::rethrow_error(std::size_t lines_before) const {
+  if (!error_) return;
+  if (lines_before == 0) std::rethrow_exception(error_);
+  try {
+    std::rethrow_exception(error_);
+  } catch (const InputError& e) {  // every error of a part names one of its lines
+    throw InputError(e.source(), line_position(error_line_ + lines_before), e.problem());
+  }
+}
+
+// Where the second part starts: at the first row, after the middle of the rows' text, whose state is
+// not that of the first row after the middle, so that no state is cut in two. That row must be one
+// that a single pass reads without an error of its own (its fields, its state and successor, its
+// probability); otherwise, or where no such row is found, the rows are one part.
+struct Cut {
+  std::uint64_t offset = 0;  // the row's first byte
+  Index state = 0;
+  std::size_t choice = 0;
+};
+
+std::optional<Cut> find_cut(const TraRowsText& rows, const std::string& path, const TraHeader& header) {
+  if (!rows.may_cut() || std::thread::hardware_concurrency() < 2) return std::nullopt;
+  const std::uint64_t start = rows.line_start_after(rows.size() / 2);
+  if (start >= rows.size()) return std::nullopt;
+  PieceLines lines(rows.pieces(start, rows.size()), path);
+  std::optional<Index> first_state;
+  std::uint64_t line_start = 0;  // from `start`
+  try {
+    for (std::string_view line; lines.next(line);) {
+      const std::uint64_t this_line = line_start;
+      line_start = lines.range_offset_of_next_line();
+      if (line.empty() || line.starts_with('#')) continue;
+      const TextLines& checked = lines;
+      const auto src = parse_integer<Index>(checked, next_field(line), "the source state");
+      const std::size_t k = header.nondeterministic ? parse_integer<std::size_t>(checked, next_field(line), "the choice index") : 0;
+      const auto dst = parse_integer<Index>(checked, next_field(line), "the successor state");
+      const double probability = parse_real(checked, next_field(line), "the probability");
+      next_field(line);  // the action
+      if (!line.empty()) return std::nullopt;
+      if (!first_state) {
+        first_state = src;
+        continue;
+      }
+      if (src == *first_state) continue;
+      if (src >= header.states || dst >= header.states || !acceptable_probability(probability)) return std::nullopt;
+      return Cut{start + this_line, src, k};
+    }
+  } catch (const InputError&) {
+  }
+  return std::nullopt;
+}
+
+// Room for a part's share of the header's counts, by its share of the text, with some to spare.
+std::size_t share(std::size_t count, double fraction) { return std::size_t(double(count) * fraction * 1.05) + 64; }
+
+}  // namespace
+
+Model read_tra_rows(const TraRowsText& rows, const std::string& path, const TraHeader& header, StateNames&& names,
+                    const StateLabels& labels) {
+  const Index n = header.states;
+  std::vector<std::uint8_t> initial(n, 0);
+  if (const auto* init = labels.find("init"))
+    for (Index s : *init) initial[s] = 1;
+
+  TraPart first(path, header, initial, 0);
+  first.builder().reserve(n, header.choices, header.transitions);
+  const std::optional<Cut> cut = find_cut(rows, path, header);
+  if (!cut) {
+    TextPieces text = rows.pieces(0, rows.size());
+    first.parse(text, rows.lines_before(), true, nullptr);
+    first.rethrow_error(0);
+  } else {
+    TraPart second(path, header, initial, cut->state);
+    const double fraction = double(rows.size() - cut->offset) / double(rows.size());
+    second.builder().reserve(n - cut->state, share(header.choices, fraction), share(header.transitions, fraction));
+    std::atomic<bool> stop = false;
+    std::thread other([&] {
+      TextPieces text = rows.pieces(cut->offset, rows.size());
+      second.parse(text, 0, true, &stop);
+    });
+    // Whatever ends this (an error included), the other thread is told to stop and is waited for.
+    struct Join {
+      std::atomic<bool>& stop;
+      std::thread& thread;
+      ~Join() {
+        stop = true;
+        if (thread.joinable()) thread.join();
+      }
+    } join{stop, other};
+    TextPieces text = rows.pieces(0, cut->offset);
+    first.parse(text, rows.lines_before(), false, nullptr);
+    first.rethrow_error(0);
+    other.join();
+    // What a single pass finds on reaching the second part's first row, in its order: the row's place
+    // after the first part's last, then the sum of the choice that row closes; then the second part's
+    // own errors.
+    const std::size_t lines_before_second = first.end_line();
+    first.check_next_choice(cut->state, cut->choice, lines_before_second + 1);
+    first.close_choice();
+    second.rethrow_error(lines_before_second);
+    first.builder().append(std::move(second.builder()));
+  }
+  ModelBuilder& builder = first.builder();
+  if (builder.num_states() != n)
+    throw InputError(path, "", fmt::format("the header says {} states but rows stop at state {} (every state needs a choice)",
+                                           n, builder.num_states()));
+  if (!names.empty()) builder.set_state_names(std::move(names));
+  Model model = builder.finish(path);
+  if (model.num_choices() != header.choices || model.num_transitions() != header.transitions)
+    throw InputError(path, "line 1", fmt::format("the header says {} choices and {} transitions, the rows have {} and {}",
+                                                 header.choices, header.transitions, model.num_choices(), model.num_transitions()));
+  return model;
+}
+
+}  // namespace gdcbf::tabular::detail
