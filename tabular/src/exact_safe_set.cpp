@@ -37,6 +37,25 @@ Position choice_slot(Index c, Index s) {
   return Position(c) + 2 * Position(s) + 2;
 }
 
+// Models of 2^20 transitions and more are searched on two threads where there are two cores.
+bool on_two_threads(const Model& m) {
+  return m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
+}
+
+// first() here and second() on another thread when `two_threads`, else one after the other. Neither
+// may throw: they only fill memory made before.
+template <class First, class Second>
+void run_both(bool two_threads, First&& first, Second&& second) {
+  if (!two_threads) {
+    first();
+    second();
+    return;
+  }
+  std::thread other(second);
+  first();
+  other.join();
+}
+
 // The predecessor rows: the slots of the choices that have state s as a successor, in model order,
 // entry[row_begin .. row_end), the bounds handed to `each_state(s, row_begin, row_end)` in state order
 // before any row is filled. Built by counting (two passes over the transitions). Both passes are
@@ -46,7 +65,7 @@ Position choice_slot(Index c, Index s) {
 template <class Position, class EachState>
 std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
   const Index n = static_cast<Index>(m.num_states());
-  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
+  const bool two_threads = on_two_threads(m);
   // The first state of the second half: the one whose choices hold the middle transition.
   Index split = n;
   if (two_threads) {
@@ -71,17 +90,7 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
         for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
           entry[next[m.successor[t]]++] = choice_slot<Position>(c, s);
   };
-  const auto halves = [&](auto&& first, auto&& second) {
-    if (!two_threads) {
-      first();
-      second();
-      return;
-    }
-    std::thread other(second);
-    first();
-    other.join();
-  };
-  halves([&] { count(0, split, first_half); }, [&] { count(split, n, second_half); });
+  run_both(two_threads, [&] { count(0, split, first_half); }, [&] { count(split, n, second_half); });
   Index begin = 0;
   for (Index s = 0; s < n; ++s) {
     const Index end = begin + first_half[s] + second_half[s];
@@ -90,7 +99,7 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
     first_half[s] = begin;
     begin = end;
   }
-  halves([&] { scatter(0, split, first_half); }, [&] { scatter(split, n, second_half); });
+  run_both(two_threads, [&] { scatter(0, split, first_half); }, [&] { scatter(split, n, second_half); });
   return entry;
 }
 
@@ -111,6 +120,7 @@ struct Sweeps {
 Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   const Index n = static_cast<Index>(m.num_states());
   constexpr std::uint32_t never = ExactSafeSet::never;
+  const bool two_threads = on_two_threads(m);
   Sweeps w;
   reserve_on_huge_pages(w.choice_steps, m.num_choices());
   w.choice_steps.assign(m.num_choices(), never);
@@ -156,14 +166,11 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   // fallen bits, the choices' steps), not on memory bandwidth: the csma-like model's sweeps went from
   // 57.5 to 43.5 ms on the Intel machine (an earlier try measured two threads slower, 52-84 ms against
   // 43, on the AMD one).
-  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
   const auto sweep_round = [&](std::uint32_t round, auto&& falls) {
     const std::size_t middle = two_threads ? num_live / 2 : num_live;
-    Outcome second;
-    std::thread other;
-    if (middle < num_live) other = std::thread([&] { second = sweep_part(round, falls, middle, num_live); });
-    const Outcome first = sweep_part(round, falls, 0, middle);
-    if (other.joinable()) other.join();
+    Outcome first, second;
+    run_both(two_threads, [&] { first = sweep_part(round, falls, 0, middle); },
+             [&] { second = sweep_part(round, falls, middle, num_live); });
     // The second part's states after the first's, as one pass leaves them.
     std::copy_n(still_live.get() + middle, second.kept, still_live.get() + first.kept);
     std::copy_n(last_round.get() + middle, second.fell, last_round.get() + first.fell);

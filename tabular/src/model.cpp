@@ -6,6 +6,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <exception>
+#include <thread>
 
 namespace gdcbf::tabular {
 
@@ -45,26 +47,50 @@ void validate(const Model& m, const std::string& source) {
     throw InputError(source, "", "inconsistent choice arrays");
   if (m.transition_begin.back() != m.num_transitions() || m.probability.size() != m.num_transitions())
     throw InputError(source, "", "inconsistent transition arrays");
-  for (std::size_t s = 0; s < n; ++s) {
-    if (m.choice_begin[s + 1] <= m.choice_begin[s]) throw InputError(source, where_state(s), "has no choices");
-    for (Index c = m.choice_begin[s]; c < m.choice_begin[s + 1]; ++c) {
-      const auto where = [&] { return fmt::format("{}, choice {} ({})", where_state(s), c - m.choice_begin[s], m.action_name(c)); };
-      if (!std::isfinite(m.h[c]) || !std::isfinite(m.reward[c]) || !std::isfinite(m.cost[c]))
-        throw InputError(source, where(), "h, reward and cost must be finite");
-      if (m.cost[c] < 0.0) throw InputError(source, where(), fmt::format("cost must be >= 0, got {}", m.cost[c]));
-      if (m.transition_begin[c + 1] <= m.transition_begin[c]) throw InputError(source, where(), "has no successors");
-      double sum = 0.0;
-      for (Index t = m.transition_begin[c]; t < m.transition_begin[c + 1]; ++t) {
-        if (m.successor[t] >= n)
-          throw InputError(source, where(), fmt::format("successor {} is not a state (there are {})", m.successor[t], n));
-        if (!(m.probability[t] > 0.0 && m.probability[t] <= 1.0 + probability_sum_tolerance))
-          throw InputError(source, where(), fmt::format("probability {} is not in (0, 1]", m.probability[t]));
-        sum += m.probability[t];
+  // The states in order; a large model's second half on a second thread, its error (if any) reported
+  // only where the first half has none, so the error is the first in state order either way.
+  const auto check_states = [&](std::size_t from, std::size_t to) {
+    for (std::size_t s = from; s < to; ++s) {
+      if (m.choice_begin[s + 1] <= m.choice_begin[s]) throw InputError(source, where_state(s), "has no choices");
+      for (Index c = m.choice_begin[s]; c < m.choice_begin[s + 1]; ++c) {
+        const auto where = [&] { return fmt::format("{}, choice {} ({})", where_state(s), c - m.choice_begin[s], m.action_name(c)); };
+        if (!std::isfinite(m.h[c]) || !std::isfinite(m.reward[c]) || !std::isfinite(m.cost[c]))
+          throw InputError(source, where(), "h, reward and cost must be finite");
+        if (m.cost[c] < 0.0) throw InputError(source, where(), fmt::format("cost must be >= 0, got {}", m.cost[c]));
+        if (m.transition_begin[c + 1] <= m.transition_begin[c]) throw InputError(source, where(), "has no successors");
+        double sum = 0.0;
+        for (Index t = m.transition_begin[c]; t < m.transition_begin[c + 1]; ++t) {
+          if (m.successor[t] >= n)
+            throw InputError(source, where(), fmt::format("successor {} is not a state (there are {})", m.successor[t], n));
+          if (!(m.probability[t] > 0.0 && m.probability[t] <= 1.0 + probability_sum_tolerance))
+            throw InputError(source, where(), fmt::format("probability {} is not in (0, 1]", m.probability[t]));
+          sum += m.probability[t];
+        }
+        if (std::abs(sum - 1.0) > probability_sum_tolerance)
+          throw InputError(source, where(), fmt::format("probabilities sum to {:.17g}, not 1 (tolerance 1e-9)", sum));
       }
-      if (std::abs(sum - 1.0) > probability_sum_tolerance)
-        throw InputError(source, where(), fmt::format("probabilities sum to {:.17g}, not 1 (tolerance 1e-9)", sum));
     }
+  };
+  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
+  if (!two_threads) return check_states(0, n);
+  const std::size_t middle = m.state_of_choice(static_cast<Index>(nc / 2));
+  std::exception_ptr second_error;
+  std::thread second([&] {
+    try {
+      check_states(middle, n);
+    } catch (...) {
+      second_error = std::current_exception();
+    }
+  });
+  std::exception_ptr first_error;
+  try {
+    check_states(0, middle);
+  } catch (...) {
+    first_error = std::current_exception();
   }
+  second.join();
+  if (first_error) std::rethrow_exception(first_error);
+  if (second_error) std::rethrow_exception(second_error);
 }
 
 std::string unnamed_action(std::size_t k) { return fmt::format("a{}", k); }

@@ -8,9 +8,11 @@
 #include <fmt/format.h>
 
 #include <charconv>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
+#include <thread>
 
 namespace gdcbf::tabular {
 
@@ -89,6 +91,31 @@ void ModelBuilder::append(ModelBuilder&& rest) {
   Model& tail = rest.model_;
   Model& m = model_;
   const Index choices = static_cast<Index>(m.h.size()), transitions = static_cast<Index>(m.successor.size());
+  // A large tail's transitions are copied on a second thread while this one copies the rest: the
+  // copies go to fresh pages, whose faults cost more than the copying (the csma-like model's second
+  // part is 50 MB).
+  const auto copy_transitions = [&] {
+    for (auto it = tail.transition_begin.begin() + 1; it != tail.transition_begin.end(); ++it)
+      m.transition_begin.push_back(*it + transitions);
+    m.successor.insert(m.successor.end(), tail.successor.begin(), tail.successor.end());
+    m.probability.insert(m.probability.end(), tail.probability.begin(), tail.probability.end());
+  };
+  std::exception_ptr failed;  // out of memory on the other thread, rethrown here
+  std::thread other;
+  if (tail.successor.size() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2)
+    other = std::thread([&] {
+      try {
+        copy_transitions();
+      } catch (...) {
+        failed = std::current_exception();
+      }
+    });
+  struct Join {
+    std::thread& thread;
+    ~Join() {
+      if (thread.joinable()) thread.join();
+    }
+  } join{other};
   m.state_names.append(tail.state_names);
   m.initial.insert(m.initial.end(), tail.initial.begin(), tail.initial.end());
   for (auto it = tail.choice_begin.begin() + 1; it != tail.choice_begin.end(); ++it) m.choice_begin.push_back(*it + choices);
@@ -102,11 +129,21 @@ void ModelBuilder::append(ModelBuilder&& rest) {
   m.h.insert(m.h.end(), tail.h.begin(), tail.h.end());
   m.reward.insert(m.reward.end(), tail.reward.begin(), tail.reward.end());
   m.cost.insert(m.cost.end(), tail.cost.begin(), tail.cost.end());
-  for (auto it = tail.transition_begin.begin() + 1; it != tail.transition_begin.end(); ++it)
-    m.transition_begin.push_back(*it + transitions);
-  m.successor.insert(m.successor.end(), tail.successor.begin(), tail.successor.end());
-  m.probability.insert(m.probability.end(), tail.probability.begin(), tail.probability.end());
+  if (other.joinable()) {
+    other.join();
+    if (failed) std::rethrow_exception(failed);
+  } else {
+    copy_transitions();
+  }
   rest = ModelBuilder(std::move(tail.name), tail.gamma, tail.cost_scale);
+}
+
+void ModelBuilder::add_successors(std::span<const Index> states, std::span<const double> probabilities) {
+  if (model_.h.empty()) throw std::logic_error("ModelBuilder: add_choice before add_successor");
+  if (states.size() != probabilities.size()) throw std::logic_error("ModelBuilder: a probability per successor");
+  model_.successor.insert(model_.successor.end(), states.begin(), states.end());
+  model_.probability.insert(model_.probability.end(), probabilities.begin(), probabilities.end());
+  model_.transition_begin.back() += static_cast<Index>(states.size());
 }
 
 Model ModelBuilder::finish(const std::string& source) {

@@ -56,9 +56,10 @@ class PendingChoice {
                                                   sum, explicit_probability_tolerance));
     // Only sums that gdcbf's own 1e-9 check would reject are rescaled, so that files gdcbf wrote read back
     // bit for bit.
-    const double scale = std::abs(sum - 1.0) > probability_sum_tolerance ? 1.0 / sum : 1.0;
+    if (std::abs(sum - 1.0) > probability_sum_tolerance)
+      for (double& p : probabilities_) p *= 1.0 / sum;
     builder.add_choice(action_, 0.0, 0.0);
-    for (std::size_t i = 0; i < successors_.size(); ++i) builder.add_successor(successors_[i], probabilities_[i] * scale);
+    builder.add_successors(successors_, probabilities_);
   }
 
  private:

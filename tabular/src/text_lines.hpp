@@ -9,8 +9,11 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <bit>
 #include <charconv>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -140,9 +143,44 @@ inline bool end_field(const char*& at, const char* stop, const char* end, bool m
   return true;
 }
 
+// std::from_chars for unsigned decimals, with the common case (state and choice numbers of up to 7
+// digits) converted inline, eight bytes at a time: the call, and the chain of a multiply-add per digit,
+// were a sixth of a .tra load. Longer numbers, text that does not start with a digit, and the last
+// few bytes of a text go to std::from_chars, so the result (value, end and error) is always the
+// library's (tests/tabular/explicit_formats_test.cpp checks it against the library).
+template <class Unsigned>
+std::from_chars_result from_chars_unsigned(const char* first, const char* last, Unsigned& value) {
+  static_assert(std::is_unsigned_v<Unsigned> && sizeof(Unsigned) >= 4);
+  if constexpr (std::endian::native == std::endian::little) {
+    if (last - first >= 8) {
+      std::uint64_t chunk;
+      std::memcpy(&chunk, first, 8);
+      const std::uint64_t digits = chunk ^ 0x3030303030303030;  // a digit's byte becomes its value
+      // The high bit of each byte that is not a digit: its value is 10 or more (no carry crosses
+      // bytes: the low seven bits plus 0x76 stay below 0x100), or it had the high bit already.
+      const std::uint64_t not_digit = (((digits & 0x7F7F7F7F7F7F7F7F) + 0x7676767676767676) | digits) & 0x8080808080808080;
+      if (not_digit != 0) {
+        const int count = std::countr_zero(not_digit) / 8;
+        if (count == 0) return std::from_chars(first, last, value);
+        // The digits moved to the high bytes, zeros before them: an eight-digit number, first digit in
+        // the lowest byte, combined in pairs, fours, then eights.
+        std::uint64_t v = digits << (8 * (8 - count));
+        v = v * 10 + (v >> 8);
+        v = ((v & 0x000000FF000000FF) * 0x000F424000000064 + ((v >> 16) & 0x000000FF000000FF) * 0x0000271000000001) >> 32;
+        value = Unsigned(std::uint32_t(v));
+        return {first + count, std::errc{}};
+      }
+    }
+  }
+  return std::from_chars(first, last, value);
+}
+
 template <class Number>
 bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
-  const auto [stop, ec] = std::from_chars(at, end, value);
+  const auto [stop, ec] = [&] {
+    if constexpr (std::is_unsigned_v<Number>) return from_chars_unsigned(at, end, value);
+    else return std::from_chars(at, end, value);
+  }();
   if (ec != std::errc{} || stop == at) return false;
   if constexpr (std::is_floating_point_v<Number>)
     if (!std::isfinite(value)) return false;

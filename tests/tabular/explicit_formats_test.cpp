@@ -12,6 +12,8 @@
 #include "support/model_checks.hpp"
 #include "support/property.hpp"
 
+#include "text_lines.hpp"
+
 #include <doctest/doctest.h>
 
 #include <charconv>
@@ -469,6 +471,35 @@ TEST_CASE("a large .tra read in two parts gives the same model, and the first er
     CHECK(test::input_error_of([&] { read_prism_explicit(dir.path("commented.tra")); }) ==
           dir.path("commented.tra") + fmt::format(": line {}: expected the successor state (a non-negative integer), got 'x'", late + 3));
   }
+}
+
+// The readers convert unsigned fields with from_chars_unsigned (text_lines.hpp), which takes numbers
+// of up to 7 digits eight bytes at a time: whatever the text, its value, end and error must be those
+// of std::from_chars. Random runs of digits (none to 12, leading zeros now and then) followed by any
+// byte or by the text's end, with the text cut anywhere after the digits.
+TEST_CASE("unsigned fields convert as std::from_chars converts them") {
+  const std::uint64_t seed = 20261221;
+  test::Draw draw(seed);
+  test::Cases cases("from_chars_unsigned against std::from_chars", seed);
+  const auto compare = [&](std::size_t i, const std::string& text, auto zero) {
+    using Unsigned = decltype(zero);
+    Unsigned fast = 7, library = 7;
+    const auto a = from_chars_unsigned(text.data(), text.data() + text.size(), fast);
+    const auto b = std::from_chars(text.data(), text.data() + text.size(), library);
+    cases.expect(a.ptr == b.ptr && a.ec == b.ec && (a.ec != std::errc{} || fast == library), i, "'{}' ({} bytes): {} against {}",
+                 text, sizeof(Unsigned), fast, library);
+  };
+  for (std::size_t i = 0; i < 20000; ++i) {
+    std::string text;
+    if (draw.index(10) == 0) text += std::string(1 + draw.index(3), '0');
+    for (std::size_t d = draw.index(13); d > 0; --d) text += char('0' + draw.index(10));
+    if (draw.coin()) text += char(draw.index(256));
+    for (std::size_t more = draw.index(10); more > 0; --more) text += char(draw.coin() ? '0' + draw.index(10) : draw.index(256));
+    text.resize(std::min(text.size(), draw.index(text.size() + 1) + draw.index(12)));
+    compare(i, text, std::uint32_t{});
+    compare(i, text, std::uint64_t{});
+  }
+  CHECK(cases.failures() == 0);
 }
 
 namespace {

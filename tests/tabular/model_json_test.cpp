@@ -352,3 +352,32 @@ TEST_CASE("state names appended are the names of the two vectors one after the o
   }
   CHECK(cases.failures() == 0);
 }
+
+// Models of 2^20 transitions and more are validated on two threads, a half of the states each: the
+// error reported must still be the first in state order.
+TEST_CASE("validating a large model reports its first error in state order") {
+  RandomMdpSpec spec;
+  spec.states = 140000;
+  spec.actions = 2;
+  spec.branching = 4;
+  const Model good = random_mdp(spec);
+  REQUIRE(good.num_transitions() >= (std::size_t(1) << 20));
+  CHECK_NOTHROW(validate(good, "m"));
+  const auto error_with = [&](std::vector<Index> bad_states) {
+    Model m = good;
+    for (Index s : bad_states) m.probability[m.first_transition(m.first_choice(s))] += 0.25;
+    try {
+      validate(m, "m");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("no error");
+  };
+  const auto sum_error = [](Index s) { return fmt::format("m: state {} (s{}), choice 0 (a0): probabilities sum to", s, s); };
+  for (const Index late : {Index(70001), Index(139990)}) {
+    CAPTURE(late);
+    CHECK(error_with({late}).starts_with(sum_error(late)));
+    CHECK(error_with({late, 12}).starts_with(sum_error(12)));
+    CHECK(error_with({69990, late}).starts_with(sum_error(69990)));
+  }
+}

@@ -5,6 +5,7 @@
 #include "gdcbf/tabular/model.hpp"
 
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <unordered_map>
@@ -30,6 +31,8 @@ class ModelBuilder {
   // h defaults to the safety indicator of `cost` with the model's cost scale (core/indicator.hpp).
   Index add_choice(std::string_view action, double reward, double cost, std::optional<double> h = std::nullopt);
   void add_successor(Index state, double probability);
+  // The same for many successors at once (a reader's choice collected whole): states[i], probabilities[i].
+  void add_successors(std::span<const Index> states, std::span<const double> probabilities);
   Index num_states() const { return static_cast<Index>(model_.initial.size()); }
 
   // Appends what `rest` built: its first state becomes this builder's next, its action names are

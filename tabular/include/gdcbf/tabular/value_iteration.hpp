@@ -168,7 +168,8 @@ Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
   result.q = options.q0 ? *options.q0 : m.h;
   result.v.resize(m.num_states());
   state_values(m, result.q, result.v);
-  std::vector<double> v_previous(m.num_states());
+  std::vector<double> v_previous;  // the sweeps' scratch: none without a sweep
+  if (options.max_iter > 0) v_previous.resize(m.num_states());
   const double g = contraction_modulus(psi);
   const bool scattered = options.max_iter > 0 && detail::successors_scattered(m);
   while (result.iterations < options.max_iter) {
