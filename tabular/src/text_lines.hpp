@@ -149,7 +149,12 @@ inline bool end_field(const char*& at, const char* stop, const char* end, bool m
 // few bytes of a text go to std::from_chars, so the result (value, end and error) is always the
 // library's (tests/tabular/explicit_formats_test.cpp checks it against the library).
 template <class Unsigned>
-std::from_chars_result from_chars_unsigned(const char* first, const char* last, Unsigned& value) {
+[[gnu::noinline]] std::from_chars_result from_chars_library(const char* first, const char* last, Unsigned& value) {
+  return std::from_chars(first, last, value);
+}
+
+template <class Unsigned>
+[[gnu::always_inline]] inline std::from_chars_result from_chars_unsigned(const char* first, const char* last, Unsigned& value) {
   static_assert(std::is_unsigned_v<Unsigned> && sizeof(Unsigned) >= 4);
   if constexpr (std::endian::native == std::endian::little) {
     if (last - first >= 8) {
@@ -161,7 +166,7 @@ std::from_chars_result from_chars_unsigned(const char* first, const char* last, 
       const std::uint64_t not_digit = (((digits & 0x7F7F7F7F7F7F7F7F) + 0x7676767676767676) | digits) & 0x8080808080808080;
       if (not_digit != 0) {
         const int count = std::countr_zero(not_digit) / 8;
-        if (count == 0) return std::from_chars(first, last, value);
+        if (count == 0) return from_chars_library(first, last, value);
         // The digits moved to the high bytes, zeros before them: an eight-digit number, first digit in
         // the lowest byte, combined in pairs, fours, then eights.
         std::uint64_t v = digits << (8 * (8 - count));
@@ -172,11 +177,11 @@ std::from_chars_result from_chars_unsigned(const char* first, const char* last, 
       }
     }
   }
-  return std::from_chars(first, last, value);
+  return from_chars_library(first, last, value);
 }
 
 template <class Number>
-bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
+[[gnu::always_inline]] inline bool take_field(const char*& at, const char* end, Number& value, bool may_end_line) {
   const auto [stop, ec] = [&] {
     if constexpr (std::is_unsigned_v<Number>) return from_chars_unsigned(at, end, value);
     else return std::from_chars(at, end, value);
@@ -200,17 +205,20 @@ class RepeatedProbability {
     const std::string_view text(at, static_cast<std::size_t>(field_end - at));
     if (text.empty() || !same_text(text, {last_text_, last_size_})) {
       if (!take_field(at, end, value, true)) return false;
-      // A longer text is converted every time (none is remembered).
-      last_size_ = text.size() <= sizeof last_text_ ? text.size() : 0;
-      std::copy_n(text.data(), last_size_, last_text_);
-      last_value_ = value;
+      remember(text, value);
       return true;
     }
     value = last_value_;
     return end_field(at, field_end, end, true);
   }
-
  private:
+  void remember(std::string_view text, double value) {
+    // A longer text is converted every time (none is remembered).
+    last_size_ = text.size() <= sizeof last_text_ ? text.size() : 0;
+    std::copy_n(text.data(), last_size_, last_text_);
+    last_value_ = value;
+  }
+
   char last_text_[32] = {};
   std::size_t last_size_ = 0;
   double last_value_ = 0.0;

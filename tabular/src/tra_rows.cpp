@@ -3,6 +3,7 @@
 #include "gdcbf/tabular/model_builder.hpp"
 #include "pending_choice.hpp"
 #include "text_lines.hpp"
+#include "tra_row.hpp"
 
 #include <fmt/format.h>
 
@@ -132,10 +133,9 @@ void TraPart::take_row(Index src, std::size_t k, Index dst, double probability, 
   pending_.add(*path_, line, dst, n_, probability);
 }
 
-// A plain row (numbers, one blank or more between fields, an action or none, then the line's end) is
-// parsed straight from the text, finding the line's end on the way; anything else (a comment, a blank
-// line, '\r', surplus fields, a malformed number) goes through the line reader and the checked
-// helpers, which name the problem exactly as they always have.
+// A plain row is parsed straight from the text (tra_row.hpp); anything else (a comment, a blank line,
+// '\r', surplus fields, a malformed number) goes through the line reader and the checked helpers,
+// which name the problem exactly as they always have.
 void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, const std::atomic<bool>* stop) {
   TextLines lines({}, *path_, lines_before);
   RepeatedProbability probability_field;
@@ -145,39 +145,23 @@ void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, 
       if (stop && stop->load(std::memory_order_relaxed)) return;
       lines = TextLines(piece, *path_, lines.line_number());
       for (;;) {
-        // Fields go to scalar locals, not to a row in memory: a row assembled field by field and then
-        // read back whole waits on those stores (store forwarding).
-        Index src = 0, dst = 0;
-        std::size_t k = 0;
-        double probability = 0.0;
-        std::string_view action;
         const std::string_view rest = lines.rest();
-        const char* at = rest.data();
-        const char* const text_end = at + rest.size();
-        bool plain = at != text_end && *at >= '0' && *at <= '9' && take_field(at, text_end, src, false) &&
-                     (!nondeterministic || take_field(at, text_end, k, false)) && take_field(at, text_end, dst, false) &&
-                     probability_field.take(at, text_end, probability);
-        if (plain) {
-          const char* action_end = at;
-          while (action_end != text_end && *action_end != '\n' && !is_blank(*action_end) && *action_end != '\r') ++action_end;
-          plain = action_end == text_end || *action_end == '\n';
-          if (plain) {
-            action = std::string_view(at, static_cast<std::size_t>(action_end - at));
-            lines.skip_line(action_end);
-          }
+        PlainRow row;
+        if (take_plain_row(rest.data(), rest.data() + rest.size(), nondeterministic, probability_field, row)) {
+          lines.skip_line(row.line_end);
+          // The action is a view of the piece: the pending choice copies it before the next piece.
+          take_row(row.src, row.choice, row.dst, row.probability, row.action, lines.line_number());
+          continue;
         }
-        if (!plain) {
-          std::string_view line;
-          if (!lines.next_content(line, "#")) break;
-          k = 0;
-          src = parse_integer<Index>(lines, next_field(line), "the source state");
-          if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
-          dst = parse_integer<Index>(lines, next_field(line), "the successor state");
-          probability = parse_real(lines, next_field(line), "the probability");
-          action = next_field(line);
-          if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
-        }
-        // The action is a view of the piece: the pending choice copies it before the next piece.
+        std::string_view line;
+        if (!lines.next_content(line, "#")) break;
+        std::size_t k = 0;
+        const auto src = parse_integer<Index>(lines, next_field(line), "the source state");
+        if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
+        const auto dst = parse_integer<Index>(lines, next_field(line), "the successor state");
+        const double probability = parse_real(lines, next_field(line), "the probability");
+        const std::string_view action = next_field(line);
+        if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
         take_row(src, k, dst, probability, action, lines.line_number());
       }
     }

@@ -13,6 +13,7 @@
 #include "support/property.hpp"
 
 #include "text_lines.hpp"
+#include "tra_row.hpp"
 
 #include <doctest/doctest.h>
 
@@ -500,6 +501,82 @@ TEST_CASE("unsigned fields convert as std::from_chars converts them") {
     compare(i, text, std::uint64_t{});
   }
   CHECK(cases.failures() == 0);
+}
+
+// The .tra reader's fast path for plain rows (tra_row.hpp) must give what the checked line reader
+// gives for the row, or decline it. Random rows: numbers of 1 to 10 digits (leading zeros, a stray
+// sign or letter now and then), runs of blanks and tabs (none now and then, merging two fields),
+// probabilities in every form the reader meets (and some it refuses: signs, inf, rationals), an
+// action or none, blanks after it, '\r', then more lines or the text's end; with and without the
+// choice column. The path must also take a fair share of them, or the test says nothing.
+TEST_CASE("plain .tra rows parsed straight from the text read as the checked reader reads them") {
+  const std::uint64_t seed = 20261221;
+  test::Draw draw(seed);
+  test::Cases cases("fast paths for .tra rows against the checked reader", seed);
+  const std::vector<std::string> probabilities = {"0.5", "0.25", "1", "1e-3", "5e-1", "0.3333333333333333", ".5", "0.5x",
+                                                  "-0.5", "inf", "nan", "1/2", "0x1p-1", "1.0000001", "2"};
+  const std::vector<std::string> actions = {"a0", "go_3", "act\x01", "x\ry", "#x", "0"};
+  const auto number = [&] {
+    std::string n = draw.index(8) == 0 ? "0" : "";
+    for (std::size_t d = 1 + draw.index(draw.coin() ? 7 : 10); d > 0; --d) n += char('0' + draw.index(10));
+    if (draw.index(30) == 0) n.insert(draw.index(n.size() + 1), 1, "+-x"[draw.index(3)]);
+    return n;
+  };
+  const auto blanks = [&] {
+    if (draw.index(40) == 0) return std::string();
+    std::string b;
+    for (std::size_t k = 1 + draw.index(3) * draw.index(2); k > 0; --k) b += draw.coin() ? ' ' : '\t';
+    return b;
+  };
+  // The checked reader on the text's first line: its fields, or nothing where it refuses the row.
+  const auto checked = [](std::string_view text, bool nondeterministic) -> std::optional<detail::PlainRow> {
+    TextLines lines(text, "r.tra");
+    std::string_view line;
+    if (!lines.next(line) || line.empty() || line.starts_with('#')) return std::nullopt;
+    detail::PlainRow row;
+    try {
+      row.src = parse_integer<Index>(lines, next_field(line), "src");
+      if (nondeterministic) row.choice = parse_integer<std::size_t>(lines, next_field(line), "k");
+      row.dst = parse_integer<Index>(lines, next_field(line), "dst");
+      row.probability = parse_real(lines, next_field(line), "p");
+    } catch (const InputError&) {
+      return std::nullopt;
+    }
+    row.action = next_field(line);
+    if (!line.empty()) return std::nullopt;
+    row.line_end = text.data() + std::min(text.find('\n'), text.size());
+    return row;
+  };
+  const auto same = [](const detail::PlainRow& a, const detail::PlainRow& b) {
+    return a.src == b.src && a.choice == b.choice && a.dst == b.dst && a.probability == b.probability && a.action == b.action &&
+           a.line_end == b.line_end;
+  };
+  RepeatedProbability probability;  // kept across rows, as the reader keeps it
+  std::size_t taken = 0;
+  constexpr std::size_t rows = 30000;
+  for (std::size_t i = 0; i < rows; ++i) {
+    const bool nondeterministic = draw.coin();
+    std::string text = draw.index(20) == 0 ? blanks() : "";
+    text += number() + blanks();
+    if (nondeterministic) text += (draw.coin() ? "0" : number()) + blanks();
+    text += number() + blanks() + probabilities[draw.index(probabilities.size())];
+    if (draw.coin()) text += blanks() + actions[draw.index(actions.size())];
+    if (draw.index(6) == 0) text += blanks();
+    if (draw.index(10) == 0) text += '\r';
+    if (draw.index(10) != 0) text += '\n';
+    for (std::size_t more = draw.index(40); more > 0; --more) text += "0123456789 \t\n#a."[draw.index(16)];
+    CAPTURE(text);
+    const std::optional<detail::PlainRow> expected = checked(text, nondeterministic);
+    const char* const begin = text.data();
+    detail::PlainRow row;
+    if (detail::take_plain_row(begin, begin + text.size(), nondeterministic, probability, row)) {
+      ++taken;
+      cases.expect(expected && same(row, *expected), i, "the fast path took '{}' as {} {} {} {} '{}'", text, row.src, row.choice,
+                   row.dst, row.probability, row.action);
+    }
+  }
+  CHECK(cases.failures() == 0);
+  CHECK(taken > rows / 5);
 }
 
 namespace {
