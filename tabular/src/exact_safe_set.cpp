@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <numeric>
 #include <thread>
 #include <utility>
 #include <vector>
@@ -129,21 +128,21 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   // made once and never cleared: every round writes each of its states to one of them.
   const auto buffer = [&] { return std::make_unique_for_overwrite<Index[]>(std::max<std::size_t>(n, 1)); };
   std::unique_ptr<Index[]> live = buffer(), still_live = buffer(), last_round = buffer();
-  std::size_t num_live = n, num_last = 0;
-  std::iota(live.get(), live.get() + n, Index(0));
+  std::size_t num_live = n, num_last = 0;  // round 0's live states are all states, not listed
   std::size_t live_transitions = 0;
   // One round over the live states: a live choice for which `falls` holds falls in `round`, a state
   // with no live choice left falls with it; the rest stay live, their transitions counted.
   //
-  // States [from, to) of the live ones: the live ones stay at still_live[from ..], the fallen ones go
-  // to last_round[from ..]; their counts and the transitions still live are returned.
+  // States [from, to) of the live ones (the i-th is state_at(i)): the live ones stay at
+  // still_live[from ..], the fallen ones go to last_round[from ..]; their counts and the transitions
+  // still live are returned.
   struct Outcome {
     std::size_t kept = 0, fell = 0, live_transitions = 0;
   };
-  const auto sweep_part = [&](std::uint32_t round, auto&& falls, std::size_t from, std::size_t to) {
+  const auto sweep_part = [&](std::uint32_t round, auto&& falls, auto&& state_at, std::size_t from, std::size_t to) {
     Outcome o;
     for (std::size_t i = from; i < to; ++i) {
-      const Index s = live[i];
+      const Index s = state_at(i);
       bool alive = false;
       for (Index c = m.first_choice(s); c < m.end_choice(s); ++c) {
         const bool was_live = w.choice_steps[c] == never;
@@ -166,11 +165,11 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   // fallen bits, the choices' steps), not on memory bandwidth: the csma-like model's sweeps went from
   // 57.5 to 43.5 ms on the Intel machine (an earlier try measured two threads slower, 52-84 ms against
   // 43, on the AMD one).
-  const auto sweep_round = [&](std::uint32_t round, auto&& falls) {
+  const auto sweep_round = [&](std::uint32_t round, auto&& falls, auto&& state_at) {
     const std::size_t middle = two_threads ? num_live / 2 : num_live;
     Outcome first, second;
-    run_both(two_threads, [&] { first = sweep_part(round, falls, 0, middle); },
-             [&] { second = sweep_part(round, falls, middle, num_live); });
+    run_both(two_threads, [&] { first = sweep_part(round, falls, state_at, 0, middle); },
+             [&] { second = sweep_part(round, falls, state_at, middle, num_live); });
     // The second part's states after the first's, as one pass leaves them.
     std::copy_n(still_live.get() + middle, second.kept, still_live.get() + first.kept);
     std::copy_n(last_round.get() + middle, second.fell, last_round.get() + first.fell);
@@ -180,7 +179,7 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
     live_transitions = first.live_transitions + second.live_transitions;
   };
   // Round 0 is a sweep too: every state is live, and a choice falls where h > 0.
-  sweep_round(0, [&](Index c) { return m.h[c] > 0.0; });
+  sweep_round(0, [&](Index c) { return m.h[c] > 0.0; }, [](std::size_t i) { return static_cast<Index>(i); });
   std::vector<std::uint64_t> fallen((std::size_t(n) + 63) / 64, 0);
   const auto has_fallen = [&](Index s) { return (fallen[s / 64] >> (s % 64)) & 1u; };
   // Following a fallen state back costs about a miss per predecessor after the rows are built (two
@@ -195,11 +194,14 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
         (switch_by_cost && num_last * live_transitions_per_fallen_state < live_transitions))
       return w;
     for (std::size_t i = 0; i < num_last; ++i) fallen[last_round[i] / 64] |= std::uint64_t(1) << (last_round[i] % 64);
-    sweep_round(w.round + 1, [&](Index c) {
-      bool any = false;
-      for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) any |= has_fallen(m.successor[t]);
-      return any;
-    });
+    sweep_round(
+        w.round + 1,
+        [&](Index c) {
+          bool any = false;
+          for (Index t = m.first_transition(c); t < m.end_transition(c); ++t) any |= has_fallen(m.successor[t]);
+          return any;
+        },
+        [&](std::size_t i) { return live[i]; });
   }
 }
 
@@ -211,8 +213,20 @@ ExactSafeSet with_verdicts(std::vector<std::uint32_t>&& choice_steps, std::vecto
   reserve_on_huge_pages(r.safe_choice, r.choice_steps.size());
   r.safe_choice.resize(r.choice_steps.size());
   r.safe_state.resize(r.state_steps.size());
-  for (std::size_t c = 0; c < r.choice_steps.size(); ++c) r.num_safe_choices += r.safe_choice[c] = r.choice_steps[c] == ExactSafeSet::never;
-  for (std::size_t s = 0; s < r.state_steps.size(); ++s) r.num_safe_states += r.safe_state[s] = r.state_steps[s] == ExactSafeSet::never;
+  // The counts in locals: a byte stored through the flags' pointer may alias a count kept in `r`, which
+  // would then be reloaded and stored at every element (7 ms -> 3 ms on the csma-like model).
+  const auto verdicts = [](const std::vector<std::uint32_t>& steps, std::vector<std::uint8_t>& safe) {
+    std::size_t count = 0;
+    std::uint8_t* const flags = safe.data();
+    for (std::size_t i = 0; i < steps.size(); ++i) {
+      const bool is_safe = steps[i] == ExactSafeSet::never;
+      flags[i] = is_safe;
+      count += is_safe;
+    }
+    return count;
+  };
+  r.num_safe_choices = verdicts(r.choice_steps, r.safe_choice);
+  r.num_safe_states = verdicts(r.state_steps, r.safe_state);
   return r;
 }
 

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
+#include <algorithm>
 
 using namespace gdcbf;
 
@@ -56,5 +58,32 @@ TEST_CASE("the bound contains the distance to the fixed point of random scalar c
     INFO("seed 17, case " << k << ": g " << g << " c " << c << " x0 " << x0 << " sweeps " << sweeps);
     // The reference fixed point c / (1 - g) is itself rounded: allow its own two ulps.
     CHECK(std::abs(x - fixed) <= bound + 4 * std::numeric_limits<double>::epsilon() * std::abs(fixed));
+  }
+}
+
+// max_magnitude keeps four running maxima; the result must be the one running maximum's, NaNs skipped
+// as std::max skips them. Random arrays of 0 to 13 values (every remainder of four), with signed
+// zeros, infinities and NaNs among them, from a fixed seed.
+TEST_CASE("the largest magnitude is that of one running maximum, whatever the length") {
+  const std::uint64_t seed = 20261221;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> length(0, 13), kind(0, 6);
+  std::uniform_real_distribution<double> uniform(-1e3, 1e3);
+  for (int i = 0; i < 2000; ++i) {
+    std::vector<double> values(static_cast<std::size_t>(length(rng)));
+    for (double& x : values) {
+      switch (kind(rng)) {
+        case 0: x = -0.0; break;
+        case 1: x = std::numeric_limits<double>::quiet_NaN(); break;
+        case 2: x = -std::numeric_limits<double>::infinity(); break;
+        default: x = uniform(rng);
+      }
+    }
+    double expected = 0;
+    for (double x : values) expected = std::max(expected, std::abs(x));
+    const double got = max_magnitude(values);
+    CAPTURE(seed);
+    CAPTURE(i);
+    CHECK((got == expected && std::signbit(got) == std::signbit(expected)));
   }
 }

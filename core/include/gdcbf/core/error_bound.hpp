@@ -44,9 +44,15 @@ inline double application_rounding(double max_abs_h, double max_abs_value, std::
 
 // The largest magnitude of a set of values: the scale application_rounding needs.
 inline double max_magnitude(std::span<const double> values) {
-  double most = 0;
-  for (double x : values) most = std::max(most, std::abs(x));
-  return most;
+  // Four running maxima, not one: each max waits on the one before it, 4 cycles a value on one chain
+  // (5.6 ms for the two passes over a 1.46e6-choice model's h and Q). The maximum is the same
+  // whatever the grouping; a NaN is skipped on every chain, as std::max(most, NaN) skips it.
+  double most[4] = {0, 0, 0, 0};
+  const std::size_t n = values.size(), whole = n - n % 4;
+  for (std::size_t i = 0; i < whole; i += 4)
+    for (std::size_t k = 0; k < 4; ++k) most[k] = std::max(most[k], std::abs(values[i + k]));
+  for (std::size_t i = whole; i < n; ++i) most[0] = std::max(most[0], std::abs(values[i]));
+  return std::max(std::max(most[0], most[1]), std::max(most[2], most[3]));
 }
 
 // The sign of a computed Q is the sign of Q* when |Q| exceeds the bound (which includes rounding).
