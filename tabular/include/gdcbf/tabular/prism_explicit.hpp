@@ -29,9 +29,10 @@ LabelledModel parse_prism_explicit(const PrismTexts& files);
 LabelledModel read_prism_explicit(const std::string& tra_path);
 
 namespace detail {
-// As read_prism_explicit, which reads a .tra of 1 MiB or more in pieces of 256 KiB as it parses, by two
-// parser threads where there are two cores. Tests read small files so, in tiny pieces, so that lines
-// straddle pieces and outgrow them everywhere.
+// As read_prism_explicit, which reads a .tra of 1 MiB or more in pieces of 256 KiB as it parses, in two
+// parts (from the first state after the middle of the rows), each parsed and built on its own thread,
+// where there are two cores. Tests read small files so, in tiny pieces, so that lines straddle pieces
+// and outgrow them everywhere, and the parts meet at every kind of seam.
 LabelledModel read_prism_explicit(const std::string& tra_path, std::size_t piece_bytes, std::size_t pieces_from_bytes);
 }  // namespace detail
 
