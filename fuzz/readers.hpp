@@ -15,10 +15,18 @@
 #include "gdcbf/tabular/solution_json.hpp"
 #include "train_options.hpp"
 
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
+#include <filesystem>
+#include <fstream>
+#include <functional>
 #include <optional>
 #include <span>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -49,10 +57,47 @@ inline std::vector<std::string> split_files(const std::string& text, std::size_t
 inline void mdp_json(Bytes data) { tabular::parse_mdp_json(text_of(data), "fuzz.json"); }
 
 // .tra, .sta, .lab, .srew and .trew separated by `%%` lines; an empty part is a file that is not there.
+// A directory of this process's own for readers fed from files, removed at its exit.
+inline const std::filesystem::path& scratch_directory() {
+  static const struct ScratchDirectory {
+    std::filesystem::path path = std::filesystem::temp_directory_path() / fmt::format("gdcbf-fuzz-{}", ::getpid());
+    ScratchDirectory() { std::filesystem::create_directories(path); }
+    ~ScratchDirectory() {
+      std::error_code ignored;
+      std::filesystem::remove_all(path, ignored);
+    }
+  } scratch;
+  return scratch.path;
+}
+
+// What a read gave, as text: every array of the model and its labels, or the error.
+inline std::string model_outcome(const std::function<tabular::LabelledModel()>& read) {
+  try {
+    const tabular::LabelledModel r = read();
+    const tabular::Model& m = r.model;
+    std::string out;
+    const auto add = [&](const auto& values) {
+      for (const auto& v : values) out += fmt::format("{} ", v);
+      out += "| ";
+    };
+    add(m.choice_begin), add(m.transition_begin), add(m.successor), add(m.probability), add(m.reward);
+    add(m.choice_action), add(m.action_names), add(m.initial), add(m.state_names.to_vector()), add(r.labels.names);
+    for (const auto& members : r.labels.states) add(members);
+    return out + r.state_variables;
+  } catch (const InputError& e) {
+    return std::string("error: ") + e.what();
+  }
+}
+
+// The files' texts in memory, read in one pass; then the same files on disk, read as large files are
+// (in pieces of 1 to 64 bytes, the rows in two parts where a state starts after their middle): both
+// must give the same model, or the same first error. A difference escapes as a logic_error.
 inline void prism(Bytes data) {
   const std::vector<std::string> parts = split_files(text_of(data), 5);
+  const std::filesystem::path& dir = scratch_directory();
+  const std::vector<std::string> extensions = {".tra", ".sta", ".lab", ".srew", ".trew"};
   tabular::PrismTexts files;
-  files.tra_path = "fuzz.tra";
+  files.tra_path = (dir / "fuzz.tra").string();
   files.tra = parts[0];
   const auto optional = [](const std::string& text) {
     return text.empty() ? std::nullopt : std::optional<std::string_view>(text);
@@ -61,10 +106,32 @@ inline void prism(Bytes data) {
   files.lab = optional(parts[2]);
   files.srew = optional(parts[3]);
   files.trew = optional(parts[4]);
-  tabular::parse_prism_explicit(files);
+  const std::string whole = model_outcome([&] { return tabular::parse_prism_explicit(files); });
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const auto path = dir / ("fuzz" + extensions[i]);
+    if (i > 0 && parts[i].empty()) {
+      std::filesystem::remove(path);
+      continue;
+    }
+    std::ofstream(path, std::ios::binary) << parts[i];
+  }
+  const std::size_t piece = 1 + data.size() % 64;
+  const std::string in_parts = model_outcome([&] { return tabular::detail::read_prism_explicit(files.tra_path, piece, 0); });
+  if (in_parts != whole)
+    throw std::logic_error(fmt::format("read from disk in pieces of {} bytes: {}\nin memory: {}", piece, in_parts, whole));
 }
 
-inline void drn(Bytes data) { tabular::parse_drn(text_of(data), "fuzz.drn"); }
+// In memory in one pass, then from a file in pieces of 1 to 64 bytes with the body in two parts: the
+// same model, or the same first error.
+inline void drn(Bytes data) {
+  const std::string text = text_of(data), path = (scratch_directory() / "fuzz.drn").string();
+  const std::string whole = model_outcome([&] { return tabular::parse_drn(text, path); });
+  std::ofstream(path, std::ios::binary) << text;
+  const std::size_t piece = 1 + data.size() % 64;
+  const std::string in_parts = model_outcome([&] { return tabular::detail::read_drn(path, piece, 0); });
+  if (in_parts != whole)
+    throw std::logic_error(fmt::format("read from disk in pieces of {} bytes: {}\nin memory: {}", piece, in_parts, whole));
+}
 
 inline void grid_map(Bytes data) { tabular::grid_world(tabular::parse_grid_map(text_of(data), "fuzz.map")); }
 

@@ -67,4 +67,22 @@ std::uint64_t line_start_after(const OpenedFile& file, std::uint64_t from, std::
   return end;
 }
 
+TextRange::TextRange(std::string_view text, std::size_t lines_before)
+    : text_(text), size_(text.size()), lines_before_(lines_before), may_cut_(text.size() >= (std::size_t(1) << 20)) {}
+
+TextRange::TextRange(const OpenedFile& file, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes,
+                     std::size_t lines_before)
+    : file_(&file), begin_(begin), size_(end - begin), piece_bytes_(piece_bytes), lines_before_(lines_before), may_cut_(true) {}
+
+TextPieces TextRange::pieces(std::uint64_t from, std::uint64_t to) const {
+  if (!file_) return TextPieces(text_.substr(std::size_t(from), std::size_t(to - from)));
+  return TextPieces(LinePieces(*file_, begin_ + from, begin_ + to, piece_bytes_));
+}
+
+std::uint64_t TextRange::line_start_after(std::uint64_t from) const {
+  if (file_) return tabular::line_start_after(*file_, begin_ + from, begin_ + size_) - begin_;
+  const std::size_t newline = text_.find('\n', std::size_t(from));
+  return newline == std::string_view::npos || newline + 1 >= text_.size() ? size_ : newline + 1;
+}
+
 }  // namespace gdcbf::tabular

@@ -72,7 +72,9 @@ class TextPieces {
 // the same line numbers, and the checked helpers fail through the current piece's TextLines.
 class PieceLines {
  public:
-  PieceLines(TextPieces pieces, std::string source) : pieces_(std::move(pieces)), lines_({}, std::move(source)) {}
+  // `lines_before`: the lines of the file before the pieces.
+  PieceLines(TextPieces pieces, std::string source, std::size_t lines_before = 0)
+      : pieces_(std::move(pieces)), lines_({}, std::move(source), lines_before) {}
 
   bool next(std::string_view& line) {
     while (!lines_.next(line)) {
@@ -111,5 +113,31 @@ class PieceLines {
 // The offset just after the first '\n' at or after `from` in [from, end), or `end` when there is none
 // or it is the range's last byte: where a second parser can start on the same file.
 std::uint64_t line_start_after(const OpenedFile& file, std::uint64_t from, std::uint64_t end);
+
+// A text a reader may cut in two parts, each read on its own thread: text in memory, or bytes
+// [begin, end) of a file, read in pieces. Offsets count from the text's first byte.
+class TextRange {
+ public:
+  // `lines_before`: the file's lines before the text. Text in memory may be cut from 1 MiB on (not
+  // smaller: the fuzzer reads thousands of files a second), a file's range always (the readers read
+  // small files whole).
+  TextRange(std::string_view text, std::size_t lines_before);
+  TextRange(const OpenedFile& file, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes, std::size_t lines_before);
+
+  std::uint64_t size() const { return size_; }
+  std::size_t lines_before() const { return lines_before_; }
+  bool may_cut() const { return may_cut_; }
+  // Bytes [from, to) of the text.
+  TextPieces pieces(std::uint64_t from, std::uint64_t to) const;
+  // Just after the first '\n' at or after `from`, or size() when there is none before the last byte.
+  std::uint64_t line_start_after(std::uint64_t from) const;
+
+ private:
+  std::string_view text_;
+  const OpenedFile* file_ = nullptr;
+  std::uint64_t begin_ = 0, size_ = 0;
+  std::size_t piece_bytes_ = 0, lines_before_ = 0;
+  bool may_cut_ = false;
+};
 
 }  // namespace gdcbf::tabular

@@ -185,7 +185,7 @@ struct StaPieces {
   std::size_t bytes;
 };
 
-LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& header, const detail::TraRowsText& rows,
+LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& header, const TextRange& rows,
                                  std::optional<StaPieces> sta_pieces) {
   LabelledModel result;
   const Index n = header.states;
@@ -207,7 +207,7 @@ LabelledModel parse_whole_tra(const PrismTexts& files, std::optional<StaPieces> 
   // The state count comes from the .tra header; the labels and names must be known before its rows.
   TextLines lines(files.tra, files.tra_path);
   const TraHeader header = read_header(lines, tra_header);
-  return parse_after_header(files, header, detail::TraRowsText(lines.rest(), lines.line_number()), std::move(sta_pieces));
+  return parse_after_header(files, header, TextRange(lines.rest(), lines.line_number()), std::move(sta_pieces));
 }
 
 }  // namespace
@@ -255,7 +255,7 @@ LabelledModel detail::read_prism_explicit(const std::string& tra_path, std::size
   std::string_view line;
   if (!head.next_content(line, "#")) head.fail(fmt::format("empty file, expected the header `{}`", tra_header));
   const TraHeader header = parse_header(head, line, tra_header);
-  const detail::TraRowsText rows(tra, head.offset_of_next_line(), size, piece_bytes, head.line_number());
+  const TextRange rows(tra, head.offset_of_next_line(), size, piece_bytes, head.line_number());
   return parse_after_header(files, header, rows, std::move(sta_pieces));
 }
 

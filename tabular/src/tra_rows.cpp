@@ -17,24 +17,6 @@
 
 namespace gdcbf::tabular::detail {
 
-TraRowsText::TraRowsText(std::string_view text, std::size_t lines_before)
-    : text_(text), size_(text.size()), lines_before_(lines_before), may_cut_(text.size() >= (std::size_t(1) << 20)) {}
-
-TraRowsText::TraRowsText(const OpenedFile& file, std::uint64_t begin, std::uint64_t end, std::size_t piece_bytes,
-                         std::size_t lines_before)
-    : file_(&file), begin_(begin), size_(end - begin), piece_bytes_(piece_bytes), lines_before_(lines_before), may_cut_(true) {}
-
-TextPieces TraRowsText::pieces(std::uint64_t from, std::uint64_t to) const {
-  if (!file_) return TextPieces(text_.substr(std::size_t(from), std::size_t(to - from)));
-  return TextPieces(LinePieces(*file_, begin_ + from, begin_ + to, piece_bytes_));
-}
-
-std::uint64_t TraRowsText::line_start_after(std::uint64_t from) const {
-  if (file_) return tabular::line_start_after(*file_, begin_ + from, begin_ + size_) - begin_;
-  const std::size_t newline = text_.find('\n', std::size_t(from));
-  return newline == std::string_view::npos || newline + 1 >= text_.size() ? size_ : newline + 1;
-}
-
 namespace {
 
 // One part of the rows, parsed and built on one thread into a builder of its own: the states from
@@ -193,7 +175,7 @@ struct Cut {
   std::size_t choice = 0;
 };
 
-std::optional<Cut> find_cut(const TraRowsText& rows, const std::string& path, const TraHeader& header) {
+std::optional<Cut> find_cut(const TextRange& rows, const std::string& path, const TraHeader& header) {
   if (!rows.may_cut() || std::thread::hardware_concurrency() < 2) return std::nullopt;
   const std::uint64_t start = rows.line_start_after(rows.size() / 2);
   if (start >= rows.size()) return std::nullopt;
@@ -230,7 +212,7 @@ std::size_t share(std::size_t count, double fraction) { return std::size_t(doubl
 
 }  // namespace
 
-Model read_tra_rows(const TraRowsText& rows, const std::string& path, const TraHeader& header, StateNames&& names,
+Model read_tra_rows(const TextRange& rows, const std::string& path, const TraHeader& header, StateNames&& names,
                     const StateLabels& labels) {
   const Index n = header.states;
   std::vector<std::uint8_t> initial(n, 0);

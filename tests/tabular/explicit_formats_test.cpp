@@ -579,6 +579,56 @@ TEST_CASE("plain .tra rows parsed straight from the text read as the checked rea
   CHECK(taken > rows / 5);
 }
 
+// A large DRN file's body is cut in two parts at the first state line after its middle (drn.cpp).
+// A single pass reaching that line closes the choice before it, then checks the line's id, then
+// whether the state before it had an action: with errors at two of those steps, the earlier step's
+// is reported, and an error after the cut names its own line.
+TEST_CASE("a large DRN file read in two parts reports the first error in file order at the seam") {
+  const Model original = gdcbf::test::large_random_model(2, 11);
+  Scratch dir;
+  std::ostringstream written;
+  write_drn(original, StateLabels{}, written);
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(written.str());
+    for (std::string line; std::getline(in, line);) lines.push_back(line);
+  }
+  REQUIRE(written.str().size() > (1u << 20));
+  const std::string path = dir.path("big.drn");
+  const auto read_with = [&](const std::vector<std::pair<std::size_t, std::string>>& edits) {
+    std::vector<std::string> edited = lines;
+    for (const auto& [at, text] : edits) edited[at - 1] = text;
+    std::ofstream(path, std::ios::binary) << fmt::format("{}\n", fmt::join(edited, "\n"));
+    return test::input_error_of([&] { read_drn(path); });
+  };
+  CHECK(read_with({}) == "no error");
+  // The cut: the first state line after the line holding the body's middle byte (1-based numbers).
+  std::size_t body_line = 1, bytes = 0;
+  while (lines[body_line - 1] != "@model") bytes += lines[body_line++ - 1].size() + 1;
+  bytes += lines[body_line - 1].size() + 1;
+  const std::size_t middle_byte = bytes + (written.str().size() - bytes) / 2;
+  std::size_t cut = body_line + 1;
+  for (std::size_t at = bytes; at + lines[cut - 1].size() < middle_byte;) at += lines[cut++ - 1].size() + 1;
+  ++cut;
+  while (!lines[cut - 1].starts_with("state ")) ++cut;
+  CAPTURE(cut);
+  const std::size_t last_transition = cut - 1;  // the last transition line of the choice the cut closes
+  std::size_t choice_line = last_transition;
+  while (!lines[choice_line - 1].starts_with("\taction")) --choice_line;
+  const auto with_probability = [&](std::size_t at, const char* p) {
+    return lines[at - 1].substr(0, lines[at - 1].find(':') + 1) + " " + p;
+  };
+  const std::string sum_error = path + fmt::format(": line {}: the probabilities of this choice sum to ", choice_line);
+  const std::string id = lines[cut - 1].substr(6, lines[cut - 1].find(' ', 6) - 6);
+  const std::string wrong_id = path + fmt::format(": line {}: state ids must count up from 0 without gaps; expected {}, got 3", cut, id);
+  CHECK(read_with({{last_transition, with_probability(last_transition, "1e-3")}}).starts_with(sum_error));
+  CHECK(read_with({{cut, "state 3"}}) == wrong_id);
+  CHECK(read_with({{last_transition, with_probability(last_transition, "1e-3")}, {cut, "state 3"}}).starts_with(sum_error));
+  CHECK(read_with({{cut, "state 3"}, {cut + 3, "\t\t1 : x"}}) == wrong_id);
+  CHECK(read_with({{cut + 3, "\t\t1 : x"}}) == path + fmt::format(": line {}: expected the probability (a number), got 'x'", cut + 3));
+  CHECK(read_with({{last_transition, with_probability(last_transition, "1e-3")}, {cut + 3, "\t\t1 : x"}}).starts_with(sum_error));
+}
+
 namespace {
 
 // What the random-layout tests below draw: small random MDPs, runs of blanks and tabs, and a
@@ -764,12 +814,13 @@ TEST_CASE("DRN transition lines in any layout read as the same model") {
   }
 }
 
-// A DRN file of 1 MiB or more is parsed as it is read, in pieces of whole lines. Whatever the piece
-// size, the model (names from valuations, labels and rewards included), and the first error of a
-// damaged file with its line, must be those of the whole text parsed at once. Random models as
-// write_drn writes them, with a valuation under most state lines, a third of them with one line
-// damaged.
-TEST_CASE("a DRN file read in pieces of any size reads as the whole text does") {
+// A DRN file of 1 MiB or more is parsed as it is read, in pieces of whole lines, its body in two parts
+// from the first state line after its middle (drn.cpp). Whatever the piece size, the model (names
+// from valuations, labels, their states and rewards included), and the first error of a damaged file
+// with its line, must be those of the whole text parsed at once in one part. Random models as
+// write_drn writes them, with a valuation under most state lines and labels on some, a third of them
+// with one line damaged.
+TEST_CASE("a DRN file read in pieces of any size and in two parts reads as the whole text does") {
   const std::uint64_t seed = 20261220;
   test::Draw draw(seed);
   test::Cases cases("DRN in random pieces", seed);
@@ -782,16 +833,20 @@ TEST_CASE("a DRN file read in pieces of any size reads as the whole text does") 
       std::vector<std::string> actions, names;
       for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
       for (Index s = 0; s < m.num_states(); ++s) names.push_back(m.state_names[s]);
-      return fmt::format("{} | {} | {} | {} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "),
+      std::string label_states;
+      for (const auto& members : loaded.labels.states) label_states += fmt::format("[{}]", fmt::join(members, " "));
+      return fmt::format("{} | {} | {} | {} | {} | {} | {} | {} | {} | {}", fmt::join(m.choice_begin, " "),
                          fmt::join(m.transition_begin, " "), fmt::join(m.successor, " "), fmt::join(m.probability, " "),
                          fmt::join(m.reward, " "), fmt::join(actions, " "), fmt::join(names, " "),
-                         fmt::join(loaded.labels.names, " "));
+                         fmt::join(loaded.labels.names, " "), label_states, fmt::join(m.initial, " "));
     } catch (const InputError& e) {
       return std::string("error: ") + e.what();
     }
   };
-  const std::vector<std::string> damages = {"\t\t1 : x", "\t\t9 : 0.5", "state 7", "\taction", "// late", "", "@model"};
-  for (std::size_t i = 0; i < 200; ++i) {
+  // A damage is one of these lines or a copy of another line of the file (a state line repeated or out
+  // of order, a transition added to a choice, an action moved: the seam between the parts broken).
+  const std::vector<std::string> damages = {"\t\t1 : x", "\t\t9 : 0.5", "state 7", "\taction", "// late", "", "@model", "copy"};
+  for (std::size_t i = 0; i < 400; ++i) {
     const Model m = small_random_model(draw);
     StateLabels labels;
     add_unsafe_label(m, labels, "unsafe");
@@ -807,7 +862,13 @@ TEST_CASE("a DRN file read in pieces of any size reads as the whole text does") 
           lines.push_back(fmt::format("//[x={}]", line.substr(6, line.find(' ', 6) - 6)));
       }
     }
-    if (draw.index(3) == 0) lines[draw.index(lines.size())] = damages[draw.index(damages.size())];
+    if (draw.index(3) == 0) {
+      const std::string& damage = damages[draw.index(damages.size())];
+      lines[draw.index(lines.size())] = damage == "copy" ? lines[draw.index(lines.size())] : damage;
+    }
+    // Labels on some states, one of them quoted, so that the parts meet labels of their own.
+    for (std::string& line : lines)
+      if (line.starts_with("state ") && draw.index(4) == 0) line += draw.coin() ? " goal" : " \"far away\"";
     std::string text;
     for (const std::string& line : lines) text += line + (draw.index(6) == 0 ? "\r\n" : "\n");
     if (draw.coin()) text.pop_back();
