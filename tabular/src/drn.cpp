@@ -4,6 +4,7 @@
 
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
+#include "file_parts.hpp"
 #include "line_pieces.hpp"
 #include "pending_choice.hpp"
 #include "text_lines.hpp"
@@ -158,20 +159,13 @@ class DrnPart {
   }
 
   void parse(PieceLines& lines, bool last_part, const std::atomic<bool>* stop);
-  bool failed() const { return error_ != nullptr; }
+  bool failed() const { return error_.failed(); }
   // The error that ended parse(), its line moved on by `lines_before` where the part counted its own.
-  void rethrow_error(std::size_t lines_before) const;
+  void rethrow_error(std::size_t lines_before) const { error_.rethrow(lines_before); }
   std::size_t end_line() const { return end_line_; }
 
   // A single pass's checks on reaching the state line of `id`, on `line`, after this part's lines.
-  void close_choice() {
-    try {
-      pending_.close(builder_, *path_);
-    } catch (const InputError&) {
-      closing_line_ = pending_.line();
-      throw;
-    }
-  }
+  void close_choice() { pending_.close(builder_, *path_); }
   void check_next_state(Index id, std::size_t line) const {
     const auto fail = [&](std::string problem) { throw InputError(*path_, line_position(line), std::move(problem)); };
     const Index expected = any_state_ ? state_ + 1 : first_state_;
@@ -199,9 +193,8 @@ class DrnPart {
   Index state_ = 0;
   bool any_state_ = false;
   std::size_t choices_of_state_ = 0;
-  std::exception_ptr error_;
-  std::size_t error_line_ = 0, end_line_ = 0;
-  std::optional<std::size_t> closing_line_;
+  detail::PartError error_;
+  std::size_t end_line_ = 0;
 };
 
 void DrnPart::parse(PieceLines& lines, bool last_part, const std::atomic<bool>* stop) {
@@ -290,21 +283,11 @@ void DrnPart::parse(PieceLines& lines, bool last_part, const std::atomic<bool>* 
       if (any_state_ && choices_of_state_ == 0) lines.fail(fmt::format("state {} has no action", state_));
     }
   } catch (...) {
-    error_ = std::current_exception();
-    error_line_ = closing_line_ ? *closing_line_ : lines.line_number();
+    error_.keep(pending_.failed_close_line().value_or(lines.line_number()));
   }
   end_line_ = lines.line_number();
 }
 
-void DrnPart::rethrow_error(std::size_t lines_before) const {
-  if (!error_) return;
-  if (lines_before == 0) std::rethrow_exception(error_);
-  try {
-    std::rethrow_exception(error_);
-  } catch (const InputError& e) {  // every error of a part names one of its lines
-    throw InputError(e.source(), line_position(error_line_ + lines_before), e.problem());
-  }
-}
 
 void DrnPart::append(DrnPart&& rest) {
   const Index states_before = builder_.num_states();
@@ -394,20 +377,10 @@ LabelledModel read_drn_text(PieceLines& lines, const std::function<TextRange(std
   const double fraction = double(body.size() - cut->offset) / double(body.size());
   DrnPart first(header, path, 0, choices_hint);
   DrnPart second(header, path, cut->state, std::size_t(double(choices_hint) * fraction * 1.05) + 64);
-  std::atomic<bool> stop = false;
-  std::thread other([&] {
+  detail::PartThread other([&](const std::atomic<bool>& stop) {
     PieceLines text(body.pieces(cut->offset, body.size()), path);
     second.parse(text, true, &stop);
   });
-  // Whatever ends this (an error included), the other thread is told to stop and is waited for.
-  struct Join {
-    std::atomic<bool>& stop;
-    std::thread& thread;
-    ~Join() {
-      stop = true;
-      if (thread.joinable()) thread.join();
-    }
-  } join{stop, other};
   PieceLines text(body.pieces(0, cut->offset), path, body.lines_before());
   first.parse(text, false, nullptr);
   first.rethrow_error(0);

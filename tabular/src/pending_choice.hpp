@@ -7,6 +7,7 @@
 #include "text_lines.hpp"
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,6 +31,8 @@ class PendingChoice {
   bool open() const { return open_; }
   const std::string& action() const { return action_; }
   std::size_t line() const { return line_; }  // the choice's first line, which close() names in errors
+  // The line close() named when it threw, for a reader that reports its errors' lines itself.
+  std::optional<std::size_t> failed_close_line() const { return failed_close_line_; }
 
   void add(const TextLines& lines, Index successor, Index num_states, double probability) {
     add(lines.source(), lines.line_number(), successor, num_states, probability);
@@ -48,12 +51,14 @@ class PendingChoice {
   void close(ModelBuilder& builder, const std::string& source) {
     if (!open_) return;
     open_ = false;
+    failed_close_line_ = line_;
     if (successors_.empty()) throw InputError(source, line_position(line_), "the choice has no successors");
     double sum = 0.0;
     for (double p : probabilities_) sum += p;
     if (std::abs(sum - 1.0) > explicit_probability_tolerance)
       throw InputError(source, line_position(line_), fmt::format("the probabilities of this choice sum to {:.17g}, not 1 (tolerance {})",
                                                   sum, explicit_probability_tolerance));
+    failed_close_line_.reset();
     // Only sums that gdcbf's own 1e-9 check would reject are rescaled, so that files gdcbf wrote read back
     // bit for bit.
     if (std::abs(sum - 1.0) > probability_sum_tolerance)
@@ -68,6 +73,7 @@ class PendingChoice {
   std::vector<Index> successors_;
   std::vector<double> probabilities_;
   bool open_ = false;
+  std::optional<std::size_t> failed_close_line_;
 };
 
 }  // namespace gdcbf::tabular::detail

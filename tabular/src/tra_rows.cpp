@@ -1,6 +1,7 @@
 #include "tra_rows.hpp"
 
 #include "gdcbf/tabular/model_builder.hpp"
+#include "file_parts.hpp"
 #include "pending_choice.hpp"
 #include "text_lines.hpp"
 #include "tra_row.hpp"
@@ -40,13 +41,13 @@ class TraPart {
 
   // The error that ended parse(), if any, rethrown with its line moved on by `lines_before` (the
   // lines before the part, when its own count started at 0).
-  bool failed() const { return error_ != nullptr; }
-  void rethrow_error(std::size_t lines_before) const;
+  bool failed() const { return error_.failed(); }
+  void rethrow_error(std::size_t lines_before) const { error_.rethrow(lines_before); }
 
   // Whether a row of state `src`, choice `k`, on `line`, may start a choice after the part's rows, as
   // a single pass checks it: true when it starts the next state; an error otherwise.
   bool check_next_choice(Index src, std::size_t k, std::size_t line) const;
-  void close_choice();
+  void close_choice() { pending_.close(builder_, *path_); }
 
  private:
   [[noreturn]] void fail(std::size_t line, std::string problem) const {
@@ -67,9 +68,8 @@ class TraPart {
   // Whether the choice's first row left its action out: the choice is then named a<k>, and later rows
   // without an action match without formatting that name again.
   bool choice_unnamed_ = false;
-  std::exception_ptr error_;
-  std::size_t error_line_ = 0, end_line_ = 0;
-  std::optional<std::size_t> closing_line_;  // set while a choice's closing fails: the line it names
+  PartError error_;
+  std::size_t end_line_ = 0;
 };
 
 bool TraPart::check_next_choice(Index src, std::size_t k, std::size_t line) const {
@@ -82,15 +82,6 @@ bool TraPart::check_next_choice(Index src, std::size_t k, std::size_t line) cons
                            state_, choice_ + 1, any_ ? state_ + 1 : first_state_, src, k));
   }
   return next_state;
-}
-
-void TraPart::close_choice() {
-  try {
-    pending_.close(builder_, *path_);
-  } catch (const InputError&) {
-    closing_line_ = pending_.line();
-    throw;
-  }
 }
 
 void TraPart::take_row(Index src, std::size_t k, Index dst, double probability, std::string_view action, std::size_t line) {
@@ -149,21 +140,11 @@ void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, 
     }
     if (last_part) close_choice();
   } catch (...) {
-    error_ = std::current_exception();
-    error_line_ = closing_line_ ? *closing_line_ : lines.line_number();
+    error_.keep(pending_.failed_close_line().value_or(lines.line_number()));
   }
   end_line_ = lines.line_number();
 }
 
-void TraPart::rethrow_error(std::size_t lines_before) const {
-  if (!error_) return;
-  if (lines_before == 0) std::rethrow_exception(error_);
-  try {
-    std::rethrow_exception(error_);
-  } catch (const InputError& e) {  // every error of a part names one of its lines
-    throw InputError(e.source(), line_position(error_line_ + lines_before), e.problem());
-  }
-}
 
 // Where the second part starts: at the first row, after the middle of the rows' text, whose state is
 // not that of the first row after the middle, so that no state is cut in two. That row must be one
@@ -230,20 +211,10 @@ Model read_tra_rows(const TextRange& rows, const std::string& path, const TraHea
     TraPart second(path, header, initial, cut->state);
     const double fraction = double(rows.size() - cut->offset) / double(rows.size());
     second.builder().reserve(n - cut->state, share(header.choices, fraction), share(header.transitions, fraction));
-    std::atomic<bool> stop = false;
-    std::thread other([&] {
+    PartThread other([&](const std::atomic<bool>& stop) {
       TextPieces text = rows.pieces(cut->offset, rows.size());
       second.parse(text, 0, true, &stop);
     });
-    // Whatever ends this (an error included), the other thread is told to stop and is waited for.
-    struct Join {
-      std::atomic<bool>& stop;
-      std::thread& thread;
-      ~Join() {
-        stop = true;
-        if (thread.joinable()) thread.join();
-      }
-    } join{stop, other};
     TextPieces text = rows.pieces(0, cut->offset);
     first.parse(text, rows.lines_before(), false, nullptr);
     first.rethrow_error(0);
