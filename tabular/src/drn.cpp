@@ -13,7 +13,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <exception>
 #include <filesystem>
 #include <functional>
 #include <map>
@@ -159,7 +158,6 @@ class DrnPart {
   }
 
   void parse(PieceLines& lines, bool last_part, const std::atomic<bool>* stop);
-  bool failed() const { return error_.failed(); }
   // The error that ended parse(), its line moved on by `lines_before` where the part counted its own.
   void rethrow_error(std::size_t lines_before) const { error_.rethrow(lines_before); }
   std::size_t end_line() const { return end_line_; }

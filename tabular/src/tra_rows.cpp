@@ -9,7 +9,6 @@
 #include <fmt/format.h>
 
 #include <atomic>
-#include <exception>
 #include <filesystem>
 #include <optional>
 #include <thread>
@@ -34,14 +33,13 @@ class TraPart {
   std::size_t end_line() const { return end_line_; }  // the last line of the part's text
 
   // Every row of `text`, whose first line is line lines_before + 1 (0 for a part whose place in the
-  // file is not known yet: its errors then name lines counted from its own start, as error_line()
-  // does). The first error ends the part, kept for rethrow_error; so does `stop`, between pieces. The
-  // last part closes its last choice, as a single pass does at the end of the file.
+  // file is not known yet: its errors then count lines from its own start until rethrow_error moves
+  // them on). The first error ends the part, kept for rethrow_error; so does `stop`, between pieces.
+  // The last part closes its last choice, as a single pass does at the end of the file.
   void parse(TextPieces& text, std::size_t lines_before, bool last_part, const std::atomic<bool>* stop);
 
   // The error that ended parse(), if any, rethrown with its line moved on by `lines_before` (the
   // lines before the part, when its own count started at 0).
-  bool failed() const { return error_.failed(); }
   void rethrow_error(std::size_t lines_before) const { error_.rethrow(lines_before); }
 
   // Whether a row of state `src`, choice `k`, on `line`, may start a choice after the part's rows, as
