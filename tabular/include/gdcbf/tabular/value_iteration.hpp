@@ -184,8 +184,10 @@ Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
       break;
     }
   }
-  result.error_bound = fixed_point_error_bound(g, result.residual, result.iterations,
-                                               sweep_rounding(m, options.aggregation, result.q, result.residual));
+  // The rounding counts only after a sweep: before one the bound is infinite whatever it is, and the
+  // two passes over h and Q that measure it were 3 ms of a 1.46e6-state solve without sweeps.
+  const double rounding = result.iterations > 0 ? sweep_rounding(m, options.aggregation, result.q, result.residual) : 0.0;
+  result.error_bound = fixed_point_error_bound(g, result.residual, result.iterations, rounding);
   return result;
 }
 
