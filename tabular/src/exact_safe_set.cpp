@@ -1,12 +1,12 @@
 #include "gdcbf/tabular/exact_safe_set.hpp"
 
 #include "huge_pages.hpp"
+#include "two_threads.hpp"
 
 #include <algorithm>
 #include <cstdint>
 #include <limits>
 #include <memory>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -37,23 +37,7 @@ Position choice_slot(Index c, Index s) {
 }
 
 // Models of 2^20 transitions and more are searched on two threads where there are two cores.
-bool on_two_threads(const Model& m) {
-  return m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
-}
-
-// first() here and second() on another thread when `two_threads`, else one after the other. Neither
-// may throw: they only fill memory made before.
-template <class First, class Second>
-void run_both(bool two_threads, First&& first, Second&& second) {
-  if (!two_threads) {
-    first();
-    second();
-    return;
-  }
-  std::thread other(second);
-  first();
-  other.join();
-}
+bool on_two_threads(const Model& m) { return detail::worth_two_threads(m.num_transitions()); }
 
 // The predecessor rows: the slots of the choices that have state s as a successor, in model order,
 // entry[row_begin .. row_end), the bounds handed to `each_state(s, row_begin, row_end)` in state order
@@ -89,7 +73,7 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
         for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
           entry[next[m.successor[t]]++] = choice_slot<Position>(c, s);
   };
-  run_both(two_threads, [&] { count(0, split, first_half); }, [&] { count(split, n, second_half); });
+  detail::run_both(two_threads, [&] { count(0, split, first_half); }, [&] { count(split, n, second_half); });
   Index begin = 0;
   for (Index s = 0; s < n; ++s) {
     const Index end = begin + first_half[s] + second_half[s];
@@ -98,7 +82,7 @@ std::vector<Position> predecessor_rows(const Model& m, EachState&& each_state) {
     first_half[s] = begin;
     begin = end;
   }
-  run_both(two_threads, [&] { scatter(0, split, first_half); }, [&] { scatter(split, n, second_half); });
+  detail::run_both(two_threads, [&] { scatter(0, split, first_half); }, [&] { scatter(split, n, second_half); });
   return entry;
 }
 
@@ -168,7 +152,7 @@ Sweeps sweep(const Model& m, std::uint32_t max_sweeps, bool switch_by_cost) {
   const auto sweep_round = [&](std::uint32_t round, auto&& falls, auto&& state_at) {
     const std::size_t middle = two_threads ? num_live / 2 : num_live;
     Outcome first, second;
-    run_both(two_threads, [&] { first = sweep_part(round, falls, state_at, 0, middle); },
+    detail::run_both(two_threads, [&] { first = sweep_part(round, falls, state_at, 0, middle); },
              [&] { second = sweep_part(round, falls, state_at, middle, num_live); });
     // The second part's states after the first's, as one pass leaves them.
     std::copy_n(still_live.get() + middle, second.kept, still_live.get() + first.kept);

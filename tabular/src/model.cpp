@@ -1,13 +1,12 @@
 #include "gdcbf/tabular/model.hpp"
 
 #include "gdcbf/tabular/input_error.hpp"
+#include "two_threads.hpp"
 
 #include <fmt/format.h>
 
 #include <algorithm>
 #include <cmath>
-#include <exception>
-#include <thread>
 
 namespace gdcbf::tabular {
 
@@ -71,26 +70,9 @@ void validate(const Model& m, const std::string& source) {
       }
     }
   };
-  const bool two_threads = m.num_transitions() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2;
-  if (!two_threads) return check_states(0, n);
-  const std::size_t middle = m.state_of_choice(static_cast<Index>(nc / 2));
-  std::exception_ptr second_error;
-  std::thread second([&] {
-    try {
-      check_states(middle, n);
-    } catch (...) {
-      second_error = std::current_exception();
-    }
-  });
-  std::exception_ptr first_error;
-  try {
-    check_states(0, middle);
-  } catch (...) {
-    first_error = std::current_exception();
-  }
-  second.join();
-  if (first_error) std::rethrow_exception(first_error);
-  if (second_error) std::rethrow_exception(second_error);
+  const bool two_threads = detail::worth_two_threads(m.num_transitions());
+  const std::size_t middle = two_threads ? m.state_of_choice(static_cast<Index>(nc / 2)) : n;
+  detail::run_both(two_threads, [&] { check_states(0, middle); }, [&] { check_states(middle, n); });
 }
 
 std::string unnamed_action(std::size_t k) { return fmt::format("a{}", k); }

@@ -4,15 +4,14 @@
 #include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 #include "text_lines.hpp"
+#include "two_threads.hpp"
 
 #include <fmt/format.h>
 
 #include <charconv>
-#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
-#include <thread>
 
 namespace gdcbf::tabular {
 
@@ -100,41 +99,22 @@ void ModelBuilder::append(ModelBuilder&& rest) {
     m.successor.insert(m.successor.end(), tail.successor.begin(), tail.successor.end());
     m.probability.insert(m.probability.end(), tail.probability.begin(), tail.probability.end());
   };
-  std::exception_ptr failed;  // out of memory on the other thread, rethrown here
-  std::thread other;
-  if (tail.successor.size() >= (std::size_t(1) << 20) && std::thread::hardware_concurrency() >= 2)
-    other = std::thread([&] {
-      try {
-        copy_transitions();
-      } catch (...) {
-        failed = std::current_exception();
-      }
-    });
-  struct Join {
-    std::thread& thread;
-    ~Join() {
-      if (thread.joinable()) thread.join();
+  const auto copy_the_rest = [&] {
+    m.state_names.append(tail.state_names);
+    m.initial.insert(m.initial.end(), tail.initial.begin(), tail.initial.end());
+    for (auto it = tail.choice_begin.begin() + 1; it != tail.choice_begin.end(); ++it) m.choice_begin.push_back(*it + choices);
+    std::vector<Index> action_of(tail.action_names.size());
+    for (std::size_t a = 0; a < action_of.size(); ++a) {
+      auto [it, inserted] = action_index_.try_emplace(tail.action_names[a], static_cast<Index>(m.action_names.size()));
+      if (inserted) m.action_names.push_back(tail.action_names[a]);
+      action_of[a] = it->second;
     }
-  } join{other};
-  m.state_names.append(tail.state_names);
-  m.initial.insert(m.initial.end(), tail.initial.begin(), tail.initial.end());
-  for (auto it = tail.choice_begin.begin() + 1; it != tail.choice_begin.end(); ++it) m.choice_begin.push_back(*it + choices);
-  std::vector<Index> action_of(tail.action_names.size());
-  for (std::size_t a = 0; a < action_of.size(); ++a) {
-    auto [it, inserted] = action_index_.try_emplace(tail.action_names[a], static_cast<Index>(m.action_names.size()));
-    if (inserted) m.action_names.push_back(tail.action_names[a]);
-    action_of[a] = it->second;
-  }
-  for (const Index a : tail.choice_action) m.choice_action.push_back(action_of[a]);
-  m.h.insert(m.h.end(), tail.h.begin(), tail.h.end());
-  m.reward.insert(m.reward.end(), tail.reward.begin(), tail.reward.end());
-  m.cost.insert(m.cost.end(), tail.cost.begin(), tail.cost.end());
-  if (other.joinable()) {
-    other.join();
-    if (failed) std::rethrow_exception(failed);
-  } else {
-    copy_transitions();
-  }
+    for (const Index a : tail.choice_action) m.choice_action.push_back(action_of[a]);
+    m.h.insert(m.h.end(), tail.h.begin(), tail.h.end());
+    m.reward.insert(m.reward.end(), tail.reward.begin(), tail.reward.end());
+    m.cost.insert(m.cost.end(), tail.cost.begin(), tail.cost.end());
+  };
+  detail::run_both(detail::worth_two_threads(tail.successor.size()), copy_the_rest, copy_transitions);
   rest = ModelBuilder(std::move(tail.name), tail.gamma, tail.cost_scale);
 }
 
