@@ -18,7 +18,6 @@
 #include <map>
 #include <optional>
 #include <ostream>
-#include <thread>
 
 namespace gdcbf::tabular {
 namespace {
@@ -168,10 +167,12 @@ class DrnPart {
     const auto fail = [&](std::string problem) { throw InputError(*path_, line_position(line), std::move(problem)); };
     const Index expected = any_state_ ? state_ + 1 : first_state_;
     if (id != expected) fail(fmt::format("state ids must count up from 0 without gaps; expected {}, got {}", expected, id));
+    if (id >= n_) fail(fmt::format("more states than @nr_states says ({})", n_));
     if (any_state_ && choices_of_state_ == 0) fail(fmt::format("state {} has no action", state_));
   }
 
-  // Appends the part after this one (its states follow this part's).
+  // Appends the part after this one (its states follow this part's), for finish(); parse() is not
+  // called again.
   void append(DrnPart&& rest);
   LabelledModel finish();
 
@@ -237,10 +238,7 @@ void DrnPart::parse(PieceLines& lines, bool last_part, const std::atomic<bool>* 
         close_choice();
         std::string_view rest = line.substr(6);
         const auto id = parse_integer<Index>(lines, next_field(rest), "the state id");
-        const Index expected = any_state_ ? state_ + 1 : first_state_;
-        if (id != expected) lines.fail(fmt::format("state ids must count up from 0 without gaps; expected {}, got {}", expected, id));
-        if (id >= n) lines.fail(fmt::format("more states than @nr_states says ({})", n));
-        if (any_state_ && choices_of_state_ == 0) lines.fail(fmt::format("state {} has no action", state_));
+        check_next_state(id, lines.line_number());
         bool initial = false;
         state_reward_.push_back(read_state_rest(header, lines, rest, [&](std::string_view label) {
           initial = initial || label == "init";
@@ -301,9 +299,6 @@ void DrnPart::append(DrnPart&& rest) {
   // rest's are worth keeping only if this part's states all had theirs.
   every_valuation_ = every_valuation_ && rest.every_valuation_;
   if (valuations_.size() == states_before) valuations_.append(rest.valuations_);
-  state_ = rest.state_;
-  any_state_ = any_state_ || rest.any_state_;
-  choices_of_state_ = rest.choices_of_state_;
 }
 
 LabelledModel DrnPart::finish() {
@@ -337,25 +332,18 @@ struct DrnCut {
 };
 
 std::optional<DrnCut> find_cut(const TextRange& body, const std::string& path, const Header& header) {
-  if (!body.may_cut() || std::thread::hardware_concurrency() < 2) return std::nullopt;
-  const std::uint64_t start = body.line_start_after(body.size() / 2);
-  if (start >= body.size()) return std::nullopt;
-  PieceLines lines(body.pieces(start, body.size()), path);
-  std::uint64_t line_start = 0;  // from `start`
-  try {
-    for (std::string_view line; lines.next(line);) {
-      const std::uint64_t this_line = line_start;
-      line_start = lines.range_offset_of_next_line();
-      if (!line.starts_with("state ")) continue;
-      std::string_view rest = line.substr(6);
-      const auto id = parse_integer<Index>(lines, next_field(rest), "the state id");
-      if (id >= header.states) return std::nullopt;
-      read_state_rest(header, lines, rest, [](std::string_view) {});
-      return DrnCut{start + this_line, id};
-    }
-  } catch (const InputError&) {
-  }
-  return std::nullopt;
+  DrnCut cut;
+  const auto offset = detail::cut_after_middle(body, path, [&](std::string_view line, const TextLines& lines) {
+    if (!line.starts_with("state ")) return detail::CutLine::skip;
+    std::string_view rest = line.substr(6);
+    cut.state = parse_integer<Index>(lines, next_field(rest), "the state id");
+    if (cut.state >= header.states) return detail::CutLine::refuse;
+    read_state_rest(header, lines, rest, [](std::string_view) {});
+    return detail::CutLine::here;
+  });
+  if (!offset) return std::nullopt;
+  cut.offset = *offset;
+  return cut;
 }
 
 // The header from `lines`, then the body: `body` (the text after the @model line) in two parts where
@@ -374,7 +362,7 @@ LabelledModel read_drn_text(PieceLines& lines, const std::function<TextRange(std
   }
   const double fraction = double(body.size() - cut->offset) / double(body.size());
   DrnPart first(header, path, 0, choices_hint);
-  DrnPart second(header, path, cut->state, std::size_t(double(choices_hint) * fraction * 1.05) + 64);
+  DrnPart second(header, path, cut->state, detail::share_of(choices_hint, fraction));
   detail::PartThread other([&](const std::atomic<bool>& stop) {
     PieceLines text(body.pieces(cut->offset, body.size()), path);
     second.parse(text, true, &stop);

@@ -1,10 +1,12 @@
-// The fast path for a plain .tra row, `src [choice] dst probability [action]` and the line's end,
-// parsed straight from the text. It either gives what the checked line reader gives for the row
-// (trim, fields split at blanks, std::from_chars) or declines, and the reader then parses the line
-// with the checked helpers, which name any problem. Private to the PRISM reader (tra_rows.cpp).
+// A .tra row, `src [choice] dst probability [action]`: the fast path, parsed straight from the text,
+// which either gives what the checked line reader gives for the row (trim, fields split at blanks,
+// std::from_chars) or declines; and the checked path the reader then takes, which names any problem.
+// Private to the PRISM reader (tra_rows.cpp).
 #pragma once
 
 #include "text_lines.hpp"
+
+#include <fmt/format.h>
 
 #include <cstdint>
 #include <string_view>
@@ -35,6 +37,19 @@ struct PlainRow {
   row.action = std::string_view(at, static_cast<std::size_t>(action_end - at));
   row.line_end = action_end;
   return true;
+}
+
+// The same row by the checked helpers, from the line the line reader gave (trimmed, not empty, not a
+// comment): they name the problem of a row that is not one.
+inline PlainRow take_checked_row(const TextLines& lines, std::string_view line, bool nondeterministic) {
+  PlainRow row;
+  row.src = parse_integer<Index>(lines, next_field(line), "the source state");
+  if (nondeterministic) row.choice = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
+  row.dst = parse_integer<Index>(lines, next_field(line), "the successor state");
+  row.probability = parse_real(lines, next_field(line), "the probability");
+  row.action = next_field(line);
+  if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
+  return row;
 }
 
 }  // namespace gdcbf::tabular::detail

@@ -11,7 +11,6 @@
 #include <atomic>
 #include <filesystem>
 #include <optional>
-#include <thread>
 #include <utility>
 #include <vector>
 
@@ -126,14 +125,8 @@ void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, 
         }
         std::string_view line;
         if (!lines.next_content(line, "#")) break;
-        std::size_t k = 0;
-        const auto src = parse_integer<Index>(lines, next_field(line), "the source state");
-        if (nondeterministic) k = parse_integer<std::size_t>(lines, next_field(line), "the choice index");
-        const auto dst = parse_integer<Index>(lines, next_field(line), "the successor state");
-        const double probability = parse_real(lines, next_field(line), "the probability");
-        const std::string_view action = next_field(line);
-        if (!line.empty()) lines.fail(fmt::format("unexpected text after the action: '{}'", line));
-        take_row(src, k, dst, probability, action, lines.line_number());
+        const PlainRow checked = take_checked_row(lines, line, nondeterministic);
+        take_row(checked.src, checked.choice, checked.dst, checked.probability, checked.action, lines.line_number());
       }
     }
     if (last_part) close_choice();
@@ -142,7 +135,6 @@ void TraPart::parse(TextPieces& text, std::size_t lines_before, bool last_part, 
   }
   end_line_ = lines.line_number();
 }
-
 
 // Where the second part starts: at the first row, after the middle of the rows' text, whose state is
 // not that of the first row after the middle, so that no state is cut in two. That row must be one
@@ -155,39 +147,22 @@ struct Cut {
 };
 
 std::optional<Cut> find_cut(const TextRange& rows, const std::string& path, const TraHeader& header) {
-  if (!rows.may_cut() || std::thread::hardware_concurrency() < 2) return std::nullopt;
-  const std::uint64_t start = rows.line_start_after(rows.size() / 2);
-  if (start >= rows.size()) return std::nullopt;
-  PieceLines lines(rows.pieces(start, rows.size()), path);
   std::optional<Index> first_state;
-  std::uint64_t line_start = 0;  // from `start`
-  try {
-    for (std::string_view line; lines.next(line);) {
-      const std::uint64_t this_line = line_start;
-      line_start = lines.range_offset_of_next_line();
-      if (line.empty() || line.starts_with('#')) continue;
-      const TextLines& checked = lines;
-      const auto src = parse_integer<Index>(checked, next_field(line), "the source state");
-      const std::size_t k = header.nondeterministic ? parse_integer<std::size_t>(checked, next_field(line), "the choice index") : 0;
-      const auto dst = parse_integer<Index>(checked, next_field(line), "the successor state");
-      const double probability = parse_real(checked, next_field(line), "the probability");
-      next_field(line);  // the action
-      if (!line.empty()) return std::nullopt;
-      if (!first_state) {
-        first_state = src;
-        continue;
-      }
-      if (src == *first_state) continue;
-      if (src >= header.states || dst >= header.states || !acceptable_probability(probability)) return std::nullopt;
-      return Cut{start + this_line, src, k};
-    }
-  } catch (const InputError&) {
-  }
-  return std::nullopt;
+  Cut cut;
+  const auto offset = cut_after_middle(rows, path, [&](std::string_view line, const TextLines& lines) {
+    if (line.empty() || line.starts_with('#')) return CutLine::skip;
+    const PlainRow row = take_checked_row(lines, line, header.nondeterministic);
+    if (!first_state) first_state = row.src;
+    if (row.src == *first_state) return CutLine::skip;
+    if (row.src >= header.states || row.dst >= header.states || !acceptable_probability(row.probability)) return CutLine::refuse;
+    cut.state = row.src;
+    cut.choice = row.choice;
+    return CutLine::here;
+  });
+  if (!offset) return std::nullopt;
+  cut.offset = *offset;
+  return cut;
 }
-
-// Room for a part's share of the header's counts, by its share of the text, with some to spare.
-std::size_t share(std::size_t count, double fraction) { return std::size_t(double(count) * fraction * 1.05) + 64; }
 
 }  // namespace
 
@@ -208,7 +183,7 @@ Model read_tra_rows(const TextRange& rows, const std::string& path, const TraHea
   } else {
     TraPart second(path, header, initial, cut->state);
     const double fraction = double(rows.size() - cut->offset) / double(rows.size());
-    second.builder().reserve(n - cut->state, share(header.choices, fraction), share(header.transitions, fraction));
+    second.builder().reserve(n - cut->state, share_of(header.choices, fraction), share_of(header.transitions, fraction));
     PartThread other([&](const std::atomic<bool>& stop) {
       TextPieces text = rows.pieces(cut->offset, rows.size());
       second.parse(text, 0, true, &stop);

@@ -535,15 +535,10 @@ TEST_CASE("plain .tra rows parsed straight from the text read as the checked rea
     if (!lines.next(line) || line.empty() || line.starts_with('#')) return std::nullopt;
     detail::PlainRow row;
     try {
-      row.src = parse_integer<Index>(lines, next_field(line), "src");
-      if (nondeterministic) row.choice = parse_integer<std::size_t>(lines, next_field(line), "k");
-      row.dst = parse_integer<Index>(lines, next_field(line), "dst");
-      row.probability = parse_real(lines, next_field(line), "p");
+      row = detail::take_checked_row(lines, line, nondeterministic);
     } catch (const InputError&) {
       return std::nullopt;
     }
-    row.action = next_field(line);
-    if (!line.empty()) return std::nullopt;
     row.line_end = text.data() + std::min(text.find('\n'), text.size());
     return row;
   };
