@@ -205,20 +205,17 @@ class RepeatedProbability {
     const std::string_view text(at, static_cast<std::size_t>(field_end - at));
     if (text.empty() || !same_text(text, {last_text_, last_size_})) {
       if (!take_field(at, end, value, true)) return false;
-      remember(text, value);
+      // A longer text is converted every time (none is remembered).
+      last_size_ = text.size() <= sizeof last_text_ ? text.size() : 0;
+      std::copy_n(text.data(), last_size_, last_text_);
+      last_value_ = value;
       return true;
     }
     value = last_value_;
     return end_field(at, field_end, end, true);
   }
- private:
-  void remember(std::string_view text, double value) {
-    // A longer text is converted every time (none is remembered).
-    last_size_ = text.size() <= sizeof last_text_ ? text.size() : 0;
-    std::copy_n(text.data(), last_size_, last_text_);
-    last_value_ = value;
-  }
 
+ private:
   char last_text_[32] = {};
   std::size_t last_size_ = 0;
   double last_value_ = 0.0;
