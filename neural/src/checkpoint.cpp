@@ -5,6 +5,7 @@
 #include "gdcbf/core/memory_limit.hpp"
 #include "h5_attributes.hpp"
 #include "h5_image.hpp"
+#include "h5_numbers.hpp"
 
 #include <H5Cpp.h>
 #include <boost/crc.hpp>
@@ -80,6 +81,7 @@ Checkpoint read_from(const H5::H5File& file, const std::string& path) {
     const H5::DataSpace space = ds.getSpace();
     if (space.getSimpleExtentNdims() != 1) throw InputError(path, name, "expected a vector");
     if (ds.getTypeClass() != H5T_FLOAT) throw InputError(path, name, "expected floating-point numbers");
+    check_number_width(ds, path, name);
     hsize_t n = 0;
     space.getSimpleExtentDims(&n);
     check_memory(double(n), sizeof(double), path, name, fmt::format("{} values", n));

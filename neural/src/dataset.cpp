@@ -5,6 +5,7 @@
 #include "gdcbf/core/memory_limit.hpp"
 #include "h5_attributes.hpp"
 #include "h5_image.hpp"
+#include "h5_numbers.hpp"
 
 #include <H5Cpp.h>
 #include <fmt/format.h>
@@ -80,6 +81,7 @@ FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, ArrayBu
     throw InputError(path, name, fmt::format("expected rank 2 [N, dim], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
+  check_number_width(ds, path, name);
   budget.claim(ds, name, double(s.rows) * double(s.cols), sizeof(float), fmt::format("{} x {} values", s.rows, s.cols));
   FloatMatrix m(Eigen::Index(s.cols), Eigen::Index(s.rows));
   if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_FLOAT);
@@ -93,6 +95,7 @@ FloatVector read_vector(const H5::H5File& file, const std::string& path, ArrayBu
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
   if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
     throw InputError(path, name, "expected numbers (float or integer)");
+  check_number_width(ds, path, name);
   budget.claim(ds, name, double(s.rows), sizeof(float), fmt::format("{} values", s.rows));
   FloatVector v(Eigen::Index(s.rows));
   if (v.size() > 0) ds.read(v.data(), H5::PredType::NATIVE_FLOAT);
@@ -117,6 +120,7 @@ std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& 
     if (!raw.empty()) ds.read(raw.data(), type);
     std::copy(raw.begin(), raw.end(), values.begin());
   } else if (ds.getTypeClass() == H5T_FLOAT || ds.getTypeClass() == H5T_INTEGER) {
+    check_number_width(ds, path, name);
     if (!values.empty()) ds.read(values.data(), H5::PredType::NATIVE_DOUBLE);
   } else {
     throw InputError(path, name, "expected 0/1 flags");

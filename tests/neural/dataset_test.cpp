@@ -284,6 +284,16 @@ TEST_CASE("malformed datasets give one error naming the file, the dataset and th
   }, "rewards: 4 values (with the arrays read before it) would need 3.8 MiB, more than the memory limit of "
      "1.0 MiB (set GDCBF_MAX_MEMORY to change it)");
   unsetenv("GDCBF_MAX_MEMORY");
+  // A float type wider than any number type: HDF5 would convert through buffers of that width, which
+  // no memory limit of the reader counts (found by fuzzing: 1.6 GB floats in a 3 KB file).
+  for (const char* name : {"costs", "observations", "terminals"})
+    expect([&](H5::H5File& f) {
+      put_valid(f, {name});
+      H5::FloatType wide(H5::PredType::IEEE_F32LE);
+      wide.setSize(17);
+      const hsize_t dims[2] = {4, 2};
+      f.createDataSet(name, wide, H5::DataSpace(std::string(name) == "observations" ? 2 : 1, dims));
+    }, std::string(name) + ": each value takes 17 bytes, more than the 16 of any number type: the file is damaged");
   std::filesystem::remove(path);
   { std::ofstream(path) << "not hdf5"; }
   CHECK(error_of(path).rfind(path + ": not a readable HDF5 file", 0) == 0);
@@ -323,5 +333,15 @@ TEST_CASE("a checkpoint whose bytes changed is refused by its checksum; one with
     put(file, "weights", {2}, {1, 2});
   }
   CHECK(read_checkpoint(path).arrays.at("weights").size() == 2);
+  // Floats wider than any number type are refused before HDF5 converts them.
+  {
+    H5::H5File file(path, H5F_ACC_TRUNC);
+    H5::FloatType wide(H5::PredType::IEEE_F64LE);
+    wide.setSize(24);
+    const hsize_t n = 2;
+    file.createDataSet("weights", wide, H5::DataSpace(1, &n));
+  }
+  CHECK(error_of_checkpoint(path) ==
+        path + ": weights: each value takes 24 bytes, more than the 16 of any number type: the file is damaged");
   std::filesystem::remove(path);
 }
