@@ -70,11 +70,18 @@ inline const std::filesystem::path& scratch_directory() {
   return scratch.path;
 }
 
-// What a read gave, as text: every array of the model and its labels, or the error.
+// What a read gave, as text: every array of the model and its labels, or the error. A model the reader
+// accepted must also pass validate(), which the PRISM and DRN readers leave out where their own checks
+// of every row cover it (ModelBuilder::finish_checked): a model it refuses escapes as a logic_error.
 inline std::string model_outcome(const std::function<tabular::LabelledModel()>& read) {
   try {
     const tabular::LabelledModel r = read();
     const tabular::Model& m = r.model;
+    try {
+      tabular::validate(m, "the model read");
+    } catch (const InputError& e) {
+      throw std::logic_error(std::string("the reader accepted a model that validate refuses: ") + e.what());
+    }
     std::string out;
     const auto add = [&](const auto& values) {
       for (const auto& v : values) out += fmt::format("{} ", v);

@@ -307,7 +307,7 @@ LabelledModel DrnPart::finish() {
   if (builder_.num_states() != n)
     throw InputError(path, "", fmt::format("@nr_states says {} states, the model lists {}", n, builder_.num_states()));
   LabelledModel result;
-  result.model = builder_.finish(path);
+  result.model = builder_.finish_checked(path);  // validated below, once the rewards are in
   Model& m = result.model;
   if (header_->choices && *header_->choices != m.num_choices())
     throw InputError(path, "", fmt::format("@nr_choices says {} choices, the model lists {}", *header_->choices, m.num_choices()));

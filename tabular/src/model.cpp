@@ -30,9 +30,8 @@ std::size_t Model::memory_bytes() const {
   return bytes;
 }
 
-void validate(const Model& m, const std::string& source) {
+void validate_shape(const Model& m, const std::string& source) {
   const std::size_t n = m.num_states();
-  const auto where_state = [&](std::size_t s) { return fmt::format("state {} ({})", s, m.state_names[s]); };
   if (n == 0) throw InputError(source, "", "the model has no states");
   if (m.state_names.size() != n || m.choice_begin.size() != n + 1)
     throw InputError(source, "", "inconsistent state arrays");
@@ -46,6 +45,12 @@ void validate(const Model& m, const std::string& source) {
     throw InputError(source, "", "inconsistent choice arrays");
   if (m.transition_begin.back() != m.num_transitions() || m.probability.size() != m.num_transitions())
     throw InputError(source, "", "inconsistent transition arrays");
+}
+
+void validate(const Model& m, const std::string& source) {
+  validate_shape(m, source);
+  const std::size_t n = m.num_states(), nc = m.num_choices();
+  const auto where_state = [&](std::size_t s) { return fmt::format("state {} ({})", s, m.state_names[s]); };
   // The states in order; a large model's second half on a second thread, its error (if any) reported
   // only where the first half has none, so the error is the first in state order either way.
   const auto check_states = [&](std::size_t from, std::size_t to) {

@@ -127,12 +127,18 @@ void ModelBuilder::add_successors(std::span<const Index> states, std::span<const
 }
 
 Model ModelBuilder::finish(const std::string& source) {
+  Model done = finish_checked(source);
+  validate(done, source);
+  return done;
+}
+
+Model ModelBuilder::finish_checked(const std::string& source) {
   Model done = std::move(model_);
   model_ = Model{};
   action_index_.clear();
   model_.choice_begin.push_back(0);
   model_.transition_begin.push_back(0);
-  validate(done, source);
+  validate_shape(done, source);
   return done;
 }
 

@@ -58,11 +58,18 @@ class PendingChoice {
     if (std::abs(sum - 1.0) > explicit_probability_tolerance)
       throw InputError(source, line_position(line_), fmt::format("the probabilities of this choice sum to {:.17g}, not 1 (tolerance {})",
                                                   sum, explicit_probability_tolerance));
-    failed_close_line_.reset();
     // Only sums that gdcbf's own 1e-9 check would reject are rescaled, so that files gdcbf wrote read back
-    // bit for bit.
-    if (std::abs(sum - 1.0) > probability_sum_tolerance)
-      for (double& p : probabilities_) p *= 1.0 / sum;
+    // bit for bit. The rescaled sum is checked here, for ModelBuilder::finish_checked: it misses 1 by a
+    // rounding per successor, which only a choice of some ten million successors could take past 1e-9.
+    if (std::abs(sum - 1.0) > probability_sum_tolerance) {
+      double rescaled = 0.0;
+      for (double& p : probabilities_) rescaled += p *= 1.0 / sum;
+      if (std::abs(rescaled - 1.0) > probability_sum_tolerance)
+        throw InputError(source, line_position(line_),
+                         fmt::format("the probabilities of this choice sum to {:.17g}, and to {:.17g} once rescaled: "
+                                     "not 1 (tolerance {})", sum, rescaled, probability_sum_tolerance));
+    }
+    failed_close_line_.reset();
     builder.add_choice(action_, 0.0, 0.0);
     builder.add_successors(successors_, probabilities_);
   }

@@ -195,7 +195,8 @@ LabelledModel parse_after_header(const PrismTexts& files, const TraHeader& heade
   if (sta_pieces) names = read_state_names(sta_pieces->lines, sta_pieces->bytes, n, result.state_variables);
   if (files.lab) result.labels = read_labels(*files.lab, path_of(".lab"), n);
   result.model = detail::read_tra_rows(rows, files.tra_path, header, std::move(names), result.labels);
-  // The builder has validated the model; only rewards added from files need checking again.
+  // The rows were checked as they were read (ModelBuilder::finish_checked); rewards added from files
+  // are checked with the whole model.
   if (files.srew) add_state_rewards(*files.srew, path_of(".srew"), result.model);
   if (files.trew) add_transition_rewards(*files.trew, path_of(".trew"), result.model);
   if (files.srew || files.trew) validate(result.model, files.tra_path);

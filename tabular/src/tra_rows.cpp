@@ -206,7 +206,7 @@ Model read_tra_rows(const TextRange& rows, const std::string& path, const TraHea
     throw InputError(path, "", fmt::format("the header says {} states but rows stop at state {} (every state needs a choice)",
                                            n, builder.num_states()));
   if (!names.empty()) builder.set_state_names(std::move(names));
-  Model model = builder.finish(path);
+  Model model = builder.finish_checked(path);
   if (model.num_choices() != header.choices || model.num_transitions() != header.transitions)
     throw InputError(path, "line 1", fmt::format("the header says {} choices and {} transitions, the rows have {} and {}",
                                                  header.choices, header.transitions, model.num_choices(), model.num_transitions()));

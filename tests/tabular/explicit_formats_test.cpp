@@ -65,6 +65,17 @@ const std::string sta = "(s,k)\n0:(0,false)\n1:(1,false)\n2:(2,true)\n3:(3,false
 const std::string srew = "# Reward structure \"r\"\n# State rewards\n4 2\n1 0.25\n3 1\n";
 const std::string trew = "# Reward structure \"r\"\n# Transition rewards\n4 5 3\n0 0 1 2\n0 0 2 2\n1 0 3 4\n";
 
+// What validate() says of a model a reader accepted: nothing, since the PRISM and DRN readers' checks
+// of every row cover it (they close their models with ModelBuilder::finish_checked).
+std::string refused_by_validate(const Model& m) {
+  try {
+    validate(m, "the model read");
+    return {};
+  } catch (const InputError& e) {
+    return std::string("validate refuses the model read: ") + e.what();
+  }
+}
+
 }  // namespace
 
 TEST_CASE("PRISM explicit files load with names, labels, both kinds of reward and --unsafe-label") {
@@ -215,6 +226,9 @@ TEST_CASE("malformed PRISM files get one error naming the file and the line") {
   CHECK(tra_error("1 1 1\n0 0 0 abc\n") == ": line 2: expected the probability (a number), got 'abc'");
   CHECK(tra_error("1 1 1\n0 0 0 nan\n") == ": line 2: the probability must be finite, got 'nan'");
   CHECK(tra_error("1 1 1\n0 0 0 1.5\n") == ": line 2: probability 1.5 is not in (0, 1]");
+  // A zero among probabilities that sum to 1: only the row's own check sees it (the model is closed
+  // without validate's pass over the transitions).
+  CHECK(tra_error("2 2 3\n0 0 0 1\n0 0 1 0\n1 0 1 1\n") == ": line 3: probability 0 is not in (0, 1]");
   CHECK(tra_error("1 1 2\n0 0 0 0.5\n0 0 0 0.4\n") ==
         ": line 2: the probabilities of this choice sum to 0.90000000000000002, not 1 (tolerance 1e-06)");
   CHECK(tra_error("1 1 1\n3 0 0 1\n") == ": line 2: state 3 is not in the model (the header says 1 states)");
@@ -298,6 +312,7 @@ TEST_CASE("malformed DRN files get one error naming the file and the line") {
   CHECK(drn_error(head + "state 0\n\taction a\n\t1 = 1\n") == "x.drn: line 13: expected `target : probability`, got '1 = 1'");
   CHECK(drn_error(head + "state 0\n\taction a\n\t9 : 1\n") == "x.drn: line 13: successor 9 is not a state (there are 2)");
   CHECK(drn_error(head + "state 0\n\taction a\n\t1 : $7\n") == "x.drn: line 13: unknown placeholder '$7'");
+  CHECK(drn_error(head + "state 0\n\taction a\n\t1 : 1\n\t0 : 0\n") == "x.drn: line 14: probability 0 is not in (0, 1]");
   CHECK(drn_error(head + "state 0\n\taction a\n\t1 : 0.7\n") ==
         "x.drn: line 12: the probabilities of this choice sum to 0.69999999999999996, not 1 (tolerance 1e-06)");
   CHECK(drn_error(head + "state 0\nstate 1\n") == "x.drn: line 12: state 0 has no action");
@@ -720,6 +735,7 @@ TEST_CASE("a .tra read in pieces of any size and in two parts reads as the whole
   const auto outcome = [](const auto& read) {
     try {
       const Model m = read().model;
+      if (std::string refused = refused_by_validate(m); !refused.empty()) return refused;
       std::vector<std::string> actions, names;
       for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
       for (Index s = 0; s < m.num_states(); ++s) names.push_back(m.state_names[s]);
@@ -769,6 +785,7 @@ TEST_CASE("a .tra read in pieces of any size and in two parts reads as the whole
     const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(200);
     const std::string pieces = outcome([&] { return detail::read_prism_explicit(path, piece, 0); });
     cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
+    cases.expect(!whole.starts_with("validate refuses"), i, "{}\nfrom\n{}", whole, text);
   }
 }
 
@@ -825,6 +842,7 @@ TEST_CASE("a DRN file read in pieces of any size and in two parts reads as the w
     try {
       const LabelledModel loaded = read();
       const Model& m = loaded.model;
+      if (std::string refused = refused_by_validate(m); !refused.empty()) return refused;
       std::vector<std::string> actions, names;
       for (Index c = 0; c < m.num_choices(); ++c) actions.push_back(m.action_name(c));
       for (Index s = 0; s < m.num_states(); ++s) names.push_back(m.state_names[s]);
@@ -872,5 +890,6 @@ TEST_CASE("a DRN file read in pieces of any size and in two parts reads as the w
     const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(300);
     const std::string pieces = outcome([&] { return detail::read_drn(path, piece, 0); });
     cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
+    cases.expect(!whole.starts_with("validate refuses"), i, "{}\nfrom\n{}", whole, text);
   }
 }

@@ -65,6 +65,10 @@ inline constexpr double probability_sum_tolerance = 1e-9;
 // Checks every structural invariant; throws InputError naming `source` and the state/choice at fault.
 void validate(const Model& model, const std::string& source);
 
+// The checks of validate() that take no pass over the states, choices and transitions: the arrays'
+// sizes agree with each other, gamma and cost_scale are in range, there is a state.
+void validate_shape(const Model& model, const std::string& source);
+
 // The action name of a state's k-th choice where a file names none: "a0", "a1", ... (every reader, so
 // that a model converted between formats keeps its names).
 std::string unnamed_action(std::size_t k);

@@ -45,6 +45,14 @@ class ModelBuilder {
   // Closes the model; `validate` runs on it with `source` named in errors.
   Model finish(const std::string& source = "model");
 
+  // Closes the model for a reader that checks every row as it reads it, as the PRISM and DRN readers
+  // do (pending_choice.hpp): every state has a choice, every choice successors that are states, every
+  // probability lies in (0, 1] and every choice's sum within validate's tolerance of 1, and h, reward
+  // and cost are finite. Only validate_shape runs: validate's pass over the model found nothing those
+  // checks had not (the fuzz targets run it on every model the readers accept), and it took 5 of the
+  // csma-like model's 160 ms. A reader that adds numbers of its own afterwards (rewards) validates.
+  Model finish_checked(const std::string& source);
+
  private:
   Model model_;
   std::unordered_map<std::string, Index> action_index_;
