@@ -72,6 +72,13 @@ class ArrayBudget {
   double used_ = 0;
 };
 
+// Floats or integers, no wider than any number type.
+void check_numbers(const H5::DataSet& ds, const std::string& path, const char* name) {
+  if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
+    throw InputError(path, name, "expected numbers (float or integer)");
+  check_number_width(ds, path, name);
+}
+
 // A [N, width] float matrix, stored transposed (one transition per column); rank 1 counts as width 1.
 FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, ArrayBudget& budget, const char* name,
                         bool allow_rank1) {
@@ -79,9 +86,7 @@ FloatMatrix read_matrix(const H5::H5File& file, const std::string& path, ArrayBu
   const Shape s = shape_of(ds);
   if (!(s.rank == 2 || (allow_rank1 && s.rank == 1)))
     throw InputError(path, name, fmt::format("expected rank 2 [N, dim], got rank {}", s.rank));
-  if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
-    throw InputError(path, name, "expected numbers (float or integer)");
-  check_number_width(ds, path, name);
+  check_numbers(ds, path, name);
   budget.claim(ds, name, double(s.rows) * double(s.cols), sizeof(float), fmt::format("{} x {} values", s.rows, s.cols));
   FloatMatrix m(Eigen::Index(s.cols), Eigen::Index(s.rows));
   if (m.size() > 0) ds.read(m.data(), H5::PredType::NATIVE_FLOAT);
@@ -93,9 +98,7 @@ FloatVector read_vector(const H5::H5File& file, const std::string& path, ArrayBu
   const Shape s = shape_of(ds);
   if (!(s.rank == 1 || (s.rank == 2 && s.cols == 1)))
     throw InputError(path, name, fmt::format("expected rank 1 [N], got rank {}", s.rank));
-  if (ds.getTypeClass() != H5T_FLOAT && ds.getTypeClass() != H5T_INTEGER)
-    throw InputError(path, name, "expected numbers (float or integer)");
-  check_number_width(ds, path, name);
+  check_numbers(ds, path, name);
   budget.claim(ds, name, double(s.rows), sizeof(float), fmt::format("{} values", s.rows));
   FloatVector v(Eigen::Index(s.rows));
   if (v.size() > 0) ds.read(v.data(), H5::PredType::NATIVE_FLOAT);

@@ -126,18 +126,23 @@ void ModelBuilder::add_successors(std::span<const Index> states, std::span<const
   model_.transition_begin.back() += static_cast<Index>(states.size());
 }
 
-Model ModelBuilder::finish(const std::string& source) {
-  Model done = finish_checked(source);
-  validate(done, source);
-  return done;
-}
-
-Model ModelBuilder::finish_checked(const std::string& source) {
+Model ModelBuilder::take_model() {
   Model done = std::move(model_);
   model_ = Model{};
   action_index_.clear();
   model_.choice_begin.push_back(0);
   model_.transition_begin.push_back(0);
+  return done;
+}
+
+Model ModelBuilder::finish(const std::string& source) {
+  Model done = take_model();
+  validate(done, source);
+  return done;
+}
+
+Model ModelBuilder::finish_checked(const std::string& source) {
+  Model done = take_model();
   validate_shape(done, source);
   return done;
 }

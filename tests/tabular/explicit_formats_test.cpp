@@ -66,13 +66,15 @@ const std::string srew = "# Reward structure \"r\"\n# State rewards\n4 2\n1 0.25
 const std::string trew = "# Reward structure \"r\"\n# Transition rewards\n4 5 3\n0 0 1 2\n0 0 2 2\n1 0 3 4\n";
 
 // What validate() says of a model a reader accepted: nothing, since the PRISM and DRN readers' checks
-// of every row cover it (they close their models with ModelBuilder::finish_checked).
+// of every row cover it (they close their models with ModelBuilder::finish_checked). A refusal starts
+// with refused_by_validate_prefix.
+constexpr std::string_view refused_by_validate_prefix = "validate refuses the model read: ";
 std::string refused_by_validate(const Model& m) {
   try {
     validate(m, "the model read");
     return {};
   } catch (const InputError& e) {
-    return std::string("validate refuses the model read: ") + e.what();
+    return std::string(refused_by_validate_prefix) + e.what();
   }
 }
 
@@ -785,7 +787,7 @@ TEST_CASE("a .tra read in pieces of any size and in two parts reads as the whole
     const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(200);
     const std::string pieces = outcome([&] { return detail::read_prism_explicit(path, piece, 0); });
     cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
-    cases.expect(!whole.starts_with("validate refuses"), i, "{}\nfrom\n{}", whole, text);
+    cases.expect(!whole.starts_with(refused_by_validate_prefix), i, "{}\nfrom\n{}", whole, text);
   }
 }
 
@@ -890,6 +892,6 @@ TEST_CASE("a DRN file read in pieces of any size and in two parts reads as the w
     const std::size_t piece = draw.coin() ? 1 + draw.index(8) : 1 + draw.index(300);
     const std::string pieces = outcome([&] { return detail::read_drn(path, piece, 0); });
     cases.expect(pieces == whole, i, "pieces of {} bytes: {}\nwhole text: {}\nfrom\n{}", piece, pieces, whole, text);
-    cases.expect(!whole.starts_with("validate refuses"), i, "{}\nfrom\n{}", whole, text);
+    cases.expect(!whole.starts_with(refused_by_validate_prefix), i, "{}\nfrom\n{}", whole, text);
   }
 }

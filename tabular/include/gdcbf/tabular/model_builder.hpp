@@ -54,6 +54,8 @@ class ModelBuilder {
   Model finish_checked(const std::string& source);
 
  private:
+  Model take_model();  // the model built so far, leaving the builder empty
+
   Model model_;
   std::unordered_map<std::string, Index> action_index_;
 };
