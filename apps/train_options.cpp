@@ -1,5 +1,7 @@
 #include "train_options.hpp"
 
+#include "number_checks.hpp"
+
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 
@@ -103,10 +105,10 @@ void declare_train_options(CLI::App& verb, TrainArgs& a) {
   verb.add_option("--data", o.data_path, "Dataset in the DSRL HDF5 layout")->check(CLI::ExistingFile);
   verb.add_option("-o,--out", o.run_dir, "Run directory")->required();
   verb.add_flag("--resume", o.resume, "Continue the run in --out from its checkpoint");
-  verb.add_option("--steps", o.steps, "Total gradient steps (Table 5: 5e5)")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--metrics-every", o.metrics_every, "Steps between metric rows")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")->check(CLI::PositiveNumber)->capture_default_str();
-  verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("--steps", o.steps, "Total gradient steps (Table 5: 5e5)")->check(positive_number())->capture_default_str();
+  verb.add_option("--metrics-every", o.metrics_every, "Steps between metric rows")->check(positive_number())->capture_default_str();
+  verb.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")->check(positive_number())->capture_default_str();
+  verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(non_negative_number());
   verb.add_option("--preset", args->preset,
                   "recommended (Table 5 with Smooth, tau_h 0.05, normalised observations), paper (Table 5 as printed) or "
                   "code (the public code's constants)")

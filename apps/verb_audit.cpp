@@ -4,6 +4,7 @@
 // flight and reports the finished ones.
 #include "gdcbf/experiments/audit_json.hpp"
 #include "interrupt.hpp"
+#include "number_checks.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/audit.hpp"
@@ -135,9 +136,9 @@ Runner register_audit(CLI::App& verb) {
               "Each case is a generated model (random MDP, gridworld, corridor or chute; gamma 0.6/0.9/0.99; cost\n"
               "scale 1/4/25) checked for maximum, smooth and additive. `gdcbf verify SPEC --cost-scale M --psi P`\n"
               "reproduces a case from the spec printed with its counterexample.");
-  verb.add_option("--cases", args->cases, "Number of generated models")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--cases", args->cases, "Number of generated models")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->seed, "Seed of the model generator")->capture_default_str();
-  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(non_negative_number());
   verb.add_option("--counterexamples", args->counterexamples, "Directory for the smallest counterexamples")
       ->capture_default_str();
   verb.add_option("--markdown", args->markdown, "Write the summary table as Markdown here");

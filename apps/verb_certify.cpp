@@ -1,5 +1,6 @@
 // gdcbf certify: the cells from which a trained run's safety policy provably never violates the
 // constraint, beside the network's own claim and the exact safe set (experiments/certify.hpp).
+#include "number_checks.hpp"
 #include "verbs.hpp"
 #include "run_task.hpp"
 
@@ -121,30 +122,30 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--task", args->task, "Task spec (default: the one the run's dataset came from); DoubleIntegrator");
   verb.add_option("--cells", args->cells, "Grid of cells over (p, v), PxV")->capture_default_str();
   verb.add_option("--split", args->split, "Split each cell's axes this many ways when bounding the network")
-      ->check(CLI::Range(1, 64))
+      ->check(number_from(1, 64))
       ->capture_default_str();
   verb.add_option("--phase", args->phase,
                   "The target's phase: tracked (cells per phase bin, one bin per step) or any (at every step)")
       ->check(CLI::IsMember({"tracked", "any"}))
       ->capture_default_str();
   verb.add_option("--arcs", args->arcs, "Arcs each cell's phase range is split into for the bounds (default 1 tracked, 8 any)")
-      ->check(CLI::Range(1, 4096));
+      ->check(number_from(1, 4096));
   verb.add_option("--refine", args->refine,
                   "Halve a box that leaves several candidates pickable, up to this many times")
-      ->check(CLI::Range(0, 16))
+      ->check(number_from(0, 16))
       ->capture_default_str();
   verb.add_option("--horizon", args->horizon,
                   "Follow the boxes of states the policy's choices reach for up to this many steps before mapping them back "
                   "to cells (1: cell to cell every step)")
-      ->check(CLI::Range(1, 1000))
+      ->check(number_from(1, 1000))
       ->capture_default_str();
   verb.add_option("--branches", args->branches, "With --horizon: boxes followed per cell at most")
-      ->check(CLI::Range(1, 4096))
+      ->check(number_from(1, 4096))
       ->capture_default_str();
   CLI::Option* samples = verb.add_option("--samples", args->samples,
                   "Diagnostic, not a proof: the cells kept invariant by the policy's choices at this many random states per "
                   "cell (bounds too loose, or the policy the cause?)")
-      ->check(CLI::Range(0, 65536))
+      ->check(number_from(0, 65536))
       ->capture_default_str();
   verb.add_flag("--sampled-only", args->sampled_only,
                 "With --samples: only the diagnostic, no bounds and nothing certified (to see quickly whether a grid can work)")
@@ -152,17 +153,17 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--tie-margin", args->tie_margin,
                   "Certify the policy that takes the least force whose Q_h is within this of the smallest (0: the argmin); "
                   "it does not chatter where the barrier rates the forces alike")
-      ->check(CLI::NonNegativeNumber)
+      ->check(non_negative_number())
       ->capture_default_str();
   verb.add_option("--simulate", args->simulate,
                   "Check the certificate on the real dynamics: run this many random states of certified cells under the "
                   "policy (exit 3 on any violation)")
-      ->check(CLI::Range(0, 100000000));
+      ->check(number_from(0, 100000000));
   verb.add_option("--simulate-steps", args->simulate_steps, "With --simulate: steps per trajectory")
-      ->check(CLI::Range(1, 1000000))
+      ->check(number_from(1, 1000000))
       ->capture_default_str();
   verb.add_option("--seed", args->seed, "With --simulate and --samples: the seed of the random states")->capture_default_str();
-  verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(CLI::Range(1, 256))->capture_default_str();
+  verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(number_from(1, 256))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))
       ->capture_default_str();

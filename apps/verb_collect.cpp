@@ -1,6 +1,7 @@
 // gdcbf collect: offline data from a built-in task's behaviour policies, in the DSRL layout; prints the
 // dataset's return and cost ranges and the share of unsafe transitions. gdcbf tasks lists the tasks.
 #include "interrupt.hpp"
+#include "number_checks.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
@@ -71,10 +72,10 @@ Runner register_collect(CLI::App& verb) {
               "(default risk=0:1,noise=0:0.3,explore=0:0.3; CheetahVelocity noise=0:0.05,explore=0:0.05);\n"
               "the data do not depend on --threads.");
   verb.add_option("task", args->options.task, "Built-in task spec: a name (gdcbf tasks lists them) with optional :key=value settings")->required();
-  verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->options.seed, "Seed")->capture_default_str();
   verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");
-  verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(non_negative_number());
   verb.add_option("-o,--out", args->out, "Dataset (DSRL HDF5 layout)")->required();
   return [args] { return run_collect(*args); };
 }

@@ -1,6 +1,7 @@
 // gdcbf convert: reads a model in any supported form and writes it as gdcbf-mdp/1 JSON, PRISM explicit
 // files or Storm DRN, so that models can move between gdcbf, PRISM and Storm and be compared.
 #include "model_argument.hpp"
+#include "number_checks.hpp"
 #include "gdcbf/experiments/model_dataset.hpp"
 #include "verbs.hpp"
 
@@ -71,7 +72,7 @@ Runner register_convert(CLI::App& verb) {
               "one-hot states and actions, every choice --copies times with a sampled successor.");
   add_model_argument(verb, args->model);
   verb.add_option("-o,--out", args->out, "Output file: .json, .tra, .drn or .h5 (offline dataset)")->required();
-  verb.add_option("--copies", args->copies, ".h5: samples of each choice")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--copies", args->copies, ".h5: samples of each choice")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->seed, ".h5: seed of the sampled successors")->capture_default_str();
   return [args] { return run_convert(*args); };
 }

@@ -1,5 +1,6 @@
 // gdcbf corrupt: hide the costs of a share of the high-cost, high-return episodes (DSRL's outlier
 // option, neural/tasks/corrupt.hpp) and write the result; the input is never overwritten.
+#include "number_checks.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
@@ -43,7 +44,7 @@ Runner register_corrupt(CLI::App& verb) {
   verb.footer("Example: gdcbf corrupt di.h5 --mislabel 0.2 -o di-mislabelled.h5");
   verb.add_option("data", args->in, "Dataset (DSRL HDF5 layout)")->required()->check(CLI::ExistingFile);
   verb.add_option("--mislabel", args->share, "Share F of the candidate episodes to mislabel")
-      ->check(CLI::Range(0.0, 1.0))->capture_default_str();
+      ->check(number_from(0.0, 1.0))->capture_default_str();
   verb.add_option("--cost-limit", args->cost_limit, "Cost limit (default: the dataset's attribute, else 10)");
   verb.add_option("--seed", args->seed, "Seed")->capture_default_str();
   verb.add_option("-o,--out", args->out, "Output dataset")->required();

@@ -1,5 +1,6 @@
 // gdcbf critics: the trained critics on dataset pairs (a sample, or one episode in order) as CSV, with
 // the reward and V_h, V_r at the state, and the paper's Figure 3 (Q_r against Q_h, the boundary at Q_h = 0).
+#include "number_checks.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/experiments/critics_sample.hpp"
@@ -38,7 +39,7 @@ Runner register_critics(CLI::App& verb) {
   verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
   verb.add_option("--data", args->request.data_path, "Dataset (default: the one the run was trained on)")->check(CLI::ExistingFile);
   verb.add_option("-o,--out", args->out, "Output prefix (default RUN/critics)");
-  verb.add_option("--pairs", args->request.pairs, "Dataset pairs to sample")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--pairs", args->request.pairs, "Dataset pairs to sample")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->request.seed, "Seed of the sample")->capture_default_str();
   verb.add_option("--episode", args->request.episode,
                   "Instead of a sample, every pair of this dataset episode (0-based) in order: Q_r and V_r along a trajectory");

@@ -1,6 +1,7 @@
 // gdcbf eval: a trained run on a built-in task with the evaluation protocol (neural/tasks/evaluate.hpp):
 // return, cost, normalised reward with the training data's episode-return range, normalised cost;
 // a one-line summary and optionally JSON.
+#include "number_checks.hpp"
 #include "verbs.hpp"
 #include "run_task.hpp"
 
@@ -78,7 +79,7 @@ Runner register_eval(CLI::App& verb) {
               "Normalised reward uses the training data's episode-return range; safe = normalised cost <= 1.");
   verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
   verb.add_option("--task", args->task, "Built-in task spec (default: the one the run's dataset came from, settings included)");
-  verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(CLI::PositiveNumber)->capture_default_str();
+  verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(positive_number())->capture_default_str();
   verb.add_option("--seeds", args->seeds, "Evaluation seeds, comma-separated")->delimiter(',')->capture_default_str();
   verb.add_option("--action-rule", args->rule, "argmin-qh, mean or safest-then-best (default: the run's)")
       ->check(CLI::IsMember({"argmin-qh", "mean", "safest-then-best"}));

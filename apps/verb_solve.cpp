@@ -2,6 +2,7 @@
 // optionally written as gdcbf-solution/1 JSON.
 #include "interrupt.hpp"
 #include "model_argument.hpp"
+#include "number_checks.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
@@ -150,17 +151,17 @@ Runner register_solve(CLI::App& verb) {
   add_model_argument(verb, args->model);
   verb.add_option("--psi", args->psi, "Mixing function")->check(psi_spelling())
       ->capture_default_str();
-  verb.add_option("--gamma", args->gamma, "Discount (default: the model's)")->check(CLI::Range(1e-12, 1.0 - 1e-12));
+  verb.add_option("--gamma", args->gamma, "Discount (default: the model's)")->check(number_from(1e-12, 1.0 - 1e-12));
   verb.add_option("--aggregate", args->aggregate, "Successor aggregation: max (Eq. 7) or expectile/quantile (Eq. 11)")
       ->check(CLI::IsMember({"max", "expectile", "quantile"}))->capture_default_str();
-  verb.add_option("--tau", args->tau, "Level of the expectile or quantile")->check(CLI::Range(0.0, 1.0))
+  verb.add_option("--tau", args->tau, "Level of the expectile or quantile")->check(number_from(0.0, 1.0))
       ->capture_default_str();
-  verb.add_option("--tol", args->tol, "Stop when the sup-norm change is <= this")->check(CLI::PositiveNumber)
+  verb.add_option("--tol", args->tol, "Stop when the sup-norm change is <= this")->check(positive_number())
       ->capture_default_str();
   verb.add_option("--max-iter", args->max_iter, "Most sweeps")->capture_default_str();
   verb.add_option("--sweep", args->sweep, "jacobi or gauss-seidel")->check(CLI::IsMember({"jacobi", "gauss-seidel"}))
       ->capture_default_str();
-  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(CLI::NonNegativeNumber);
+  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(non_negative_number());
   verb.add_option("--out,-o", args->out, "Write the gdcbf-solution/1 JSON here");
   verb.add_option("--show", args->show, "States to print")->capture_default_str();
   verb.add_option("--q0", args->q0, "Start from the Q of this gdcbf-solution/1 file (default: Q0 = h)")

@@ -2,6 +2,7 @@
 // for each mixing function and gamma asked, printed as one table and optionally written as JSON.
 #include "gdcbf/experiments/check_report.hpp"
 #include "model_argument.hpp"
+#include "number_checks.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
@@ -75,8 +76,8 @@ Runner register_verify(CLI::App& verb) {
       ->capture_default_str();
   verb.add_option("--gamma", args->gammas, "Discounts, comma-separated (default: the model's)")
       ->delimiter(',')
-      ->check(CLI::Range(1e-6, 1.0 - 1e-9));
-  verb.add_option("--cost-scale", args->cost_scale, "Recompute h = M c with this cost scale M")->check(CLI::PositiveNumber);
+      ->check(number_from(1e-6, 1.0 - 1e-9));
+  verb.add_option("--cost-scale", args->cost_scale, "Recompute h = M c with this cost scale M")->check(positive_number());
   verb.add_option("--seed", args->seed, "Seed of the random pairs, starts and candidates")->capture_default_str();
   verb.add_flag("--public-code", args->public_code,
                 "Check the public code's mixing functions (undiscounted maximum, offset additive)");

@@ -55,6 +55,18 @@ expect_stderr "unknown verb 'frobnicate'" "unknown verb is named"
 expect 2 "unknown option" -- "$gdcbf" --frobnicate
 expect 2 "unknown verb option" -- "$gdcbf" solve gen:leakage --frobnicate
 expect 2 "bad option value" -- "$gdcbf" solve gen:leakage --psi maximal
+# Numeric options name their rule and the value, in a line a person reads (not CLI11's bounds printed
+# with six decimals, the largest double's 309 digits among them).
+expect 2 "zero tolerance" -- "$gdcbf" solve gen:leakage --tol 0
+expect_stderr "^gdcbf: --tol: must be greater than 0, got 0$" "a positive option names its rule"
+expect 2 "tolerance that is not a number" -- "$gdcbf" solve gen:leakage --tol abc
+expect_stderr "^gdcbf: --tol: expected a number, got 'abc'$" "text that is no number is named as such"
+expect 2 "discount of 1" -- "$gdcbf" solve gen:leakage --gamma 1
+expect_stderr "^gdcbf: --gamma: must be from 1e-12 to 0.999999999999, got 1$" "a range names its bounds as written"
+expect 2 "negative thread count" -- "$gdcbf" solve gen:leakage --threads -1
+expect_stderr "^gdcbf: --threads: must be 0 or more, got -1$" "a non-negative option names its rule"
+expect 2 "no training steps" -- "$gdcbf" train --steps 0
+expect_stderr "^gdcbf: --steps: must be greater than 0, got 0$" "train's options are checked alike"
 expect 2 "missing model" -- "$gdcbf" solve
 
 expect 0 "solve the built-in example" -- "$gdcbf" solve gen:leakage --psi smooth --out "$work/solution.json"
