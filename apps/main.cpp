@@ -3,6 +3,7 @@
 #include "interrupt.hpp"
 #include "verbs.hpp"
 
+#include "gdcbf/tabular/huge_page_setting.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 
 #include <fmt/core.h>
@@ -22,6 +23,12 @@ std::string first_line(const std::string& text) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  try {
+    gdcbf::tabular::check_huge_page_setting();
+  } catch (const gdcbf::InputError& e) {
+    fmt::print(stderr, "gdcbf: {}\n", e.what());
+    return 1;
+  }
   CLI::App app{"gdcbf: persistent-safety-set guided offline safe reinforcement learning.\n"
                "Learns control barrier functions Q_h by iterating a generalized Bellman operator.\n"
                "Example: gdcbf solve gen:leakage --psi smooth",

@@ -47,6 +47,9 @@ gdcbf_add_suite(tabular_explicit_formats tabular/explicit_formats_test.cpp LIBS 
 # The parsing primitives of tabular/src are tested against the standard library's.
 target_include_directories(tabular_explicit_formats PRIVATE ${PROJECT_SOURCE_DIR}/tabular/src)
 target_compile_definitions(tabular_explicit_formats PRIVATE GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+gdcbf_add_suite(tabular_huge_page_setting tabular/huge_page_setting_test.cpp LIBS gdcbf::tabular)
+target_include_directories(tabular_huge_page_setting PRIVATE ${PROJECT_SOURCE_DIR}/tabular/src)
+set_tests_properties(tabular_huge_page_setting PROPERTIES ENVIRONMENT GDCBF_HUGE_PAGES=off)
 gdcbf_add_suite(tabular_solution_json tabular/solution_json_test.cpp LIBS gdcbf::tabular nlohmann_json::nlohmann_json)
 gdcbf_add_suite(tabular_dataset_restriction tabular/dataset_restriction_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_reward_critic tabular/reward_critic_test.cpp LIBS gdcbf::tabular)

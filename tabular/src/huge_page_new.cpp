@@ -4,6 +4,8 @@
 // Left out of sanitizer builds, whose runtime provides its own operator new.
 #include "huge_pages.hpp"
 
+#include "gdcbf/tabular/huge_page_setting.hpp"
+
 #include <cstdlib>
 #include <new>
 
@@ -19,7 +21,7 @@ constexpr std::size_t large = std::size_t{1} << 20;
 // csma-like model, at 4-18 us each on these machines against 35 ms for 250 MB on huge pages. The
 // rounding costs at most one huge page per block.
 void* try_allocate(std::size_t size) noexcept {
-  if (size < large) return std::malloc(size ? size : 1);
+  if (size < large || !gdcbf::tabular::huge_pages_enabled()) return std::malloc(size ? size : 1);
   const std::size_t rounded = (size + huge_page - 1) & ~(huge_page - 1);
   void* p = std::aligned_alloc(huge_page, rounded);
   if (p) gdcbf::tabular::advise_huge_pages(p, rounded);

@@ -1,7 +1,8 @@
-// Large arrays on transparent huge pages. On this project's machines (virtual, THP in "madvise" mode)
-// first touching 4 KiB pages costs about 2.5 ms per MB, more than building a safe set itself; 2 MiB
-// pages cut that about twentyfold and also spare the TLB on random successor reads. Only a hint: where
-// the kernel declines, the arrays are ordinary.
+// Large arrays on transparent huge pages. On this project's virtual machines (THP in "madvise" mode)
+// first touching 4 KiB pages cost about 2.5 ms per MB on one (the AMD machine of docs/performance.md),
+// more than building a safe set itself, and 2 MiB pages cut that about twentyfold. Only a hint: where
+// the kernel declines, or GDCBF_HUGE_PAGES=off (gdcbf/tabular/huge_page_setting.hpp), the arrays are
+// ordinary.
 #pragma once
 
 #include <cstddef>

@@ -67,6 +67,9 @@ expect 2 "negative thread count" -- "$gdcbf" solve gen:leakage --threads -1
 expect_stderr "^gdcbf: --threads: must be 0 or more, got -1$" "a non-negative option names its rule"
 expect 2 "no training steps" -- "$gdcbf" train --steps 0
 expect_stderr "^gdcbf: --steps: must be greater than 0, got 0$" "train's options are checked alike"
+expect 1 "misspelt huge-page setting" -- env GDCBF_HUGE_PAGES=maybe "$gdcbf" solve gen:leakage
+expect_stderr "^gdcbf: GDCBF_HUGE_PAGES: maybe: expected on or off$" "the environment setting is named"
+expect 0 "huge pages off" -- env GDCBF_HUGE_PAGES=off "$gdcbf" solve gen:leakage
 expect 2 "missing model" -- "$gdcbf" solve
 
 expect 0 "solve the built-in example" -- "$gdcbf" solve gen:leakage --psi smooth --out "$work/solution.json"
