@@ -73,7 +73,7 @@ Runner register_convert(CLI::App& verb) {
   add_model_argument(verb, args->model);
   verb.add_option("-o,--out", args->out, "Output file: .json, .tra, .drn or .h5 (offline dataset)")->required();
   verb.add_option("--copies", args->copies, ".h5: samples of each choice")->check(positive_number())->capture_default_str();
-  verb.add_option("--seed", args->seed, ".h5: seed of the sampled successors")->capture_default_str();
+  verb.add_option("--seed", args->seed, ".h5: seed of the sampled successors")->check(non_negative_number())->capture_default_str();
   return [args] { return run_convert(*args); };
 }
 

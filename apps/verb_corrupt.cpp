@@ -45,8 +45,8 @@ Runner register_corrupt(CLI::App& verb) {
   verb.add_option("data", args->in, "Dataset (DSRL HDF5 layout)")->required()->check(CLI::ExistingFile);
   verb.add_option("--mislabel", args->share, "Share F of the candidate episodes to mislabel")
       ->check(number_from(0.0, 1.0))->capture_default_str();
-  verb.add_option("--cost-limit", args->cost_limit, "Cost limit (default: the dataset's attribute, else 10)");
-  verb.add_option("--seed", args->seed, "Seed")->capture_default_str();
+  verb.add_option("--cost-limit", args->cost_limit, "Cost limit (default: the dataset's attribute, else 10)")->check(non_negative_number());
+  verb.add_option("--seed", args->seed, "Seed")->check(non_negative_number())->capture_default_str();
   verb.add_option("-o,--out", args->out, "Output dataset")->required();
   return [args] { return run_corrupt(*args); };
 }

@@ -40,9 +40,10 @@ Runner register_critics(CLI::App& verb) {
   verb.add_option("--data", args->request.data_path, "Dataset (default: the one the run was trained on)")->check(CLI::ExistingFile);
   verb.add_option("-o,--out", args->out, "Output prefix (default RUN/critics)");
   verb.add_option("--pairs", args->request.pairs, "Dataset pairs to sample")->check(positive_number())->capture_default_str();
-  verb.add_option("--seed", args->request.seed, "Seed of the sample")->capture_default_str();
+  verb.add_option("--seed", args->request.seed, "Seed of the sample")->check(non_negative_number())->capture_default_str();
   verb.add_option("--episode", args->request.episode,
-                  "Instead of a sample, every pair of this dataset episode (0-based) in order: Q_r and V_r along a trajectory");
+                  "Instead of a sample, every pair of this dataset episode (0-based) in order: Q_r and V_r along a trajectory")
+      ->check(non_negative_number());
   verb.add_flag("!--no-plot", args->plot, "Only the CSV");
   return [args] { return run_critics(*args); };
 }

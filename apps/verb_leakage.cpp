@@ -2,6 +2,7 @@
 // the standard target and with the safety-aware target (Eq. 12), and prints what each critic assigns
 // to the choices of the initial states and which one it prefers, against the exact safe set.
 #include "model_argument.hpp"
+#include "number_checks.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
@@ -72,7 +73,7 @@ Runner register_leakage(CLI::App& verb) {
   add_model_argument(verb, args->model, false);
   verb.add_option("--psi", args->psi, "Mixing function of the safety critic")
       ->check(psi_spelling())->capture_default_str();
-  verb.add_option("--show", args->show, "Initial states to print")->capture_default_str();
+  verb.add_option("--show", args->show, "Initial states to print")->check(non_negative_number())->capture_default_str();
   return [args] { return run_leakage(*args); };
 }
 

@@ -1,9 +1,12 @@
 // gdcbf render: solves the safety critic and the exact safe set, then writes a Graphviz picture
 // (.dot as text; .svg and .png through Graphviz's dot or neato).
 #include "model_argument.hpp"
+#include "number_checks.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/external_program.hpp"
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/file_io.hpp"
@@ -15,13 +18,15 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include <cerrno>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <sstream>
-#include <unistd.h>
+#include <string>
+#include <vector>
 
 namespace gdcbf::app {
 namespace {
@@ -67,19 +72,32 @@ int run_render(const RenderArgs& args) {
     tabular::write_file_atomically(args.out, [&](std::ostream& out) { out << dot.str(); });
   } else {
     // Graphviz writes to a temporary beside the target, renamed into place only on success.
-    const std::string dot_file = args.out + ".tmp." + std::to_string(::getpid()) + ".dot";
-    const std::string picture = args.out + ".tmp." + std::to_string(::getpid()) + ext;
-    { std::ofstream(dot_file) << dot.str(); }
-    const std::string engine = tabular::layout_engine(m, render);
-    const std::string command = fmt::format("{} {} -T{} -o '{}' '{}' 2>/dev/null", engine,
-                                            engine == "neato" ? "-n" : "", ext.substr(1), picture, dot_file);
-    const int status = std::system(command.c_str());
-    std::remove(dot_file.c_str());
-    if (status != 0) {
+    const std::string stem = temporary_path_of(args.out);
+    const std::string dot_file = stem + ".dot", picture = stem + ext;
+    const auto remove_temporaries = [&] {
+      std::remove(dot_file.c_str());
       std::remove(picture.c_str());
-      throw tabular::InputError(args.out, "", fmt::format("Graphviz '{}' failed (is graphviz installed?)", engine));
+    };
+    {
+      std::ofstream out(dot_file, std::ios::binary | std::ios::trunc);
+      if (!(out << dot.str()) || !out.flush()) {
+        const int error = errno;
+        remove_temporaries();
+        throw tabular::InputError(args.out, "", std::string("cannot write: ") + std::strerror(error));
+      }
     }
-    std::filesystem::rename(picture, args.out);
+    const std::string engine = tabular::layout_engine(m, render);
+    std::vector<std::string> command{engine};
+    if (engine == "neato") command.emplace_back("-n");
+    command.insert(command.end(), {"-T" + ext.substr(1), "-o", picture, dot_file});
+    try {
+      run_drawing_program(command, args.out, "graphviz");
+    } catch (...) {
+      remove_temporaries();
+      throw;
+    }
+    std::remove(dot_file.c_str());
+    commit_temporary(picture, args.out);
   }
   fmt::print("wrote {} ({} states, {} exact-safe{})\n", args.out, m.num_states(), exact.num_safe_states,
              tabular::renders_in_full(m, render) ? "" : "; summarised by class");
@@ -99,7 +117,7 @@ Runner register_render(CLI::App& verb) {
       ->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("-o,--out", args->out, "Picture: .dot, .svg or .png")->required();
-  verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")->capture_default_str();
+  verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")->check(non_negative_number())->capture_default_str();
   return [args] { return run_render(*args); };
 }
 

@@ -1,5 +1,7 @@
 #include "gdcbf/experiments/plots.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/external_program.hpp"
 #include "gdcbf/core/input_error.hpp"
 
 #include <fmt/core.h>
@@ -7,39 +9,14 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
 namespace gdcbf::experiments {
-
-void draw_png(const std::string& png, int width, int height, const std::string& body) {
-  const std::string stem = png + ".tmp." + std::to_string(::getpid());
-  const std::string script = stem + ".gp", picture = stem + ".png";
-  {
-    std::ofstream gp(script);
-    fmt::print(gp, "set terminal png size {},{}\nset output '{}'\n{}", width, height, picture, body);
-  }
-  const int status = std::system(fmt::format("gnuplot '{}' 2>/dev/null", script).c_str());
-  std::remove(script.c_str());
-  if (status != 0) {
-    std::remove(picture.c_str());
-    throw InputError(png, "", "gnuplot failed (is gnuplot-nox installed?)");
-  }
-  std::filesystem::rename(picture, png);
-}
-
-void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title) {
-  draw_png(png, 900, 700,
-           fmt::format("set datafile separator ','\nset xlabel 'Q_h (safety critic)'\nset ylabel 'Q_r (reward critic)'\n"
-                       "set title '{}' noenhanced\n"
-                       "set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb 'black'\n"
-                       "plot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' title 'cost > 0', \\\n"
-                       "     '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'cost = 0'\n",
-                       title, csv));
-}
 
 namespace {
 // A label inside a single-quoted gnuplot string: quotes doubled.
@@ -49,6 +26,42 @@ std::string gnuplot_string(const std::string& text) {
   return out;
 }
 }  // namespace
+
+void draw_png(const std::string& png, int width, int height, const std::string& body) {
+  const std::string stem = temporary_path_of(png);
+  const std::string script = stem + ".gp", picture = stem + ".png";
+  const auto remove_temporaries = [&] {
+    std::remove(script.c_str());
+    std::remove(picture.c_str());
+  };
+  {
+    std::ofstream gp(script, std::ios::binary | std::ios::trunc);
+    fmt::print(gp, "set terminal png size {},{}\nset output '{}'\n{}", width, height, gnuplot_string(picture), body);
+    if (!gp.flush()) {
+      const int error = errno;
+      remove_temporaries();
+      throw InputError(png, "", std::string("cannot write: ") + std::strerror(error));
+    }
+  }
+  try {
+    run_drawing_program({"gnuplot", script}, png, "gnuplot-nox");
+  } catch (...) {
+    remove_temporaries();
+    throw;
+  }
+  std::remove(script.c_str());
+  commit_temporary(picture, png);
+}
+
+void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title) {
+  draw_png(png, 900, 700,
+           fmt::format("set datafile separator ','\nset xlabel 'Q_h (safety critic)'\nset ylabel 'Q_r (reward critic)'\n"
+                       "set title '{}' noenhanced\n"
+                       "set arrow from 0, graph 0 to 0, graph 1 nohead dt 2 lc rgb 'black'\n"
+                       "plot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' title 'cost > 0', \\\n"
+                       "     '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' title 'cost = 0'\n",
+                       gnuplot_string(title), gnuplot_string(csv)));
+}
 
 void plot_by_share(const std::vector<ShareSeries>& series, const std::string& png, const std::string& title) {
   // The points go into the script as data blocks: method labels hold quotes and commas that a CSV
@@ -98,7 +111,7 @@ void plot_critics_side_by_side(const std::vector<std::pair<std::string, std::str
     body += fmt::format("set title '{}'\nplot '{}' every ::1 using 1:($3>0?$2:1/0) with points pt 7 ps 0.4 lc rgb '#d62728' "
                         "title 'cost > 0', '' every ::1 using 1:($3>0?1/0:$2) with points pt 7 ps 0.4 lc rgb '#1f77b4' "
                         "title 'cost = 0'\n",
-                        gnuplot_string(label), csv);
+                        gnuplot_string(label), gnuplot_string(csv));
   draw_png(png, int(520 * panels.size()), 520, body + "unset multiplot\n");
 }
 
@@ -113,7 +126,7 @@ void plot_learning_curves(const std::string& metrics, const std::string& png, co
                        "'' every ::1 using 1:8 axes x1y2 with lines title 'share Q_h > 0 (right)'\n"
                        "unset y2tics\nplot '{}' every ::1 using 1:9 with lines title 'mean Q_r where Q_h <= 0', "
                        "'' every ::1 using 1:10 with lines title 'mean Q_r where Q_h > 0'\nunset multiplot\n",
-                       title, metrics, metrics, metrics));
+                       gnuplot_string(title), gnuplot_string(metrics), gnuplot_string(metrics), gnuplot_string(metrics)));
 }
 
 void plot_safe_set(const std::string& csv, const std::string& png, const std::string& title) {
@@ -135,7 +148,7 @@ void plot_safe_set(const std::string& csv, const std::string& png, const std::st
                        "set datafile separator whitespace\nunset title\nunset xlabel\nunset ylabel\nunset colorbox\n"
                        "set border 0\nunset xtics\nunset ytics\nset key top left\n"
                        "plot $exact using 1:2 with lines lw 2 lc rgb 'black' title 'exact safe set'\nunset multiplot\n",
-                       title, csv));
+                       gnuplot_string(title), gnuplot_string(csv)));
 }
 
 void plot_certification(const std::string& csv, const std::string& png, const std::string& title) {
@@ -152,7 +165,7 @@ void plot_certification(const std::string& csv, const std::string& png, const st
                        "with boxxyerror lc rgb '#ff9f40' title 'learnt, not certified', \\\n"
                        "     '' skip 1 using ($6>0 ? ($1+$2)/2 : 1/0):(($3+$4)/2):(($2-$1)/2):(($4-$3)/2) "
                        "with boxxyerror lc rgb '#2ca02c' title 'certified'\n",
-                       title, csv));
+                       gnuplot_string(title), gnuplot_string(csv)));
 }
 
 }  // namespace gdcbf::experiments

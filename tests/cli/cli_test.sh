@@ -63,6 +63,10 @@ expect 2 "tolerance that is not a number" -- "$gdcbf" solve gen:leakage --tol ab
 expect_stderr "^gdcbf: --tol: expected a number, got 'abc'$" "text that is no number is named as such"
 expect 2 "discount of 1" -- "$gdcbf" solve gen:leakage --gamma 1
 expect_stderr "^gdcbf: --gamma: must be from 1e-12 to 0.999999999999, got 1$" "a range names its bounds as written"
+expect 2 "negative sweep count" -- "$gdcbf" solve gen:leakage --max-iter -1
+expect_stderr "^gdcbf: --max-iter: must be 0 or more, got -1$" "a count names its rule"
+expect 2 "negative seed" -- "$gdcbf" verify gen:leakage --seed -5
+expect_stderr "^gdcbf: --seed: must be 0 or more, got -5$" "a seed is not wrapped round to 2^64 - 5"
 expect 2 "negative thread count" -- "$gdcbf" solve gen:leakage --threads -1
 expect_stderr "^gdcbf: --threads: must be 0 or more, got -1$" "a non-negative option names its rule"
 expect 2 "no training steps" -- "$gdcbf" train --steps 0
@@ -104,6 +108,21 @@ grep -q '<svg' "$work/leakage.svg" || { echo "FAIL: svg written"; failures=$((fa
 expect 0 "render summary" -- "$gdcbf" render gen:grid:30x30:slip=0.1 --max-nodes 100 -o "$work/big.dot"
 grep -q 'summary of 900 states' "$work/big.dot" || { echo "FAIL: big model summarised"; failures=$((failures + 1)); }
 expect 1 "render to an unknown format" -- "$gdcbf" render gen:leakage -o "$work/picture.gif"
+# Graphviz runs without a shell: a quote in the name is a name; a missing directory is named as such,
+# and Graphviz's own complaint reaches the line (a stand-in dot that fails on purpose).
+expect 0 "render to a name with a quote" -- "$gdcbf" render gen:leakage -o "$work/it's here.svg"
+[[ -s "$work/it's here.svg" ]] || { echo "FAIL: the picture with a quote in its name is missing"; failures=$((failures + 1)); }
+expect 1 "render into a missing directory" -- "$gdcbf" render gen:leakage -o "$work/missing/leakage.svg"
+expect_stderr "missing/leakage.svg: cannot write: No such file or directory" "the missing directory is named"
+mkdir -p "$work/failing_bin"
+printf '#!/bin/sh\necho "Error: the stand-in fails" >&2\nexit 3\n' >"$work/failing_bin/dot"
+chmod +x "$work/failing_bin/dot"
+expect 1 "Graphviz that fails" -- env PATH="$work/failing_bin:$PATH" "$gdcbf" render gen:leakage -o "$work/failed.svg"
+expect_stderr "failed.svg: dot failed (exit 3): Error: the stand-in fails" "Graphviz's own error line is passed on"
+[[ ! -e "$work/failed.svg" ]] || { echo "FAIL: a failed drawing left a picture"; failures=$((failures + 1)); }
+expect 1 "Graphviz not installed" -- env PATH=/nonexistent "$gdcbf" render gen:leakage -o "$work/none.svg"
+expect_stderr "none.svg: dot is not installed (the Debian package graphviz)" "a missing Graphviz names its package"
+if ls "$work"/*.tmp.* >/dev/null 2>&1; then echo "FAIL: temporaries left behind: $(ls "$work"/*.tmp.*)"; failures=$((failures + 1)); fi
 printf 'S.X\n' >"$work/bad.map"
 expect 1 "bad ASCII map" -- "$gdcbf" solve "$work/bad.map"
 expect_stderr "bad.map: line 1, column 3: unknown map character 'X'" "map error names line and column"
