@@ -4,6 +4,8 @@
 // not a number as a value out of range.
 #pragma once
 
+#include "gdcbf/core/thread_count.hpp"
+
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 

@@ -108,7 +108,7 @@ void declare_train_options(CLI::App& verb, TrainArgs& a) {
   verb.add_option("--steps", o.steps, "Total gradient steps (Table 5: 5e5)")->check(positive_number())->capture_default_str();
   verb.add_option("--metrics-every", o.metrics_every, "Steps between metric rows")->check(positive_number())->capture_default_str();
   verb.add_option("--checkpoint-every", o.checkpoint_every, "Steps between checkpoints")->check(positive_number())->capture_default_str();
-  verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(non_negative_number());
+  verb.add_option("--threads", o.threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
   verb.add_option("--preset", args->preset,
                   "recommended (Table 5 with Smooth, tau_h 0.05, normalised observations), paper (Table 5 as printed) or "
                   "code (the public code's constants)")

@@ -138,7 +138,7 @@ Runner register_audit(CLI::App& verb) {
               "reproduces a case from the spec printed with its counterexample.");
   verb.add_option("--cases", args->cases, "Number of generated models")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->seed, "Seed of the model generator")->check(non_negative_number())->capture_default_str();
-  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(non_negative_number());
+  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
   verb.add_option("--counterexamples", args->counterexamples, "Directory for the smallest counterexamples")
       ->capture_default_str();
   verb.add_option("--markdown", args->markdown, "Write the summary table as Markdown here");

@@ -75,7 +75,7 @@ Runner register_collect(CLI::App& verb) {
   verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->options.seed, "Seed")->check(non_negative_number())->capture_default_str();
   verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");
-  verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(non_negative_number());
+  verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
   verb.add_option("-o,--out", args->out, "Dataset (DSRL HDF5 layout)")->required();
   return [args] { return run_collect(*args); };
 }

@@ -161,7 +161,7 @@ Runner register_solve(CLI::App& verb) {
   verb.add_option("--max-iter", args->max_iter, "Most sweeps")->check(non_negative_number())->capture_default_str();
   verb.add_option("--sweep", args->sweep, "jacobi or gauss-seidel")->check(CLI::IsMember({"jacobi", "gauss-seidel"}))
       ->capture_default_str();
-  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(non_negative_number());
+  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
   verb.add_option("--out,-o", args->out, "Write the gdcbf-solution/1 JSON here");
   verb.add_option("--show", args->show, "States to print")->check(non_negative_number())->capture_default_str();
   verb.add_option("--q0", args->q0, "Start from the Q of this gdcbf-solution/1 file (default: Q0 = h)")

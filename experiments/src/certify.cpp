@@ -1,3 +1,4 @@
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/certify.hpp"
 
 #include "gdcbf/neural/interval_bounds.hpp"
@@ -16,6 +17,15 @@
 #include <stdexcept>
 
 namespace gdcbf::experiments {
+
+namespace {
+// The cells' team: at least one thread, and no more than a process may start (core/thread_count.hpp).
+int team_size(int threads) {
+  check_thread_count(threads, "certify");
+  return std::max(1, threads);
+}
+}  // namespace
+
 
 void CertificationDomain::observation_boxes(std::size_t cell, int split, Eigen::MatrixXd& lo, Eigen::MatrixXd& hi) const {
   const StateBox whole = cell_state_box(cell);
@@ -223,7 +233,7 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
     std::vector<std::uint32_t> masks(boxes.size(), 0);
     constexpr std::size_t chunk = 64;  // boxes per bound call: batched matrix products
     const std::size_t chunks = (boxes.size() + chunk - 1) / chunk;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(std::max(1, options.threads))
+#pragma omp parallel for schedule(dynamic, 1) num_threads(team_size(options.threads))
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t first = c * chunk, last = std::min(boxes.size(), first + chunk);
       std::vector<Eigen::MatrixXd> los(last - first), his(last - first);
@@ -253,7 +263,7 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
 ChoiceOracle sampled_choices(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options) {
   return [&domain, &critic, &options](const std::vector<StateBox>& boxes, const std::vector<std::uint64_t>& ids) {
     std::vector<std::uint32_t> masks(boxes.size(), 0);
-#pragma omp parallel num_threads(std::max(1, options.threads))
+#pragma omp parallel num_threads(team_size(options.threads))
     {
       SafetyPolicy policy(critic, domain.candidate_actions(), options.samples, options.tie_margin);
       Eigen::MatrixXd observations;
@@ -402,7 +412,7 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   const std::size_t n = domain.cells();
   std::vector<CellBounds> bounds(n);
   std::string failure;
-#pragma omp parallel num_threads(std::max(1, options.threads))
+#pragma omp parallel num_threads(team_size(options.threads))
   {
     SafetyPolicy point(critic, candidates, 1 << 12);
 #pragma omp for schedule(dynamic, 16)

@@ -1,3 +1,4 @@
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/collect.hpp"
 
 #include "gdcbf/experiments/episode_streams.hpp"
@@ -61,6 +62,7 @@ Dataset collect(const CollectOptions& o) {
   std::vector<EpisodeData> episodes(o.episodes);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
+  check_thread_count(o.threads, "collect");
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::ptrdiff_t e = 0; e < std::ptrdiff_t(o.episodes); ++e) {

@@ -1,3 +1,4 @@
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/neural/trainer.hpp"
 
 #include "gdcbf/core/atomic_file.hpp"
@@ -111,6 +112,7 @@ TrainResult train(const TrainOptions& o) {
       if (const auto it = resumed.text.find(key); it != resumed.text.end() && it->second != std::to_string(got))
         throw InputError(data_path, name, fmt::format("has {} dimensions, the run in {} was trained on {}", got, o.run_dir, it->second));
   const TrainingData training = prepare_training_data(data, config);
+  check_thread_count(o.threads, "train");
   if (o.threads > 0) omp_set_num_threads(o.threads);
 
   Agent agent(config, data.observation_size(), data.action_size(), training.r_min);

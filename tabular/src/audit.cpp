@@ -1,3 +1,4 @@
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/audit.hpp"
 
 #include "gdcbf/tabular/generators.hpp"
@@ -91,6 +92,7 @@ AuditResult run_audit(const AuditOptions& options) {
   std::vector<Outcome> outcomes(options.cases);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
+  check_thread_count(options.threads, "audit");
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const auto n = static_cast<std::ptrdiff_t>(options.cases);
 #pragma omp parallel for schedule(dynamic, 2) num_threads(threads)

@@ -68,7 +68,9 @@ expect_stderr "^gdcbf: --max-iter: must be 0 or more, got -1$" "a count names it
 expect 2 "negative seed" -- "$gdcbf" verify gen:leakage --seed -5
 expect_stderr "^gdcbf: --seed: must be 0 or more, got -5$" "a seed is not wrapped round to 2^64 - 5"
 expect 2 "negative thread count" -- "$gdcbf" solve gen:leakage --threads -1
-expect_stderr "^gdcbf: --threads: must be 0 or more, got -1$" "a non-negative option names its rule"
+expect_stderr "^gdcbf: --threads: must be from 0 to 1024, got -1$" "a range names its bounds"
+expect 2 "more threads than a process may start" -- "$gdcbf" solve gen:leakage --threads 99999
+expect_stderr "^gdcbf: --threads: must be from 0 to 1024, got 99999$" "a huge team is refused (it crashed before)"
 expect 2 "no training steps" -- "$gdcbf" train --steps 0
 expect_stderr "^gdcbf: --steps: must be greater than 0, got 0$" "train's options are checked alike"
 expect 1 "misspelt huge-page setting" -- env GDCBF_HUGE_PAGES=maybe "$gdcbf" solve gen:leakage

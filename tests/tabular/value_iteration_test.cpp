@@ -44,6 +44,17 @@ TEST_CASE("value iteration reaches the hand-computed fixed points of the leakage
   expect(Additive{g}, {-1.0 / (1 - g), -1 + g / (1 - g), -1.0 / (1 - g), 1.0 / (1 - g)});
 }
 
+TEST_CASE("a thread count beyond what a process may start is refused, not crashed on") {
+  const Model m = leakage_example();
+  SolveOptions o;
+  o.threads = gdcbf::max_threads + 1;
+  CHECK_THROWS_WITH_AS(solve(m, Smooth{0.9}, o), "solve: 1025 threads; from 0 (all cores) to 1024", std::invalid_argument);
+  o.threads = -1;
+  CHECK_THROWS_AS(solve(m, Smooth{0.9}, o), std::invalid_argument);
+  o.threads = 0;
+  CHECK_NOTHROW(solve(m, Smooth{0.9}, o));
+}
+
 TEST_CASE("the error bound g/(1-g) residual contains the distance to the fixed point") {
   const double g = 0.9;
   const Model m = leakage_example(g);

@@ -11,6 +11,7 @@
 #pragma once
 
 #include "gdcbf/core/error_bound.hpp"
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/exact_operator.hpp"
 
 #include <omp.h>
@@ -163,6 +164,7 @@ void check_per_choice(const Model& m, std::size_t values, const std::string& sou
 
 template <MixingFunction P>
 Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
+  check_thread_count(options.threads, "solve");
   if (options.q0) check_per_choice(m, options.q0->size(), "solve", "q0");
   Solution result;
   result.q = options.q0 ? *options.q0 : m.h;
