@@ -1,6 +1,6 @@
-#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/certify.hpp"
 
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/neural/interval_bounds.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/model_builder.hpp"

@@ -1,6 +1,6 @@
-#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/collect.hpp"
 
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/episode_streams.hpp"
 
 #include <fmt/format.h>

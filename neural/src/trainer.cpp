@@ -1,8 +1,8 @@
-#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/neural/trainer.hpp"
 
 #include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/thread_count.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>

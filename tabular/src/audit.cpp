@@ -1,6 +1,6 @@
-#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/audit.hpp"
 
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/generators.hpp"
 
 #include <fmt/format.h>

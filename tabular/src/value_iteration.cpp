@@ -1,5 +1,6 @@
 #include "gdcbf/tabular/value_iteration.hpp"
 
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 
 #include <fmt/format.h>
@@ -35,6 +36,20 @@ void check_per_choice(const Model& m, std::size_t values, const std::string& sou
   if (values != m.num_choices())
     throw InputError(source, position,
                      fmt::format("has {} values, the model {} choices (one value per choice)", values, m.num_choices()));
+}
+
+void check_solve_options(const Model& m, const SolveOptions& options) {
+  check_thread_count(options.threads, "solve");
+  // A NaN tolerance is never met, so a solve would run all max_iter sweeps without saying why.
+  if (!(options.tol >= 0)) throw InputError("solve", "tol", fmt::format("{} is not a number >= 0", options.tol));
+  if (options.aggregation.kind != Aggregation::Kind::max && !(options.aggregation.tau >= 0 && options.aggregation.tau <= 1))
+    throw InputError("solve", "tau", fmt::format("{} is not in [0, 1]", options.aggregation.tau));
+  if (options.q0) {
+    check_per_choice(m, options.q0->size(), "solve", "q0");
+    for (std::size_t c = 0; c < options.q0->size(); ++c)
+      if (!std::isfinite((*options.q0)[c]))
+        throw InputError("solve", fmt::format("q0[{}]", c), fmt::format("{} is not a finite number", (*options.q0)[c]));
+  }
 }
 
 }  // namespace gdcbf::tabular

@@ -3,6 +3,7 @@
 //   maximum  max(h, g v):      V(risky) = 1, V(safe) = 0 (the limit of -g^k), Q(s0,a_u) = g, Q(s0,a_s) = 0
 //   smooth   (1-g)h + g max:   V(risky) = 1, V(safe) = -1, Q(s0,a_u) = -(1-g) + g, Q(s0,a_s) = -1
 //   additive h + g v:          V(risky) = 1/(1-g), V(safe) = -1/(1-g), Q(s0,a_u) = -1 + g/(1-g)
+#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
@@ -53,6 +54,39 @@ TEST_CASE("a thread count beyond what a process may start is refused, not crashe
   CHECK_THROWS_AS(solve(m, Smooth{0.9}, o), std::invalid_argument);
   o.threads = 0;
   CHECK_NOTHROW(solve(m, Smooth{0.9}, o));
+}
+
+TEST_CASE("solve refuses a tolerance, a tau or a q0 that make no solve, naming the option") {
+  const Model m = leakage_example();
+  const auto refusal = [&](const SolveOptions& o) {
+    try {
+      solve(m, Smooth{0.9}, o);
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  SolveOptions o;
+  o.tol = std::nan("");  // never met: every one of max_iter sweeps would run
+  CHECK(refusal(o) == "solve: tol: nan is not a number >= 0");
+  o.tol = -1;
+  CHECK(refusal(o) == "solve: tol: -1 is not a number >= 0");
+  o.tol = 0;  // exactly max_iter sweeps
+  o.max_iter = 3;
+  CHECK(refusal(o).empty());
+  o = SolveOptions{};
+  o.aggregation = Aggregation::expectile(2.0);
+  CHECK(refusal(o) == "solve: tau: 2 is not in [0, 1]");
+  o.aggregation = Aggregation::quantile(std::nan(""));
+  CHECK(refusal(o) == "solve: tau: nan is not in [0, 1]");
+  o.aggregation = Aggregation::expectile(1.0);
+  CHECK(refusal(o).empty());
+  o = SolveOptions{};
+  o.q0 = std::vector<double>(m.num_choices(), 0.0);
+  (*o.q0)[2] = std::numeric_limits<double>::infinity();
+  CHECK(refusal(o) == "solve: q0[2]: inf is not a finite number");
+  (*o.q0)[2] = std::nan("");
+  CHECK(refusal(o) == "solve: q0[2]: nan is not a finite number");
 }
 
 TEST_CASE("the error bound g/(1-g) residual contains the distance to the fixed point") {

@@ -11,7 +11,6 @@
 #pragma once
 
 #include "gdcbf/core/error_bound.hpp"
-#include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/exact_operator.hpp"
 
 #include <omp.h>
@@ -158,14 +157,17 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
 // it combined, and for the aggregated operators the most successors a choice has.
 double sweep_rounding(const Model& m, const Aggregation& aggregation, std::span<const double> q, double residual);
 
+// Throws unless the options make a solve: 0 to 1024 threads (std::invalid_argument), a tolerance >= 0,
+// tau in [0, 1] for the aggregated operators, and q0 one finite value per choice (InputError "solve: ...").
+void check_solve_options(const Model& m, const SolveOptions& options);
+
 // Throws InputError "source: position: has N values, the model M choices" unless `values` holds one
 // value per choice (a warm start, a safety critic handed to the reward critic).
 void check_per_choice(const Model& m, std::size_t values, const std::string& source, const std::string& position);
 
 template <MixingFunction P>
 Solution solve(const Model& m, const P& psi, const SolveOptions& options = {}) {
-  check_thread_count(options.threads, "solve");
-  if (options.q0) check_per_choice(m, options.q0->size(), "solve", "q0");
+  check_solve_options(m, options);
   Solution result;
   result.q = options.q0 ? *options.q0 : m.h;
   result.v.resize(m.num_states());
