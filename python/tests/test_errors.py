@@ -55,3 +55,19 @@ def test_a_failing_python_mixing_function_raises_its_own_error():
 
     with pytest.raises(RuntimeError, match="my psi failed"):
         gdcbf.solve("gen:corridor:3", psi=psi)
+
+
+def test_solve_options_that_make_no_solve_are_refused():
+    # A NaN tolerance is never met: every one of max_iter sweeps would run without a word.
+    with pytest.raises(gdcbf.InputError, match=r"^solve: tol: nan is not a number >= 0$"):
+        gdcbf.solve("gen:leakage", tol=float("nan"))
+    with pytest.raises(gdcbf.InputError, match=r"^solve: tau: 2 is not in \[0, 1\]$"):
+        gdcbf.solve("gen:leakage", aggregate="expectile", tau=2.0)
+    with pytest.raises(gdcbf.InputError, match=r"^solve: q0\[1\]: nan is not a finite number$"):
+        gdcbf.solve("gen:leakage", q0=[0.0, float("nan"), 0.0, 0.0])
+
+
+def test_a_team_larger_than_a_process_may_start_is_refused():
+    # 99 999 threads ended the process with a segmentation fault.
+    with pytest.raises(ValueError, match="99999 threads; from 0 .all cores. to 1024"):
+        gdcbf.solve("gen:leakage", threads=99999)
