@@ -19,6 +19,15 @@ std::string option_of(std::string_view field) {
   return "--" + name;
 }
 
+// CLI11's message for an option's value starts with the option ("--threads: ..."), and a field's own
+// check with the field ("hidden: ..."): after "file: key: " either says the key again.
+std::string without_option_name(std::string message, const std::string& key) {
+  if (message.starts_with("--"))
+    if (const auto colon = message.find(": "); colon != std::string::npos) message.erase(0, colon + 2);
+  if (message.starts_with(key + ": ")) message.erase(0, key.size() + 2);
+  return message;
+}
+
 }  // namespace
 
 // Applies a TOML or INI text's keys (top level or a [train] section) to the options not given on the
@@ -49,7 +58,7 @@ void apply_option_text(CLI::App& verb, const std::string& text, bool ini, const 
     try {
       option->run_callback();
     } catch (const CLI::Error& e) {
-      throw InputError(path, item.name, e.what());
+      throw InputError(path, item.name, without_option_name(e.what(), item.name));
     }
   }
 }

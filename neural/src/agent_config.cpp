@@ -11,6 +11,7 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <string_view>
 
 namespace gdcbf::neural {
 
@@ -349,23 +350,43 @@ AgentConfig config_from_json(const std::string& text, AgentConfig c) {
 }
 
 void validate(const AgentConfig& c) {
-  const auto need = [](bool ok, const char* what) {
-    if (!ok) throw std::invalid_argument(what);
+  // Each field on its own, with the value it has: a run merges a preset, a file and the command line,
+  // so the message names the field rather than the source.
+  const auto fail = [](std::string_view field, const auto& value, std::string_view rule) {
+    throw std::invalid_argument(fmt::format("{}: {} {}", field, value, rule));
   };
-  need(!c.hidden.empty() && std::all_of(c.hidden.begin(), c.hidden.end(), [](int w) { return w >= 1; }),
-       "hidden: every width must be at least 1");
-  need(c.activation != Activation::identity, "activation: relu or tanh");
-  need(c.critic_ensemble >= 1, "critic_ensemble must be at least 1");
-  need(c.batch_size >= 1, "batch_size must be at least 1");
-  need(c.learning_rate > 0, "learning_rate must be positive");
-  need(c.weight_decay >= 0 && c.max_gradient_norm >= 0, "weight_decay and max_gradient_norm must be >= 0");
-  need(c.gamma > 0 && c.gamma < 1, "gamma must be in (0, 1)");
-  need(c.target_rate >= 0 && c.target_rate <= 1, "target_rate must be in [0, 1]");
-  need(c.qh_tau >= 0 && c.qh_tau <= 1 && c.tau_h >= 0 && c.tau_h <= 1 && c.tau_r >= 0 && c.tau_r <= 1,
-       "qh_tau, tau_h and tau_r must be in [0, 1]");
-  need(c.huber_delta > 0 && c.cost_scale > 0 && c.max_weight > 0, "huber_delta, cost_scale and max_weight must be positive");
-  need(c.beta >= 0, "beta must be >= 0");
-  need(c.max_episode_steps >= 1 && c.eval_samples >= 1, "max_episode_steps and eval_samples must be at least 1");
+  const auto in_unit_interval = [&](std::string_view field, double v) {
+    if (!(v >= 0 && v <= 1)) fail(field, v, "is not in [0, 1]");
+  };
+  const auto positive = [&](std::string_view field, double v) {
+    if (!(v > 0)) fail(field, v, "is not > 0");
+  };
+  const auto non_negative = [&](std::string_view field, double v) {
+    if (!(v >= 0)) fail(field, v, "is not >= 0");
+  };
+  const auto at_least_one = [&](std::string_view field, long long v) {
+    if (v < 1) fail(field, v, "is less than 1");
+  };
+  if (c.hidden.empty()) throw std::invalid_argument("hidden: no hidden layer (give widths, such as 256,256)");
+  for (const int w : c.hidden)
+    if (w < 1) fail("hidden", w, "is not a width (every width must be at least 1)");
+  if (c.activation == Activation::identity) throw std::invalid_argument("activation: relu or tanh");
+  at_least_one("critic_ensemble", c.critic_ensemble);
+  at_least_one("batch_size", c.batch_size);
+  positive("learning_rate", c.learning_rate);
+  non_negative("weight_decay", c.weight_decay);
+  non_negative("max_gradient_norm", c.max_gradient_norm);
+  if (!(c.gamma > 0 && c.gamma < 1)) fail("gamma", c.gamma, "is not in (0, 1)");
+  in_unit_interval("target_rate", c.target_rate);
+  in_unit_interval("qh_tau", c.qh_tau);
+  in_unit_interval("tau_h", c.tau_h);
+  in_unit_interval("tau_r", c.tau_r);
+  positive("huber_delta", c.huber_delta);
+  positive("cost_scale", c.cost_scale);
+  positive("max_weight", c.max_weight);
+  non_negative("beta", c.beta);
+  at_least_one("max_episode_steps", c.max_episode_steps);
+  at_least_one("eval_samples", c.eval_samples);
 }
 
 }  // namespace gdcbf::neural

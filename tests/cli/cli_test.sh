@@ -223,7 +223,10 @@ printf '{"psi": "smooth", "learning_rat": 0.1}' >"$work/typo.json"
 expect 1 "a config.json with an unknown key" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --config "$work/typo.json"
 expect_stderr "unknown configuration key 'learning_rat'" "unknown key named"
 expect 1 "a configuration out of range" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --tau-h 1.5
-expect_stderr "tau_h" "range error names the field"
+expect_stderr "^gdcbf: gdcbf train: tau_h: 1.5 is not in \[0, 1\]$" "range error names the field and its value"
+printf 'threads = 99999\n' >"$work/threads.toml"
+expect 1 "a config file's value out of an option's range" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/none" --config "$work/threads.toml"
+expect_stderr "threads.toml: threads: must be from 0 to 1024, got 99999$" "the key is named once"
 expect 0 "critics of a run" -- "$gdcbf" critics "$work/run" --pairs 200
 [[ -f "$work/run/critics.png" && $(wc -l <"$work/run/critics.csv") -eq 201 ]] || { echo "FAIL: critics files"; failures=$((failures + 1)); }
 expect 0 "critics along one episode" -- "$gdcbf" critics "$work/run" --episode 0 --no-plot -o "$work/episode0"

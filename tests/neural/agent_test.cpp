@@ -15,6 +15,7 @@
 #include <omp.h>
 
 #include <atomic>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -121,6 +122,29 @@ std::string read_file(const std::string& path) {
 // s0 -a_s (r 0.5)-> safe_region (stay: r 0.5);  s0 -a_u (r 1)-> risky_region (stay: r 2, cost 1)
 // gamma 0.9: standard Q_r(s0,a_u) = 1 + 0.9 * 20 = 19 > Q_r(s0,a_s) = 5; Eq. 12 caps a_u at
 // r_min/(1-g) - Q_h = 5 - 0.9 = 4.1 < 5.
+TEST_CASE("a configuration out of range is refused with the field and its value") {
+  CHECK_NOTHROW(validate(AgentConfig::recommended()));
+  const auto refusal = [](auto change) {
+    AgentConfig c = AgentConfig::recommended();
+    change(c);
+    try {
+      validate(c);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(refusal([](AgentConfig& c) { c.tau_h = 2; }) == "tau_h: 2 is not in [0, 1]");
+  CHECK(refusal([](AgentConfig& c) { c.tau_r = -0.5; }) == "tau_r: -0.5 is not in [0, 1]");
+  CHECK(refusal([](AgentConfig& c) { c.qh_tau = std::nan(""); }) == "qh_tau: nan is not in [0, 1]");
+  CHECK(refusal([](AgentConfig& c) { c.learning_rate = 0; }) == "learning_rate: 0 is not > 0");
+  CHECK(refusal([](AgentConfig& c) { c.gamma = 1; }) == "gamma: 1 is not in (0, 1)");
+  CHECK(refusal([](AgentConfig& c) { c.batch_size = 0; }) == "batch_size: 0 is less than 1");
+  CHECK(refusal([](AgentConfig& c) { c.hidden = {256, 0}; }) == "hidden: 0 is not a width (every width must be at least 1)");
+  CHECK(refusal([](AgentConfig& c) { c.max_gradient_norm = -1; }) == "max_gradient_norm: -1 is not >= 0");
+  CHECK(refusal([](AgentConfig& c) { c.max_weight = 0; }) == "max_weight: 0 is not > 0");
+}
+
 TEST_CASE("Appendix D: the standard reward target prefers the unsafe action, the safety-aware one the safe") {
   const tabular::Model m = tabular::leakage_example(0.9);
   AgentConfig config = small_config();
