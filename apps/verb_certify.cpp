@@ -5,6 +5,7 @@
 #include "run_task.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/envs/double_integrator.hpp"
 #include "gdcbf/experiments/certification_output.hpp"
 #include "gdcbf/experiments/double_integrator_certification.hpp"
@@ -16,8 +17,11 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
+#include <charconv>
 #include <filesystem>
 #include <memory>
+#include <string_view>
+#include <utility>
 
 namespace gdcbf::app {
 namespace {
@@ -31,6 +35,24 @@ struct CertifyArgs {
   bool plot = true, sampled_only = false;
 };
 
+// --cells PxV, each axis 2 or more; refused beyond the memory limit before anything is built (the
+// domain, its transitions and the verdicts took 9.75 GB at 1000x1000 with the default options, about
+// 10 KB a cell; 100000x100000 ended in std::bad_alloc).
+std::pair<unsigned, unsigned> cell_grid(const std::string& text) {
+  const auto fail = [&] { throw InputError("--cells", text, "expected PxV with at least 2 cells per axis, such as 161x161"); };
+  const auto x = text.find('x');
+  if (x == std::string::npos) fail();
+  const auto axis = [&](std::string_view digits) {
+    unsigned n = 0;
+    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
+    if (ec != std::errc{} || end != digits.data() + digits.size() || n < 2) fail();
+    return n;
+  };
+  const unsigned p = axis(std::string_view(text).substr(0, x)), v = axis(std::string_view(text).substr(x + 1));
+  check_memory(double(p) * double(v), 10240.0, "--cells", text, fmt::format("a grid of {} x {} cells", p, v));
+  return {p, v};
+}
+
 int run_certify(const CertifyArgs& args) {
   neural::LoadedRun run = neural::load_run(args.run_dir, 1);
   const RunTask run_task = task_of_run(args.task, neural::read_dataset(run.data_path));
@@ -38,10 +60,7 @@ int run_certify(const CertifyArgs& args) {
   const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(run_task.task.get());
   if (!di) throw InputError(task_spec, "", "certify needs known dynamics: only DoubleIntegrator has a sound abstraction so far");
   check_run_fits_task(args.run_dir, run.agent->observation_size(), run.agent->action_size(), run_task);
-  unsigned p_cells = 0, v_cells = 0;
-  char x = 0;
-  if (std::sscanf(args.cells.c_str(), "%u%c%u", &p_cells, &x, &v_cells) != 3 || x != 'x' || p_cells < 2 || v_cells < 2)
-    throw InputError("--cells", args.cells, "expected PxV with at least 2 cells per axis, such as 161x161");
+  const auto [p_cells, v_cells] = cell_grid(args.cells);
   const bool tracked = args.phase == "tracked";
   const int arcs = args.arcs > 0 ? args.arcs : tracked ? 1 : 8;
   std::unique_ptr<experiments::DoubleIntegratorDomain> made;

@@ -80,7 +80,10 @@ Runner register_eval(CLI::App& verb) {
   verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
   verb.add_option("--task", args->task, "Built-in task spec (default: the one the run's dataset came from, settings included)");
   verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(positive_number())->capture_default_str();
-  verb.add_option("--seeds", args->seeds, "Evaluation seeds, comma-separated")->delimiter(',')->capture_default_str();
+  verb.add_option("--seeds", args->seeds, "Evaluation seeds, comma-separated")
+      ->delimiter(',')
+      ->check(non_negative_number())
+      ->capture_default_str();
   verb.add_option("--action-rule", args->rule, "argmin-qh, mean or safest-then-best (default: the run's)")
       ->check(CLI::IsMember({"argmin-qh", "mean", "safest-then-best"}));
   verb.add_option("--data", args->data, "Dataset for the return range (default: the run's)")->check(CLI::ExistingFile);

@@ -362,6 +362,10 @@ expect 2 "certify --sampled-only without samples" -- "$gdcbf" certify "$work/run
 expect_stderr "requires --samples" "certify names the missing option"
 expect 1 "certify with a malformed grid" -- "$gdcbf" certify "$work/run-di" --cells 21 --json "$work/none.json"
 expect_stderr "expected PxV" "the grid error names the form"
+expect 1 "certify a grid beyond the memory" -- "$gdcbf" certify "$work/run-di" --cells 100000x100000 --json "$work/none.json"
+expect_stderr "^gdcbf: --cells: 100000x100000: a grid of 100000 x 100000 cells would need 93.1 TiB, more than the memory limit" "a grid too large is refused, not a bad_alloc"
+expect 2 "evaluate with a negative seed" -- "$gdcbf" eval "$work/run-di" --seeds 1,-2
+expect_stderr "^gdcbf: --seeds: must be 0 or more, got -2$" "each seed of the list is checked"
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
 expect_stderr "only DoubleIntegrator" "certify names what it needs"
 [[ ! -e "$work/none.json" ]] || { echo "FAIL: a refused certify wrote a file"; failures=$((failures + 1)); }
