@@ -7,7 +7,7 @@
 // exactly those blocks from memory the host has taken back: on the Intel machine of
 // docs/performance.md, a process that starts a few seconds after the last one freed its memory pays
 // 2-2.6 ms per MiB on huge pages against 0.4 ms on 4 KiB pages, and a one-off solve of the csma-like
-// model takes 0.31-0.39 s with huge pages and 0.19-0.26 s with off. Run back to back, the same command
+// model takes 0.31-0.40 s with huge pages and 0.19-0.26 s with off. Run back to back, the same command
 // is 1.1x faster with huge pages (the freed blocks are reused before the host takes them).
 #pragma once
 
