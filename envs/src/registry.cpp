@@ -7,6 +7,8 @@
 #include "gdcbf/envs/mujoco_velocity.hpp"
 #endif
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -56,10 +58,17 @@ DoubleIntegratorParams double_integrator_params(const std::vector<std::pair<std:
       throw std::invalid_argument("DoubleIntegrator has no setting '" + key + "' (" + keys + ")");
     }
   }
-  if (!(p.dt > 0 && p.max_force > 0 && p.position_limit > 0 && p.target_period > 0 && p.episode_length >= 1 &&
-        p.initial_spread >= 0 && p.cost_limit >= 0))
-    throw std::invalid_argument("DoubleIntegrator needs dt, max_force, position_limit, target_period > 0, "
-                                "episode_length >= 1 and initial_spread, cost_limit >= 0");
+  // The setting at fault by name, with its value (a spec may set several).
+  const auto need = [](bool ok, const char* name, double value, const char* rule) {
+    if (!ok) throw std::invalid_argument(fmt::format("DoubleIntegrator's {} is {}; it must be {}", name, value, rule));
+  };
+  need(p.dt > 0, "dt", p.dt, "> 0");
+  need(p.max_force > 0, "max_force", p.max_force, "> 0");
+  need(p.position_limit > 0, "position_limit", p.position_limit, "> 0");
+  need(p.target_period > 0, "target_period", p.target_period, "> 0");
+  need(p.episode_length >= 1, "episode_length", p.episode_length, "at least 1");
+  need(p.initial_spread >= 0, "initial_spread", p.initial_spread, ">= 0");
+  need(p.cost_limit >= 0, "cost_limit", p.cost_limit, ">= 0");
   return p;
 }
 

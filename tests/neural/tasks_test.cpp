@@ -42,6 +42,22 @@ TEST_CASE("DoubleIntegrator follows p' = v, v' = u exactly under a constant forc
   CHECK(std::abs(task.velocity() - (v5 + 0.1)) < 1e-12);
 }
 
+TEST_CASE("a DoubleIntegrator setting out of range is refused by name, with its value") {
+  const auto refusal = [](std::string_view spec) {
+    try {
+      gdcbf::envs::make_task(spec);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  CHECK(refusal("DoubleIntegrator:dt=0") == "DoubleIntegrator's dt is 0; it must be > 0");
+  CHECK(refusal("DoubleIntegrator:dt=0.05:max_force=-2") == "DoubleIntegrator's max_force is -2; it must be > 0");
+  CHECK(refusal("DoubleIntegrator:episode_length=0") == "DoubleIntegrator's episode_length is 0; it must be at least 1");
+  CHECK(refusal("DoubleIntegrator:cost_limit=-5") == "DoubleIntegrator's cost_limit is -5; it must be >= 0");
+  CHECK(refusal("DoubleIntegrator:initial_spread=0:cost_limit=0").empty());
+}
+
 TEST_CASE("DoubleIntegrator reproduces its recorded trajectory and times out after 200 steps") {
   DoubleIntegrator task;
   State o = task.reset(1);
