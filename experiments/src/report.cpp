@@ -166,6 +166,12 @@ Report write_report(const ReportOptions& args) {
     fs::path run = fs::path(dir).lexically_normal();
     if (run.filename().empty()) run = run.parent_path();  // "runs/di/"
     if (!fs::exists(run / "config.json")) throw InputError(dir, "", "not a run directory (no config.json)");
+    // The same run twice would count twice in the averages and draw its pictures over each other.
+    std::error_code ec;
+    const fs::path canonical = fs::weakly_canonical(run, ec);
+    for (const fs::path& seen : runs)
+      if (!ec && fs::weakly_canonical(seen, ec) == canonical)
+        throw InputError(dir, "", fmt::format("given twice (also as {}): it would count twice in the averages", seen.string()));
     // As the trainer reads it: keys an older run did not write get their defaults, so that runs of one
     // method from before and after a new setting still share a row.
     nlohmann::json config = read_json(run / "config.json");

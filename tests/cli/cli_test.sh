@@ -326,6 +326,8 @@ grep -q "^DoubleIntegrator,di.h5,smooth/safety-aware/l1,2," "$work/report/report
   { echo "FAIL: report CSV row: $(cat "$work/report/report.csv")"; failures=$((failures + 1)); }
 expect 0 "train another setting" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-tau" --steps 60 --tau-h 0.15 --hidden 16,16 --batch-size 32 --metrics-every 20
 expect 0 "evaluate the other setting" -- "$gdcbf" eval "$work/run-di-tau" --task DoubleIntegrator --episodes 2 --json "$work/run-di-tau/eval.json"
+expect 1 "report one run twice" -- "$gdcbf" report "$work/run-di" "$work/run-di/" -o "$work/report-twice" --no-plots
+expect_stderr "run-di/: given twice (also as .*run-di): it would count twice in the averages" "a run given twice is refused"
 expect 0 "report without a single run's picture" -- "$gdcbf" report "$work/run-di" "$work/run-di-2" -o "$work/report-summary" --no-run-plots
 [[ -s "$work/report-summary/report.md" && -z $(ls "$work/report-summary" | grep '[.]png$') ]] && ! grep -q '^!\[' "$work/report-summary/report.md" &&
   echo "ok: --no-run-plots draws and links no picture of a single run" ||
