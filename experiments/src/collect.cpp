@@ -57,12 +57,14 @@ BehaviourMix parse_behaviour_mix(const std::string& text, BehaviourMix base) {
 }
 
 Dataset collect(const CollectOptions& o) {
+  check_thread_count(o.threads, "collect");
+  // No episode is no dataset: every reader of one would refuse it later, far from the cause.
+  if (o.episodes < 1) throw std::invalid_argument(fmt::format("collect: episodes is {}; it must be at least 1", o.episodes));
   const std::unique_ptr<Task> probe = make_task(o.task);
   const int obs = probe->observation_size(), act = probe->action_size();
   std::vector<EpisodeData> episodes(o.episodes);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
-  check_thread_count(o.threads, "collect");
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
   for (std::ptrdiff_t e = 0; e < std::ptrdiff_t(o.episodes); ++e) {

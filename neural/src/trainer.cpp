@@ -91,8 +91,16 @@ const std::string& text_of(const Checkpoint& c, const std::string& path, const c
 
 }  // namespace
 
+void check_train_options(const TrainOptions& o) {
+  check_thread_count(o.threads, "train");
+  for (const auto& [name, value] : {std::pair{"steps", o.steps}, std::pair{"metrics_every", o.metrics_every},
+                                    std::pair{"checkpoint_every", o.checkpoint_every}})
+    if (value < 1) throw std::invalid_argument(fmt::format("train: {} is {}; it must be at least 1", name, value));
+}
+
 TrainResult train(const TrainOptions& o) {
   const auto start = std::chrono::steady_clock::now();
+  check_train_options(o);  // before anything is written into the run directory
   std::filesystem::create_directories(o.run_dir);
   // A run killed while writing leaves its temporaries; nothing else writes into a run directory.
   remove_stale_temporaries(o.run_dir, {"checkpoint.h5", "config.json", "metrics.csv"});
@@ -112,7 +120,6 @@ TrainResult train(const TrainOptions& o) {
       if (const auto it = resumed.text.find(key); it != resumed.text.end() && it->second != std::to_string(got))
         throw InputError(data_path, name, fmt::format("has {} dimensions, the run in {} was trained on {}", got, o.run_dir, it->second));
   const TrainingData training = prepare_training_data(data, config);
-  check_thread_count(o.threads, "train");
   if (o.threads > 0) omp_set_num_threads(o.threads);
 
   Agent agent(config, data.observation_size(), data.action_size(), training.r_min);

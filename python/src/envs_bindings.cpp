@@ -32,7 +32,9 @@ std::unique_ptr<envs::Task> task_of(const std::string& spec) {
 }  // namespace
 
 void bind_envs(py::module_& m) {
-  py::class_<envs::Task>(m, "Task", "A built-in task: reset(seed) -> observation, step(action) -> (observation, reward, cost, terminal, timeout, constraint); constraint is NaN for a task without one.")
+  // dynamic_attr: the Python object remembers whether reset() has given it an episode to step.
+  py::class_<envs::Task>(m, "Task", "A built-in task: reset(seed) -> observation, step(action) -> (observation, reward, cost, terminal, timeout, constraint); constraint is NaN for a task without one.",
+                         py::dynamic_attr())
       .def(py::init(&task_of), py::arg("spec"))
       .def_property_readonly("name", [](const envs::Task& t) { return std::string(t.name()); })
       .def_property_readonly("observation_size", &envs::Task::observation_size)
@@ -42,10 +44,21 @@ void bind_envs(py::module_& m) {
       .def_property_readonly("episode_length", &envs::Task::episode_length)
       .def_property_readonly("cost_limit", &envs::Task::cost_limit)
       .def_property_readonly("parameters", &envs::Task::parameters)
-      .def("reset", [](envs::Task& t, std::uint64_t seed) { return array_of(t.reset(seed)); }, py::arg("seed"))
+      .def(
+          "reset",
+          [](py::object self, std::uint64_t seed) {
+            auto observation = array_of(self.cast<envs::Task&>().reset(seed));
+            self.attr("_has_episode") = true;
+            return observation;
+          },
+          py::arg("seed"))
       .def(
           "step",
-          [](envs::Task& t, const py::array_t<double, py::array::c_style | py::array::forcecast>& action) {
+          [](py::object self, const py::array_t<double, py::array::c_style | py::array::forcecast>& action) {
+            envs::Task& t = self.cast<envs::Task&>();
+            // A task's state before its first reset is no episode's: stepping it gave numbers from nowhere.
+            if (!py::hasattr(self, "_has_episode"))
+              throw InputError(std::string(t.name()), "step", "no episode yet: call reset(seed) first");
             if (action.ndim() != 1 || action.shape(0) != t.action_size())
               throw InputError(std::string(t.name()), "action", fmt::format("expected {} numbers", t.action_size()));
             envs::State a(t.action_size());

@@ -203,6 +203,7 @@ std::shared_ptr<Run> train(const py::object& dataset, const std::string& out, co
   o.checkpoint_every = checkpoint_every;
   o.threads = threads;
   o.resume = resume;
+  neural::check_train_options(o);
   if (py::isinstance<py::dict>(dataset)) {
     // The run keeps its data beside it, so that it resumes and evaluates like any other run.
     const neural::Dataset data = dataset_from_dict(dataset.cast<py::dict>());

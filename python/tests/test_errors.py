@@ -71,3 +71,25 @@ def test_a_team_larger_than_a_process_may_start_is_refused():
     # 99 999 threads ended the process with a segmentation fault.
     with pytest.raises(ValueError, match="99999 threads; from 0 .all cores. to 1024"):
         gdcbf.solve("gen:leakage", threads=99999)
+
+
+def test_stepping_a_task_before_its_first_reset_is_refused():
+    task = gdcbf.Task("DoubleIntegrator")
+    with pytest.raises(gdcbf.InputError, match=r"^DoubleIntegrator: step: no episode yet: call reset\(seed\) first$"):
+        task.step([0.0])
+    task.reset(1)
+    task.step([0.0])  # an episode now
+    with pytest.raises(gdcbf.InputError, match="no episode yet"):
+        gdcbf.make_env("DoubleIntegrator").step([0.0])
+
+
+def test_counts_that_give_nothing_to_do_are_refused(tmp_path):
+    with pytest.raises(ValueError, match=r"^collect: episodes is 0; it must be at least 1$"):
+        gdcbf.collect("DoubleIntegrator", episodes=0)
+    with pytest.raises(ValueError, match=r"^audit: cases is 0; it must be at least 1$"):
+        gdcbf.audit(cases=0)
+    data = gdcbf.collect("DoubleIntegrator", episodes=2)
+    for key in ("steps", "metrics_every", "checkpoint_every"):
+        with pytest.raises(ValueError, match=rf"^train: {key} is 0; it must be at least 1$"):
+            gdcbf.train(data, out=str(tmp_path / key), **{key: 0})
+        assert not (tmp_path / key).exists()  # refused before the run directory is made

@@ -86,13 +86,14 @@ const AuditCell& AuditResult::cell(std::string_view id, std::string_view psi) co
 }
 
 AuditResult run_audit(const AuditOptions& options) {
+  check_thread_count(options.threads, "audit");
+  if (options.cases < 1) throw std::invalid_argument(fmt::format("audit: cases is {}; it must be at least 1", options.cases));
   const auto start = std::chrono::steady_clock::now();
   const auto& all = statements();
   const std::size_t per_psi = all.size(), cells = per_psi * audit_psis.size();
   std::vector<Outcome> outcomes(options.cases);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
-  check_thread_count(options.threads, "audit");
   const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
   const auto n = static_cast<std::ptrdiff_t>(options.cases);
 #pragma omp parallel for schedule(dynamic, 2) num_threads(threads)

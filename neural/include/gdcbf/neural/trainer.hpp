@@ -38,6 +38,11 @@ struct TrainResult {
   StepMetrics last;
 };
 
+// Throws std::invalid_argument unless the options give a run: 0 to 1024 threads, and steps,
+// metrics_every and checkpoint_every at least 1. train() checks them before it writes anything; so does
+// a caller that writes into the run directory first (the Python train, which puts its dataset there).
+void check_train_options(const TrainOptions& options);
+
 TrainResult train(const TrainOptions& options);
 
 // The file names inside a run directory.
