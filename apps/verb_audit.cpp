@@ -5,6 +5,7 @@
 #include "gdcbf/experiments/audit_json.hpp"
 #include "interrupt.hpp"
 #include "number_checks.hpp"
+#include "progress_line.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/audit.hpp"
@@ -12,9 +13,7 @@
 #include "gdcbf/tabular/mdp_json.hpp"
 
 #include <fmt/core.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <filesystem>
 #include <memory>
 #include <sstream>
@@ -71,22 +70,13 @@ int run_audit(const AuditArgs& args) {
   options.seed = args.seed;
   options.cases = args.cases;
   options.threads = args.threads;
-  const bool terminal = isatty(STDERR_FILENO);
-  auto last = std::chrono::steady_clock::now();
-  const auto began = last;
+  ProgressLine progress("audit");
   options.progress = [&](std::size_t done, std::size_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last > std::chrono::milliseconds(terminal ? 200 : 10000) || done == total) {
-      last = now;
-      const double elapsed = std::chrono::duration<double>(now - began).count();
-      const double eta = done > 0 ? elapsed * double(total - done) / double(done) : 0.0;
-      fmt::print(stderr, "{}audit: {}/{} models, {:.0f} s, ETA {:.0f} s{}", terminal ? "\r" : "", done, total, elapsed, eta,
-                 terminal ? "   " : "\n");
-    }
+    progress.update("models", done, total);
     return !interrupt_requested();
   };
   const tabular::AuditResult r = tabular::run_audit(options);
-  if (terminal) fmt::print(stderr, "\n");
+  progress.end_line();
 
   fmt::print("audit: {} of {} models in {:.1f} s (seed {}):", r.completed, r.cases, r.seconds, args.seed);
   for (const auto& [family, count] : r.families) fmt::print(" {} {}", count, family);

@@ -1,6 +1,8 @@
 // gdcbf certify: the cells from which a trained run's safety policy provably never violates the
 // constraint, beside the network's own claim and the exact safe set (experiments/certify.hpp).
+#include "interrupt.hpp"
 #include "number_checks.hpp"
+#include "progress_line.hpp"
 #include "verbs.hpp"
 #include "run_task.hpp"
 
@@ -72,6 +74,7 @@ int run_certify(const CertifyArgs& args) {
   const experiments::DoubleIntegratorDomain& domain = *made;
   experiments::SafetyCritic critic{run.agent->safety_members(), run.normalizer};
   experiments::CellVerdicts v;
+  ProgressLine progress("certify");
   try {
     v = experiments::certify(domain, critic,
                              {.split = args.split, .threads = args.threads, .refine = args.refine,
@@ -81,10 +84,19 @@ int run_certify(const CertifyArgs& args) {
                               .samples = args.samples,
                               .sample_seed = args.seed,
                               .prove = !args.sampled_only,
-                              .tie_margin = args.tie_margin});
+                              .tie_margin = args.tie_margin,
+                              .progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
+                                progress.update(stage, done, total);
+                                return !interrupt_requested();
+                              }});
+  } catch (const experiments::CertifyInterrupted& e) {
+    progress.end_line();
+    fmt::print(stderr, "gdcbf: certify {}\n", e.what());
+    return 130;
   } catch (const std::invalid_argument& e) {
     throw InputError(args.run_dir, "", e.what());
   }
+  progress.end_line();
   const experiments::CertificationSummary s = experiments::summarize(domain, v);
   fmt::print("{} on {}: {}x{} cells x {} target phase bins ({}), split {}, {} arcs, {} bounds on {} observation boxes in "
              "{:.1f} s\n",

@@ -2,6 +2,7 @@
 // dataset's return and cost ranges and the share of unsafe transitions. gdcbf tasks lists the tasks.
 #include "interrupt.hpp"
 #include "number_checks.hpp"
+#include "progress_line.hpp"
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
@@ -9,9 +10,7 @@
 #include "gdcbf/envs/double_integrator.hpp"
 
 #include <fmt/core.h>
-#include <unistd.h>
 
-#include <chrono>
 #include <memory>
 
 namespace gdcbf::app {
@@ -30,18 +29,13 @@ int run_collect(CollectArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw InputError(args.mix.empty() ? o.task : "--mix", "", e.what());
   }
-  const bool terminal = isatty(STDERR_FILENO);
-  auto last = std::chrono::steady_clock::now();
+  ProgressLine progress("collect");
   o.progress = [&](std::size_t done, std::size_t total) {
-    const auto now = std::chrono::steady_clock::now();
-    if (terminal && (now - last > std::chrono::milliseconds(250) || done == total)) {
-      last = now;
-      fmt::print(stderr, "\rcollect: {}/{} episodes   ", done, total);
-    }
+    progress.update("episodes", done, total);
     return !interrupt_requested();
   };
   const neural::Dataset data = experiments::collect(o);
-  if (terminal) fmt::print(stderr, "\n");
+  progress.end_line();
   if (interrupt_requested()) {
     fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
     return 130;

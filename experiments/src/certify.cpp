@@ -6,8 +6,10 @@
 #include "gdcbf/tabular/model_builder.hpp"
 
 #include <fmt/format.h>
+#include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -295,6 +297,10 @@ Successors closed_loop_successors(const CertificationDomain& domain, const Certi
                                   const ChoiceOracle& oracle) {
   const std::size_t n = domain.cells(), k = std::size_t(domain.candidate_actions().cols());
   Successors r{std::vector<std::vector<std::uint32_t>>(n), std::vector<std::uint8_t>(n, 0)};
+  const auto report = [&](std::size_t done) {
+    if (options.progress && !options.progress("cells followed", done, n))
+      throw CertifyInterrupted(fmt::format("interrupted after following {} of {} cells: nothing is certified", done, n));
+  };
   std::vector<std::uint32_t> found;
   const auto add_cells = [&](std::size_t cell, const std::vector<std::uint32_t>& cells, bool leaves) {
     r.cells[cell].insert(r.cells[cell].end(), cells.begin(), cells.end());
@@ -308,6 +314,7 @@ Successors closed_loop_successors(const CertificationDomain& domain, const Certi
   std::vector<std::uint32_t> owners;
   std::vector<StateBox> boxes;
   for (std::size_t cell = 0; cell < n; ++cell) {
+    if (cell % 4096 == 0) report(cell);
     if (unsafe[cell]) continue;
     const StateBox start = options.horizon > 1 ? domain.cell_state_box(cell) : StateBox{};
     for (std::size_t j = 0; j < k; ++j) {
@@ -364,6 +371,7 @@ Successors closed_loop_successors(const CertificationDomain& domain, const Certi
     std::sort(cells.begin(), cells.end());
     cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
   }
+  report(n);
   return r;
 }
 
@@ -412,20 +420,32 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   const std::size_t n = domain.cells();
   std::vector<CellBounds> bounds(n);
   std::string failure;
+  std::atomic<std::size_t> bounded{0};
+  std::atomic<bool> stop{false};
+  const auto report = [&](std::string_view stage, std::size_t done, std::size_t total) {
+    if (options.progress && !options.progress(stage, done, total)) stop = true;
+  };
+  report("cells bounded", 0, n);
 #pragma omp parallel num_threads(team_size(options.threads))
   {
     SafetyPolicy point(critic, candidates, 1 << 12);
+    const bool reporter = omp_get_thread_num() == 0;
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t cell = 0; cell < n; ++cell) {
+      if (stop.load(std::memory_order_relaxed)) continue;
       try {
         bounds[cell] = bound_cell(domain, critic, options, point, cell);
       } catch (const std::exception& e) {
 #pragma omp critical
         failure = e.what();
       }
+      const std::size_t done = bounded.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (reporter) report("cells bounded", done, n);
     }
   }
   if (!failure.empty()) throw std::invalid_argument(failure);
+  if (stop) throw CertifyInterrupted(fmt::format("interrupted after bounding {} of {} cells: nothing is certified", bounded.load(), n));
+  report("cells bounded", n, n);
 
   // Cells the network does not claim safe (at their centre) and violating cells are unsafe. (Safety
   // rests on the invariance and on no certified cell violating; Q_h <= 0 only decides which cells may

@@ -358,6 +358,20 @@ expect 0 "certify a run" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phas
 [[ -s "$work/certify.png" && $(wc -l <"$work/certify.csv") -eq 442 && $(head -1 "$work/certify.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed" ]] &&
   grep -q '"format": "gdcbf-certify/1"' "$work/certify.json" && echo "ok: certify files" ||
   { echo "FAIL: certify files"; failures=$((failures + 1)); }
+expect_stderr "^certify: [0-9]*/[0-9]* cells bounded" "certify shows its progress off a terminal too"
+# Ctrl-C while the cells are bounded: exit 130 at once, saying nothing is certified (no partial proof).
+"$gdcbf" certify "$work/run-di" --cells 300x300 --no-plot >"$work/certify-int.out" 2>"$work/certify-int.err" &
+pid=$!
+for _ in $(seq 600); do grep -q "cells bounded" "$work/certify-int.err" && break; sleep 0.1; done
+kill -INT $pid
+wait $pid
+code=$?
+if [[ $code -ne 130 ]] || ! grep -q "^gdcbf: certify interrupted after bounding [0-9]* of [0-9]* cells: nothing is certified$" "$work/certify-int.err"; then
+  echo "FAIL: SIGINT during certify: exit $code; $(cat "$work/certify-int.err")"
+  failures=$((failures + 1))
+else
+  echo "ok: SIGINT during certify exits 130 and says nothing is certified"
+fi
 expect 0 "certify with multi-step excursions and the sampled diagnostic" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --horizon 4 --samples 8
 expect_stdout "sampled diagnostic (not a proof)" "certify reports the sampled diagnostic"
 expect 2 "certify --sampled-only without samples" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --sampled-only

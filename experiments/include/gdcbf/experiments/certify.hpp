@@ -24,8 +24,11 @@
 #include <Eigen/Core>
 
 #include <cstdint>
+#include <functional>
 #include <random>
+#include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace gdcbf::experiments {
@@ -115,6 +118,13 @@ struct CertifyOptions {
   // The policy certified: 0, argmin_a Q_h; above, the first candidate in effort order (choice_order)
   // whose Q_h is within this of the smallest.
   double tie_margin = 0;
+  // Called now and then from one thread with the stage, the cells done in it and its cells; returning
+  // false stops the run (certify throws CertifyInterrupted: a part of the cells proves nothing).
+  std::function<bool(std::string_view stage, std::size_t done, std::size_t total)> progress = nullptr;
+};
+
+struct CertifyInterrupted : std::runtime_error {
+  using std::runtime_error::runtime_error;
 };
 
 // The order in which the policy prefers candidates among those within the tie margin: smallest
