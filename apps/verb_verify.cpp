@@ -1,8 +1,10 @@
 // gdcbf verify: every statement of the paper checked by computation on one model (theorem_checks.hpp),
 // for each mixing function and gamma asked, printed as one table and optionally written as JSON.
 #include "gdcbf/experiments/check_report.hpp"
+#include "interrupt.hpp"
 #include "model_argument.hpp"
 #include "number_checks.hpp"
+#include "progress_line.hpp"
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
@@ -35,7 +37,16 @@ int run_verify(const VerifyArgs& args) {
   options.gammas = args.gammas;
   options.seed = args.seed;
   options.public_code = args.public_code;
+  ProgressLine progress("verify");
+  std::size_t stages_done = 0, stages = 0;
+  options.progress = [&](std::size_t done, std::size_t total) {
+    stages_done = done, stages = total;
+    progress.update("stages (a solve or a group of checks)", done, total);
+    return !interrupt_requested();
+  };
   const auto checks = tabular::verify_model(m, options);
+  progress.end_line();
+  const bool interrupted = stages_done < stages;
   const auto exact = tabular::compute_exact_safe_set(m);
   fmt::print("model {}: {} states, {} choices, {} transitions, cost scale {}; exact safe set: {} pairs, {} states\n\n",
              m.name, m.num_states(), m.num_choices(), m.num_transitions(), m.cost_scale, exact.num_safe_choices,
@@ -47,6 +58,12 @@ int run_verify(const VerifyArgs& args) {
     undecided += c.verdict == tabular::Verdict::undecided;
   }
   fmt::print("\n{} checks: {} fail, {} undecided (seed {})\n", checks.size(), fails, undecided, args.seed);
+  if (interrupted) {
+    // The finished groups' verdicts stand; a report file would pass for the whole.
+    fmt::print(stderr, "gdcbf: verify interrupted after {} of {} stages: the checks above are complete{}\n", stages_done, stages,
+               args.json.empty() ? "" : "; no JSON written");
+    return 130;
+  }
   if (!args.json.empty()) {
     nlohmann::json report{{"format", "gdcbf-verify/1"},
                           {"model", m.name},

@@ -48,14 +48,20 @@ const Statement& statement(std::string_view id) {
 
 namespace {
 
-std::vector<Check> verify_checked(const Model& model, const CheckedPsi& psi, const VerifyOptions& options) {
-  const detail::CheckContext context(model, psi, options);
+// The solve, then the five groups of checks; `stage_done` after each, and false from it stops.
+constexpr std::size_t stages_per_psi = 6;
+
+std::vector<Check> verify_checked(const Model& model, const CheckedPsi& psi, const VerifyOptions& options,
+                                  const std::function<bool()>& stage_done = [] { return true; }) {
   std::vector<Check> out;
-  detail::check_operator_statements(context, out);
-  detail::check_barrier_statements(context, out);
-  detail::check_minimality_statements(context, out);
-  detail::check_dataset_statements(context, out);
-  detail::check_expectile_statements(context, out);
+  const detail::CheckContext context(model, psi, options);
+  if (!stage_done()) return out;
+  for (const auto group : {detail::check_operator_statements, detail::check_barrier_statements,
+                           detail::check_minimality_statements, detail::check_dataset_statements,
+                           detail::check_expectile_statements}) {
+    group(context, out);
+    if (!stage_done()) break;
+  }
   return out;
 }
 
@@ -73,11 +79,20 @@ std::vector<Check> verify_model(const Model& model, const VerifyOptions& options
   std::vector<double> gammas = options.gammas;
   if (gammas.empty()) gammas.push_back(model.gamma);
   std::vector<Check> out;
+  const std::size_t total = gammas.size() * options.psis.size() * stages_per_psi;
+  std::size_t done = 0;
+  bool go_on = true;
+  const auto stage_done = [&] {
+    ++done;
+    go_on = !options.progress || options.progress(done, total);
+    return go_on;
+  };
   for (const double gamma : gammas) {
     if (!(gamma > 0 && gamma < 1)) throw InputError("--gamma", "", fmt::format("gamma must be in (0, 1), got {}", gamma));
     for (const PsiKind kind : options.psis) {
+      if (!go_on) return out;
       const BuiltinPsi psi = options.public_code ? make_public_code_psi(kind, gamma) : make_builtin_psi(kind, gamma);
-      auto checks = verify_psi(model, psi, options);
+      auto checks = verify_checked(model, std::visit([](const auto& p) { return CheckedPsi(p); }, psi), options, stage_done);
       out.insert(out.end(), std::make_move_iterator(checks.begin()), std::make_move_iterator(checks.end()));
     }
   }

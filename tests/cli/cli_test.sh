@@ -172,6 +172,20 @@ expect_stdout "witness: Q\*(s0, a2) = -0.28 < 0 on a doomed pair" "with its witn
 grep -q '"format": "gdcbf-verify/1"' "$work/verify.json" || { echo "FAIL: verify --json"; failures=$((failures + 1)); }
 expect 0 "verify several gammas" -- "$gdcbf" verify gen:chute:8 --psi smooth --gamma 0.5,0.9
 expect_stdout "51 checks\|34 checks" "two gammas give two sets of checks"
+# Ctrl-C between verify's stages: the finished checks printed, no report file, exit 130.
+"$gdcbf" verify gen:grid:150x150 --json "$work/verify-int.json" >"$work/verify-int.out" 2>"$work/verify-int.err" &
+pid=$!
+for _ in $(seq 600); do grep -q "stages" "$work/verify-int.err" && break; sleep 0.1; done
+kill -INT $pid
+wait $pid
+code=$?
+if [[ $code -ne 130 ]] || ! grep -q "^gdcbf: verify interrupted after [0-9]* of 18 stages: the checks above are complete; no JSON written$" "$work/verify-int.err" ||
+  [[ -e "$work/verify-int.json" ]] || ! grep -q "checks: " "$work/verify-int.out"; then
+  echo "FAIL: SIGINT during verify: exit $code; $(cat "$work/verify-int.err")"
+  failures=$((failures + 1))
+else
+  echo "ok: SIGINT during verify prints the finished checks and exits 130"
+fi
 expect 2 "verify with an unknown psi" -- "$gdcbf" verify gen:chute:8 --psi softmax
 expect 2 "verify with gamma 1.5" -- "$gdcbf" verify gen:chute:8 --gamma 1.5
 expect 1 "verify a missing file" -- "$gdcbf" verify "$work/none.json"

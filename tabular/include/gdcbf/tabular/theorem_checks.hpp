@@ -64,6 +64,10 @@ struct VerifyOptions {
   std::vector<double> taus{0.5, 0.9, 0.99, 0.999};  // (i)
   double relative_tol = 1e-13;       // value iteration stops at this times the value scale
   std::size_t max_iter = 1'000'000;
+  // verify_model calls it after each of its stages (per mixing function and gamma: the solve, then five
+  // groups of checks) with (stages done, stages); returning false stops it, and the checks of the
+  // finished groups are returned.
+  std::function<bool(std::size_t done, std::size_t total)> progress = nullptr;
 };
 
 // A mixing function known only by its values on doubles (a user's, from Python say), with the
