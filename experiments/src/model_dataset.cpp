@@ -1,5 +1,9 @@
 #include "gdcbf/experiments/model_dataset.hpp"
 
+#include "gdcbf/core/memory_limit.hpp"
+
+#include <fmt/format.h>
+
 #include <random>
 #include <string>
 
@@ -11,6 +15,12 @@ neural::Dataset dataset_of_model(const tabular::Model& m, std::size_t copies, st
   std::uniform_real_distribution<double> u(0.0, 1.0);
   const auto n_states = Eigen::Index(m.num_states()), n_actions = Eigen::Index(m.action_names.size());
   const auto n = Eigen::Index(m.num_choices() * copies);
+  // One-hot states and actions: a float per state twice (observation and successor) and one per action,
+  // for every sample. A gridworld of 300 x 300 cells asked for 130 GB here.
+  const double bytes_per_sample = 4.0 * (2.0 * double(n_states) + double(n_actions) + 2.0) + 2.0;
+  check_memory(double(m.num_choices()) * double(copies), bytes_per_sample, m.name, "",
+               fmt::format("a one-hot dataset of {} samples ({} choices x {} copies) with {} state dimensions",
+                           double(m.num_choices()) * double(copies), m.num_choices(), copies, n_states));
   neural::Dataset d;
   d.source = m.name;
   d.observations.setZero(n_states, n);

@@ -130,6 +130,9 @@ expect 1 "bad ASCII map" -- "$gdcbf" solve "$work/bad.map"
 expect_stderr "bad.map: line 1, column 3: unknown map character 'X'" "map error names line and column"
 
 # PRISM explicit files and DRN: convert there and back, --unsafe-label, malformed rows.
+# One-hot samples of a large model would not fit: refused by the memory limit (it was std::bad_alloc).
+expect 1 "convert a large model to a one-hot dataset" -- "$gdcbf" convert gen:grid:300x300 -o "$work/huge.h5" --copies 50
+expect_stderr "a one-hot dataset of 17999850 samples (359997 choices x 50 copies) with 90000 state dimensions would need 11.8 TiB" "the size is named"
 expect 0 "convert a grid to PRISM files" -- "$gdcbf" convert gen:grid:6x6:slip=0.1:hazards=0.2:seed=4 -o "$work/g.tra"
 expect 0 "convert PRISM files to DRN" -- "$gdcbf" convert "$work/g.tra" -o "$work/g.drn"
 expect 0 "convert DRN back to PRISM" -- "$gdcbf" convert "$work/g.drn" -o "$work/g2.tra"
