@@ -20,6 +20,26 @@ std::string first_line(const std::string& text) {
   return end == std::string::npos ? text : text.substr(0, end);
 }
 
+// CLI11 words a value its option's type cannot hold as "Could not convert: --steps = 1e3"; this says what
+// the option takes, as the range checks do (number_checks.hpp). Any other message is kept.
+std::string conversion_message(const std::string& message, const CLI::App& app) {
+  const std::string prefix = "Could not convert: ";
+  const auto equals = message.find(" = ");
+  if (!message.starts_with(prefix) || equals == std::string::npos) return message;
+  const std::string name = message.substr(prefix.size(), equals - prefix.size()), value = message.substr(equals + 3);
+  const CLI::Option* option = app.get_option_no_throw(name);
+  for (const CLI::App* verb : app.get_subcommands())
+    if (!option) option = verb->get_option_no_throw(name);
+  if (!option) return message;
+  const std::string type = option->get_type_name();
+  const bool list = option->get_items_expected_max() > 1;
+  const std::string wanted = type.starts_with("INT") || type.starts_with("UINT") ? (list ? "whole numbers" : "a whole number")
+                             : type.starts_with("FLOAT")                         ? (list ? "numbers" : "a number")
+                                                                                 : "";
+  if (wanted.empty()) return message;
+  return fmt::format("{}: expected {}{}, got '{}'", name, wanted, list ? " separated by commas" : "", value);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -68,7 +88,7 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
-    std::string message = first_line(e.what());
+    std::string message = conversion_message(first_line(e.what()), app);
     if (app.get_subcommands().empty() && argc > 1 && argv[1][0] != '-')
       message = fmt::format("unknown verb '{}' (run gdcbf --help for the list)", argv[1]);
     else if (dynamic_cast<const CLI::RequiredError*>(&e) && app.get_subcommands().empty())

@@ -71,6 +71,8 @@ expect 2 "negative thread count" -- "$gdcbf" solve gen:leakage --threads -1
 expect_stderr "^gdcbf: --threads: must be from 0 to 1024, got -1$" "a range names its bounds"
 expect 2 "more threads than a process may start" -- "$gdcbf" solve gen:leakage --threads 99999
 expect_stderr "^gdcbf: --threads: must be from 0 to 1024, got 99999$" "a huge team is refused (it crashed before)"
+expect 2 "a fraction for a count" -- "$gdcbf" train --steps 1e3
+expect_stderr "^gdcbf: --steps: expected a whole number, got '1e3'$" "an integer option says so (not CLI11's 'Could not convert')"
 expect 2 "no training steps" -- "$gdcbf" train --steps 0
 expect_stderr "^gdcbf: --steps: must be greater than 0, got 0$" "train's options are checked alike"
 expect 1 "misspelt huge-page setting" -- env GDCBF_HUGE_PAGES=maybe "$gdcbf" solve gen:leakage
@@ -397,6 +399,8 @@ expect 1 "certify with a malformed grid" -- "$gdcbf" certify "$work/run-di" --ce
 expect_stderr "expected PxV" "the grid error names the form"
 expect 1 "certify a grid beyond the memory" -- "$gdcbf" certify "$work/run-di" --cells 100000x100000 --json "$work/none.json"
 expect_stderr "^gdcbf: --cells: 100000x100000: a grid of 100000 x 100000 cells would need 93.1 TiB, more than the memory limit" "a grid too large is refused, not a bad_alloc"
+expect 2 "evaluate with a fractional seed" -- "$gdcbf" eval "$work/run-di" --seeds 1,2.5
+expect_stderr "^gdcbf: --seeds: expected whole numbers separated by commas, got '1,2.5'$" "a list of integers says so"
 expect 2 "evaluate with a negative seed" -- "$gdcbf" eval "$work/run-di" --seeds 1,-2
 expect_stderr "^gdcbf: --seeds: must be 0 or more, got -2$" "each seed of the list is checked"
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
