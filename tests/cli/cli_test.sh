@@ -177,10 +177,11 @@ expect_stdout "witness: Q\*(s0, a2) = -0.28 < 0 on a doomed pair" "with its witn
 grep -q '"format": "gdcbf-verify/1"' "$work/verify.json" || { echo "FAIL: verify --json"; failures=$((failures + 1)); }
 expect 0 "verify several gammas" -- "$gdcbf" verify gen:chute:8 --psi smooth --gamma 0.5,0.9
 expect_stdout "51 checks\|34 checks" "two gammas give two sets of checks"
-# Ctrl-C between verify's stages: the finished checks printed, no report file, exit 130.
+# Ctrl-C between verify's stages (about 50 s in all here): the finished checks printed, no report file,
+# exit 130. Its progress shows off a terminal once a stage has run 10 s.
 "$gdcbf" verify gen:grid:150x150 --json "$work/verify-int.json" >"$work/verify-int.out" 2>"$work/verify-int.err" &
 pid=$!
-for _ in $(seq 600); do grep -q "stages" "$work/verify-int.err" && break; sleep 0.1; done
+for _ in $(seq 1200); do grep -q "^verify: [0-9]*/18 stages" "$work/verify-int.err" && break; sleep 0.1; done
 kill -INT $pid
 wait $pid
 code=$?
@@ -377,11 +378,11 @@ expect 0 "certify a run" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phas
 [[ -s "$work/certify.png" && $(wc -l <"$work/certify.csv") -eq 442 && $(head -1 "$work/certify.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed" ]] &&
   grep -q '"format": "gdcbf-certify/1"' "$work/certify.json" && echo "ok: certify files" ||
   { echo "FAIL: certify files"; failures=$((failures + 1)); }
-expect_stderr "^certify: [0-9]*/[0-9]* cells bounded" "certify shows its progress off a terminal too"
-# Ctrl-C while the cells are bounded: exit 130 at once, saying nothing is certified (no partial proof).
+# Ctrl-C while the abstraction is built or its cells are bounded (several seconds at 300x300): exit 130
+# at once, saying nothing is certified (no partial proof).
 "$gdcbf" certify "$work/run-di" --cells 300x300 --no-plot >"$work/certify-int.out" 2>"$work/certify-int.err" &
 pid=$!
-for _ in $(seq 600); do grep -q "cells bounded" "$work/certify-int.err" && break; sleep 0.1; done
+sleep 1.5
 kill -INT $pid
 wait $pid
 code=$?
