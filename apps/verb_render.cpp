@@ -5,7 +5,6 @@
 #include "psi_option.hpp"
 #include "verbs.hpp"
 
-#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/external_program.hpp"
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
@@ -18,11 +17,7 @@
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
-#include <cerrno>
-#include <cstdio>
-#include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -72,32 +67,12 @@ int run_render(const RenderArgs& args) {
     tabular::write_file_atomically(args.out, [&](std::ostream& out) { out << dot.str(); });
   } else {
     // Graphviz writes to a temporary beside the target, renamed into place only on success.
-    const std::string stem = temporary_path_of(args.out);
-    const std::string dot_file = stem + ".dot", picture = stem + ext;
-    const auto remove_temporaries = [&] {
-      std::remove(dot_file.c_str());
-      std::remove(picture.c_str());
-    };
-    {
-      std::ofstream out(dot_file, std::ios::binary | std::ios::trunc);
-      if (!(out << dot.str()) || !out.flush()) {
-        const int error = errno;
-        remove_temporaries();
-        throw tabular::InputError(args.out, "", std::string("cannot write: ") + std::strerror(error));
-      }
-    }
+    const DrawingFiles files = drawing_files(args.out, ".dot", ext);
     const std::string engine = tabular::layout_engine(m, render);
     std::vector<std::string> command{engine};
     if (engine == "neato") command.emplace_back("-n");
-    command.insert(command.end(), {"-T" + ext.substr(1), "-o", picture, dot_file});
-    try {
-      run_drawing_program(command, args.out, "graphviz");
-    } catch (...) {
-      remove_temporaries();
-      throw;
-    }
-    std::remove(dot_file.c_str());
-    commit_temporary(picture, args.out);
+    command.insert(command.end(), {"-T" + ext.substr(1), "-o", files.output, files.input});
+    draw_picture(files, dot.str(), command, args.out, "graphviz");
   }
   fmt::print("wrote {} ({} states, {} exact-safe{})\n", args.out, m.num_states(), exact.num_safe_states,
              tabular::renders_in_full(m, render) ? "" : "; summarised by class");
@@ -117,7 +92,9 @@ Runner register_render(CLI::App& verb) {
       ->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("-o,--out", args->out, "Picture: .dot, .svg or .png")->required();
-  verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")->check(non_negative_number())->capture_default_str();
+  verb.add_option("--max-nodes", args->max_nodes, "Above this many states, draw a summary by class")
+      ->check(non_negative_number())
+      ->capture_default_str();
   return [args] { return run_render(*args); };
 }
 

@@ -1,20 +1,11 @@
 #include "gdcbf/experiments/plots.hpp"
 
-#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/external_program.hpp"
-#include "gdcbf/core/input_error.hpp"
 
 #include <fmt/core.h>
-#include <fmt/ostream.h>
-#include <unistd.h>
 
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
-#include <cstdio>
-#include <cstring>
-#include <filesystem>
-#include <fstream>
 
 namespace gdcbf::experiments {
 
@@ -28,29 +19,10 @@ std::string gnuplot_string(const std::string& text) {
 }  // namespace
 
 void draw_png(const std::string& png, int width, int height, const std::string& body) {
-  const std::string stem = temporary_path_of(png);
-  const std::string script = stem + ".gp", picture = stem + ".png";
-  const auto remove_temporaries = [&] {
-    std::remove(script.c_str());
-    std::remove(picture.c_str());
-  };
-  {
-    std::ofstream gp(script, std::ios::binary | std::ios::trunc);
-    fmt::print(gp, "set terminal png size {},{}\nset output '{}'\n{}", width, height, gnuplot_string(picture), body);
-    if (!gp.flush()) {
-      const int error = errno;
-      remove_temporaries();
-      throw InputError(png, "", std::string("cannot write: ") + std::strerror(error));
-    }
-  }
-  try {
-    run_drawing_program({"gnuplot", script}, png, "gnuplot-nox");
-  } catch (...) {
-    remove_temporaries();
-    throw;
-  }
-  std::remove(script.c_str());
-  commit_temporary(picture, png);
+  const DrawingFiles files = drawing_files(png, ".gp", ".png");
+  draw_picture(files,
+               fmt::format("set terminal png size {},{}\nset output '{}'\n{}", width, height, gnuplot_string(files.output), body),
+               {"gnuplot", files.input}, png, "gnuplot-nox");
 }
 
 void plot_critics_scatter(const std::string& csv, const std::string& png, const std::string& title) {

@@ -3,6 +3,7 @@
 // program's standard error kept, so that its own complaint reaches the one error line.
 #pragma once
 
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
 
 #include <fcntl.h>
@@ -12,7 +13,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -72,6 +75,43 @@ inline void run_drawing_program(const std::vector<std::string>& argv, const std:
   const std::string how = WIFSIGNALED(status) ? "was killed by signal " + std::to_string(WTERMSIG(status))
                                               : "failed (exit " + std::to_string(WEXITSTATUS(status)) + ")";
   throw InputError(target, "", argv[0] + " " + how + (said.empty() ? std::string() : ": " + said));
+}
+
+// The two temporaries of a picture drawn beside `target`: the program's input (`input_suffix`) and
+// its output (`output_suffix`), which only a success moves over `target`.
+struct DrawingFiles {
+  std::string input, output;
+};
+
+inline DrawingFiles drawing_files(const std::string& target, std::string_view input_suffix, std::string_view output_suffix) {
+  const std::string stem = temporary_path_of(target);
+  return {stem + std::string(input_suffix), stem + std::string(output_suffix)};
+}
+
+// Writes `input` to files.input, runs `argv` (which reads it and writes files.output) and moves the
+// output over `target`. Any failure removes both temporaries and throws InputError naming `target`.
+inline void draw_picture(const DrawingFiles& files, const std::string& input, const std::vector<std::string>& argv,
+                         const std::string& target, std::string_view package) {
+  const auto remove_temporaries = [&] {
+    std::remove(files.input.c_str());
+    std::remove(files.output.c_str());
+  };
+  {
+    std::ofstream out(files.input, std::ios::binary | std::ios::trunc);
+    if (!(out << input) || !out.flush()) {
+      const int error = errno;
+      remove_temporaries();
+      throw InputError(target, "", std::string("cannot write: ") + std::strerror(error));
+    }
+  }
+  try {
+    run_drawing_program(argv, target, package);
+  } catch (...) {
+    remove_temporaries();
+    throw;
+  }
+  std::remove(files.input.c_str());
+  commit_temporary(files.output, target);
 }
 
 }  // namespace gdcbf
