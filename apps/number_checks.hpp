@@ -12,13 +12,14 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace gdcbf::app {
 
 namespace detail {
 
 // The option's text as a number, or why it is none ("" when it is one). Integer options are
-// converted by CLI11 afterwards, which refuses a fraction with a message of its own.
+// converted by CLI11 afterwards; main.cpp words its refusal of a fraction (conversion_message).
 inline std::string read_number(const std::string& text, double& value) {
   const char* end = text.data() + text.size();
   const auto [stop, ec] = std::from_chars(text.data(), end, value);
@@ -30,41 +31,37 @@ inline std::string read_number(const std::string& text, double& value) {
 // A bound as a person writes it: 1e-12, 0.999999999999, 256.
 inline std::string bound_text(double bound) { return fmt::format("{}", bound); }
 
+// A validator shown as `description` in --help: text that is no number is refused as such, a number
+// for which `holds` is false with "<rule>, got <text>".
+template <class Holds>
+CLI::Validator number_check(Holds holds, std::string rule, std::string description) {
+  return CLI::Validator(
+      [holds, rule = std::move(rule)](std::string& text) {
+        double value = 0;
+        if (std::string why = read_number(text, value); !why.empty()) return why;
+        return holds(value) ? std::string() : fmt::format("{}, got {}", rule, text);
+      },
+      std::move(description));
+}
+
 }  // namespace detail
 
 // value > 0
 inline CLI::Validator positive_number() {
-  return CLI::Validator(
-      [](std::string& text) {
-        double value = 0;
-        if (std::string why = detail::read_number(text, value); !why.empty()) return why;
-        return value > 0 ? std::string() : fmt::format("must be greater than 0, got {}", text);
-      },
-      "> 0");
+  return detail::number_check([](double v) { return v > 0; }, "must be greater than 0", "> 0");
 }
 
 // value >= 0
 inline CLI::Validator non_negative_number() {
-  return CLI::Validator(
-      [](std::string& text) {
-        double value = 0;
-        if (std::string why = detail::read_number(text, value); !why.empty()) return why;
-        return value >= 0 ? std::string() : fmt::format("must be 0 or more, got {}", text);
-      },
-      ">= 0");
+  return detail::number_check([](double v) { return v >= 0; }, "must be 0 or more", ">= 0");
 }
 
 // low <= value <= high
 inline CLI::Validator number_from(double low, double high) {
-  return CLI::Validator(
-      [low, high](std::string& text) {
-        double value = 0;
-        if (std::string why = detail::read_number(text, value); !why.empty()) return why;
-        return value >= low && value <= high
-                   ? std::string()
-                   : fmt::format("must be from {} to {}, got {}", detail::bound_text(low), detail::bound_text(high), text);
-      },
-      fmt::format("in [{}, {}]", detail::bound_text(low), detail::bound_text(high)));
+  const std::string low_text = detail::bound_text(low), high_text = detail::bound_text(high);
+  return detail::number_check([low, high](double v) { return v >= low && v <= high; },
+                              fmt::format("must be from {} to {}", low_text, high_text),
+                              fmt::format("in [{}, {}]", low_text, high_text));
 }
 
 }  // namespace gdcbf::app

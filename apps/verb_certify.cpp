@@ -193,7 +193,9 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--simulate-steps", args->simulate_steps, "With --simulate: steps per trajectory")
       ->check(number_from(1, 1000000))
       ->capture_default_str();
-  verb.add_option("--seed", args->seed, "With --simulate and --samples: the seed of the random states")->check(non_negative_number())->capture_default_str();
+  verb.add_option("--seed", args->seed, "With --simulate and --samples: the seed of the random states")
+      ->check(non_negative_number())
+      ->capture_default_str();
   verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(number_from(1, max_threads))->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))

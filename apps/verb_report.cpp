@@ -19,7 +19,8 @@ Runner register_report(CLI::App& verb) {
   verb.add_flag("!--no-plots", args->plots, "Only the tables");
   verb.add_flag("!--no-run-plots", args->run_plots,
                 "No picture of a single run: only those that sum up several (by share, critics side by side)");
-  verb.add_option("--scatter-pairs", args->scatter_pairs, "Dataset pairs in each run's Q_r-vs-Q_h scatter (0: none)")->check(non_negative_number())
+  verb.add_option("--scatter-pairs", args->scatter_pairs, "Dataset pairs in each run's Q_r-vs-Q_h scatter (0: none)")
+      ->check(non_negative_number())
       ->capture_default_str();
   return [args] {
     const experiments::Report report = experiments::write_report(*args);

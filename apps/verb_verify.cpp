@@ -95,7 +95,9 @@ Runner register_verify(CLI::App& verb) {
       ->delimiter(',')
       ->check(number_from(1e-6, 1.0 - 1e-9));
   verb.add_option("--cost-scale", args->cost_scale, "Recompute h = M c with this cost scale M")->check(positive_number());
-  verb.add_option("--seed", args->seed, "Seed of the random pairs, starts and candidates")->check(non_negative_number())->capture_default_str();
+  verb.add_option("--seed", args->seed, "Seed of the random pairs, starts and candidates")
+      ->check(non_negative_number())
+      ->capture_default_str();
   verb.add_flag("--public-code", args->public_code,
                 "Check the public code's mixing functions (undiscounted maximum, offset additive)");
   verb.add_option("--json", args->json, "Write the checks as gdcbf-verify/1 JSON here");
