@@ -12,6 +12,7 @@
 
 #include <doctest/doctest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -166,6 +167,64 @@ TEST_CASE("the prefetching sweep (successors far from their states) gives the re
       if (sweep == Sweep::jacobi) CHECK(std::memcmp(q.data(), reference.data(), q.size() * sizeof(double)) == 0);
       else if (threads == 1) gauss_seidel_one = q;
       else CHECK(std::memcmp(q.data(), gauss_seidel_one.data(), q.size() * sizeof(double)) == 0);
+    }
+  }
+}
+
+// A model whose choices have 1 to 9 successors (the sweep's kernels take successors four at a time,
+// then the rest one by one), near their states (within 30: the plain kernel) or anywhere (the
+// prefetching one).
+Model mixed_branching_model(bool near, std::uint64_t seed) {
+  const Index n = 20000;
+  std::mt19937_64 rng(seed);
+  std::uniform_int_distribution<int> choices(1, 3), successors(1, 9), offset(-30, 30);
+  std::uniform_int_distribution<Index> anywhere(0, n - 1);
+  std::bernoulli_distribution unsafe(0.3);
+  ModelBuilder b("mixed branching", 0.9);
+  for (Index s = 0; s < n; ++s) {
+    b.add_state("", s == 0);
+    for (int c = choices(rng); c-- > 0;) {
+      b.add_choice("a", 0, unsafe(rng) ? 1.0 : 0.0);
+      std::vector<Index> next;
+      for (int k = successors(rng); int(next.size()) < k;) {
+        const Index t = near ? Index((std::int64_t(s) + offset(rng) + n) % n) : anywhere(rng);
+        if (std::find(next.begin(), next.end(), t) == next.end()) next.push_back(t);
+      }
+      for (const Index t : next) b.add_successor(t, 1.0 / double(next.size()));
+    }
+  }
+  return b.finish();
+}
+
+TEST_CASE("both sweep kernels take a choice's successors in order: ties and signed zeros as the reference") {
+  // Q drawn from a few values, -0 and +0 among them, so that most maxima are ties: a kernel that compared
+  // successors in another order, or kept the last of equal values, would give a -0 for a +0 somewhere
+  // (Maximum keeps the sign: max(-1, g (-0)) = -0). One Jacobi sweep must equal apply_operator bit for
+  // bit, on 1 and 2 threads.
+  const double values[] = {-1.0, -0.0, 0.0, 0.25, 2.0};
+  const Maximum psi{0.9};
+  for (const bool near : {true, false}) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      CAPTURE(near);
+      CAPTURE(seed);
+      const Model m = mixed_branching_model(near, seed);
+      REQUIRE(detail::successors_scattered(m) == !near);
+      std::mt19937_64 rng(seed + 100);
+      std::uniform_int_distribution<int> pick(0, 4);
+      std::vector<double> q0(m.num_choices());
+      for (double& x : q0) x = values[pick(rng)];
+      std::vector<double> reference(m.num_choices());
+      apply_operator(m, psi, Aggregation::max(), q0, reference);
+      for (int threads : {1, 2}) {
+        CAPTURE(threads);
+        SolveOptions o;
+        o.threads = threads;
+        o.block_size = 512;
+        std::vector<double> q = q0, v(m.num_states()), previous(m.num_states());
+        state_values(m, q, v);
+        sweep_once(m, psi, o, q, v, previous);
+        CHECK(std::memcmp(q.data(), reference.data(), q.size() * sizeof(double)) == 0);
+      }
     }
   }
 }

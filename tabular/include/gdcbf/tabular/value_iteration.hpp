@@ -80,12 +80,23 @@ double sweep_block_max(const Model& m, const P& psi, Index lo, Index hi, double*
       double updated = terminal_safety_value(h[c]);
       if (t0 != t1) {
         double worst = -std::numeric_limits<double>::infinity();
-        for (Index t = t0; t < t1; ++t) {
+        const auto take = [&](Index t) {
           if (Prefetch && t < last_prefetched) __builtin_prefetch(v_previous + successor[t + prefetch_distance]);
           const Index next = successor[t];
           const double value = GaussSeidel && next >= lo && next < s ? v[next] : v_previous[next];
           worst = value > worst ? value : worst;
+        };
+        // Four successors a step, still in order (which of equal values, -0 or +0, is kept depends on
+        // it): a loop step per successor had cost more than its load and compare, and this took the
+        // gridworld's sweep from 9.5 to 7.9 ms and the random model's from 28 to 18 (bench_tabular).
+        Index t = t0;
+        for (; t + 4 <= t1; t += 4) {
+          take(t);
+          take(t + 1);
+          take(t + 2);
+          take(t + 3);
         }
+        for (; t < t1; ++t) take(t);
         updated = psi(h[c], worst);
       }
       const double change = std::abs(updated - q[c]);
