@@ -1,7 +1,12 @@
 // gdcbf: one program with verbs (docs/cli.md). Exit codes: 0 success, 1 bad input or failed run
-// (one line on stderr), 2 bad usage (one line on stderr).
+// (one line on stderr), 2 bad usage (one line on stderr). Compiled twice: as gdcbf-all with every verb,
+// and with GDCBF_EXACT_ENGINE_ONLY as gdcbf, which runs the exact engine's verbs and hands the rest to
+// gdcbf-all (all_verbs.hpp).
 #include "interrupt.hpp"
 #include "verbs.hpp"
+#ifdef GDCBF_EXACT_ENGINE_ONLY
+#include "all_verbs.hpp"
+#endif
 
 #include "gdcbf/tabular/huge_page_setting.hpp"
 #include "gdcbf/tabular/input_error.hpp"
@@ -43,6 +48,9 @@ std::string conversion_message(const std::string& message, const CLI::App& app) 
 }  // namespace
 
 int main(int argc, char** argv) {
+#ifdef GDCBF_EXACT_ENGINE_ONLY
+  if (!gdcbf::app::runs_here({argv, std::size_t(argc)})) return gdcbf::app::run_all_verbs(argv);
+#endif
   try {
     gdcbf::tabular::check_huge_page_setting();
   } catch (const gdcbf::InputError& e) {
@@ -62,9 +70,14 @@ int main(int argc, char** argv) {
     CLI::App* verb = app.add_subcommand(name, description);
     runners[verb] = registrar(*verb);
   };
+  // The exact engine's verbs (all that gdcbf runs itself: all_verbs.hpp), then the trainer's.
   add("solve", "Iterate the safety operator B on a model to its fixed point Q_h*", gdcbf::app::register_solve);
   add("verify", "Check every statement of the paper on one model, with witnesses", gdcbf::app::register_verify);
   add("audit", "Check the statements over thousands of generated models", gdcbf::app::register_audit);
+  add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
+  add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);
+#ifndef GDCBF_EXACT_ENGINE_ONLY
+  add("convert", "Write a model as gdcbf-mdp/1 JSON, PRISM explicit files or Storm DRN", gdcbf::app::register_convert);
   add("train", "Train the safety and reward critics and the actor on an offline dataset (Algorithm 1)",
       gdcbf::app::register_train);
   add("tasks", "List the built-in continuous tasks", gdcbf::app::register_tasks);
@@ -75,9 +88,7 @@ int main(int argc, char** argv) {
   add("certify", "Prove where a trained run's safety policy keeps the system safe for ever (DoubleIntegrator)",
       gdcbf::app::register_certify);
   add("critics", "Write and plot a trained run's Q_h and Q_r on dataset pairs (Figure 3)", gdcbf::app::register_critics);
-  add("leakage", "Compare the standard and the safety-aware (Eq. 12) reward critics", gdcbf::app::register_leakage);
-  add("render", "Draw the safe set, Q_h values and safety policy with Graphviz", gdcbf::app::register_render);
-  add("convert", "Write a model as gdcbf-mdp/1 JSON, PRISM explicit files or Storm DRN", gdcbf::app::register_convert);
+#endif
 
   try {
     app.parse(argc, argv);

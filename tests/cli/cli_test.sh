@@ -55,6 +55,27 @@ expect_stderr "unknown verb 'frobnicate'" "unknown verb is named"
 expect 2 "unknown option" -- "$gdcbf" --frobnicate
 expect 2 "unknown verb option" -- "$gdcbf" solve gen:leakage --frobnicate
 expect 2 "bad option value" -- "$gdcbf" solve gen:leakage --psi maximal
+# Two executables (apps/all_verbs.hpp): gdcbf runs the exact engine's verbs without the trainer's
+# shared libraries and hands every other command line to gdcbf-all beside it, found through the
+# executable's own path (so a symbolic link to gdcbf elsewhere works).
+if command -v ldd >/dev/null; then
+  if ldd "$gdcbf" | grep -qE "libhdf5|libmujoco"; then
+    echo "FAIL: gdcbf loads the trainer's libraries: $(ldd "$gdcbf" | grep -E "libhdf5|libmujoco" | tr '\n' ' ')"
+    failures=$((failures + 1))
+  else
+    echo "ok: gdcbf loads neither HDF5 nor MuJoCo"
+  fi
+fi
+expect 0 "help from gdcbf-all" -- "$gdcbf" --help
+expect_stdout "train" "help lists the trainer's verbs too"
+ln -s "$(realpath "$gdcbf")" "$work/linked-gdcbf"
+expect 0 "a trainer's verb through a symbolic link to gdcbf" -- "$work/linked-gdcbf" tasks
+expect_stdout "DoubleIntegrator" "the tasks verb ran in gdcbf-all"
+mkdir "$work/alone"
+cp "$gdcbf" "$work/alone/gdcbf"
+expect 0 "gdcbf without gdcbf-all still solves" -- "$work/alone/gdcbf" solve gen:corridor:3 --show 0
+expect 1 "gdcbf without gdcbf-all refuses a trainer's verb" -- "$work/alone/gdcbf" tasks
+expect_stderr "^gdcbf: cannot run $work/alone/gdcbf-all: No such file or directory (it holds every verb but solve, verify, audit, leakage and render, and belongs beside gdcbf)$" "the missing gdcbf-all is named"
 # Numeric options name their rule and the value, in a line a person reads (not CLI11's bounds printed
 # with six decimals, the largest double's 309 digits among them).
 expect 2 "zero tolerance" -- "$gdcbf" solve gen:leakage --tol 0
