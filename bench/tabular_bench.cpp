@@ -72,6 +72,15 @@ void BM_sweep_random_bfs(benchmark::State& state) { sweep(state, bfs_random_mode
 void BM_sweep_grid_shuffled(benchmark::State& state) { sweep(state, shuffled_grid_model()); }
 void BM_sweep_grid_shuffled_bfs(benchmark::State& state) { sweep(state, bfs_shuffled_grid_model()); }
 
+// A whole solve of a model of one block (6 states): the sweeps run on the calling thread whatever the
+// thread count, since a team costs more than such a sweep (value_iteration.hpp).
+void BM_solve_one_block(benchmark::State& state) {
+  static const Model m = generate("gen:corridor:6");
+  SolveOptions options;
+  options.threads = static_cast<int>(state.range(0));
+  for (auto _ : state) benchmark::DoNotOptimize(solve(m, gdcbf::Smooth{0.99}, options).iterations);
+}
+
 void BM_breadth_first_order_random(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(breadth_first_order(random_model()).data());
 }
@@ -104,6 +113,7 @@ BENCHMARK(BM_sweep_random)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMill
 BENCHMARK(BM_sweep_random_bfs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sweep_grid_shuffled)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_sweep_grid_shuffled_bfs)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_solve_one_block)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_breadth_first_order_random)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_exact_safe_set_grid)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_exact_safe_set_random)->UseRealTime()->Unit(benchmark::kMillisecond);

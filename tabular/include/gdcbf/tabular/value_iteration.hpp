@@ -15,6 +15,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstddef>
 #include <functional>
@@ -123,7 +124,10 @@ double sweep_once(const Model& m, const P& psi, const SolveOptions& options, std
   // Every state's value is rewritten below, so the old values need no copy: swap the buffers.
   std::swap(v, v_previous);
   double residual = 0.0;
-  const int threads = options.threads > 0 ? options.threads : omp_get_max_threads();
+  // No more threads than blocks: a model of one block is swept by the calling thread alone. A team for
+  // a sweep of microseconds cost more than the sweep, milliseconds on a virtual machine whose idle
+  // cores must be woken by the host (a 6-state solve took 19 ms on two threads, 7 ms on one).
+  const int threads = int(std::min<Index>(options.threads > 0 ? Index(options.threads) : Index(omp_get_max_threads()), blocks));
   const bool gauss_seidel = options.sweep == Sweep::gauss_seidel;
   const bool exact = options.aggregation.kind == Aggregation::Kind::max;
   const bool prefetch = exact && scattered;
