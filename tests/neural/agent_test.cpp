@@ -10,6 +10,7 @@
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
+#include "support/one_thread_team.hpp"
 
 #include <doctest/doctest.h>
 #include <omp.h>
@@ -90,6 +91,7 @@ struct Critics {
   FloatVector q_h, q_r;
 };
 Critics train_on(const tabular::Model& m, const AgentConfig& config, int steps) {
+  const test::OneThreadTeam one_thread;
   const Dataset data = experiments::dataset_of_model(m, 64, 1);
   const TrainingData training = prepare_training_data(data, config);
   Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
@@ -394,6 +396,7 @@ TEST_CASE("Eq. 12's floor leaks into safe targets through V_r's expectile unless
   const tabular::Model m = b.finish("floor-leak");
   const Dataset data = experiments::dataset_of_model(m, 64, 1);
   const auto v_r_of_s0 = [&](bool safe_only, double& q_r_safe) {
+    const test::OneThreadTeam one_thread;
     AgentConfig c = small_config();
     c.psi = PsiKind::smooth;
     c.tau_h = 0.02;  // V_h near the min over the two actions (at 0.15 the same leak makes a_s unsafe)

@@ -6,6 +6,7 @@
 #include "gdcbf/tabular/model_builder.hpp"
 #include "gdcbf/tabular/reward_critic.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
+#include "support/one_thread_team.hpp"
 
 #include <doctest/doctest.h>
 #include <fmt/format.h>
@@ -97,6 +98,7 @@ PairValues exact_values(PsiKind kind, double gamma) {
 }
 
 PairValues trained_values(PsiKind kind, double gamma) {
+  const test::OneThreadTeam one_thread;
   const neural::Dataset data = dataset();
   neural::AgentConfig config;
   config.hidden = {16, 16};
