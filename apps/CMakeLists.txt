@@ -48,9 +48,10 @@ target_link_libraries(gdcbf PRIVATE gdcbf_exact_engine_verbs gdcbf_warnings)
 target_link_options(gdcbf PRIVATE LINKER:--as-needed)
 add_dependencies(gdcbf gdcbf_all_verbs)
 
+# main.cpp is each executable's only large source: a precompiled header of its own would be compiled for
+# it alone, and cost more than it saves.
 foreach(program gdcbf gdcbf_all_verbs)
   target_compile_definitions(${program} PRIVATE GDCBF_VERSION="${PROJECT_VERSION}")
-  gdcbf_precompile(${program} <CLI/CLI.hpp> <fmt/format.h>)
 endforeach()
 install(TARGETS gdcbf gdcbf_all_verbs EXPORT gdcbfTargets)
 

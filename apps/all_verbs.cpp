@@ -1,6 +1,7 @@
 #include "all_verbs.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -29,9 +30,9 @@ int run_all_verbs(char** argv) {
   }
   const std::string all = (self.parent_path() / "gdcbf-all").string();
   ::execv(all.c_str(), argv);
-  fmt::print(stderr, "gdcbf: cannot run {}: {} (it holds every verb but {}, {}, {}, {} and {}, and belongs beside gdcbf)\n", all,
-             std::strerror(errno), exact_engine_verbs[0], exact_engine_verbs[1], exact_engine_verbs[2], exact_engine_verbs[3],
-             exact_engine_verbs[4]);
+  const std::span<const std::string_view> verbs(exact_engine_verbs);
+  fmt::print(stderr, "gdcbf: cannot run {}: {} (it holds every verb but {} and {}, and belongs beside gdcbf)\n", all,
+             std::strerror(errno), fmt::join(verbs.first(verbs.size() - 1), ", "), verbs.back());
   return 1;
 }
 

@@ -74,6 +74,10 @@ expect_stdout "DoubleIntegrator" "the tasks verb ran in gdcbf-all"
 mkdir "$work/alone"
 cp "$gdcbf" "$work/alone/gdcbf"
 expect 0 "gdcbf without gdcbf-all still solves" -- "$work/alone/gdcbf" solve gen:corridor:3 --show 0
+# The verbs gdcbf keeps (all_verbs.hpp) are the ones it registers: each runs without gdcbf-all.
+for verb in verify audit leakage render; do
+  expect 0 "gdcbf without gdcbf-all has $verb" -- "$work/alone/gdcbf" $verb --help
+done
 expect 1 "gdcbf without gdcbf-all refuses a trainer's verb" -- "$work/alone/gdcbf" tasks
 expect_stderr "^gdcbf: cannot run $work/alone/gdcbf-all: No such file or directory (it holds every verb but solve, verify, audit, leakage and render, and belongs beside gdcbf)$" "the missing gdcbf-all is named"
 # Numeric options name their rule and the value, in a line a person reads (not CLI11's bounds printed
