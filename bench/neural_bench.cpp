@@ -51,6 +51,7 @@ void BM_train_step(benchmark::State& state) {
     batch.h(i) = u(rng) > 0.8f ? 1.0f : -1.0f;
     batch.not_done(i) = 1.0f;
   }
+  agent.train_step(batch, false);  // the first step plans the team's work and touches fresh memory
   for (auto _ : state) benchmark::DoNotOptimize(agent.train_step(batch, false));
   state.counters["steps/s"] = benchmark::Counter(1, benchmark::Counter::kIsIterationInvariantRate);
   state.counters["GFLOP/s"] = benchmark::Counter(agent.flops_per_step() * 1e-9, benchmark::Counter::kIsIterationInvariantRate);

@@ -11,6 +11,7 @@ gdcbf_add_library(neural
   src/interval_bounds.cpp
   src/mlp.cpp
   src/policy.cpp
+  src/task_graph.cpp
   src/trainer.cpp)
 target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json
   $<BUILD_INTERFACE:gdcbf_warnings>)

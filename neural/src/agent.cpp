@@ -4,7 +4,7 @@
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/losses.hpp"
 #include "gdcbf/neural/batch_targets.hpp"
-#include "task_plan.hpp"
+#include "task_graph.hpp"
 
 #include <fmt/format.h>
 #include <omp.h>
@@ -146,6 +146,7 @@ Agent::Agent(const AgentConfig& config, int observations, int actions, double r_
   for (FloatArray* a : {&v_h_next_, &v_r_next_, &y_h_, &y_r_, &qh_max_, &qr_min_, &qh_target_max_, &qr_target_min_,
                         &v_r_mask_, &actor_weight_})
     a->resize(batch);
+  build_step_schedule();
 }
 
 void Agent::initialize() {
@@ -198,132 +199,229 @@ double regress_qh(const AgentConfig& c, const FloatArray& u, Eigen::Index n, Flo
 
 }  // namespace
 
-// Phase 1: every forward pass the targets need, from the parameters before the step.
-void Agent::evaluate_task(int task, const Minibatch& b) {
+namespace {
+
+// What a task of the step does: a forward pass over a column range of the minibatch (the numbers of
+// every pass come from the parameters before the step), a target over the whole minibatch, or one
+// network's regression and Adam step (a critic's target network follows its member).
+enum class StepTaskKind {
+  forward_qh, forward_qr, evaluate_qh_target, evaluate_qr_target, evaluate_vh_next, evaluate_vr_next, forward_vh,
+  forward_vr, actor_mean,                                                                              // columns
+  max_qh, min_qr, max_qh_target, min_qr_target, safety_targets, reward_targets, actor_weights,          // targets
+  update_qh, update_qr, update_vh, update_vr, update_actor                                              // updates
+};
+
+struct StepTask {
+  StepTaskKind kind;
+  int member = 0;                        // of the critic ensembles
+  Eigen::Index first = 0, count = 0;     // the columns of a forward pass
+};
+
+}  // namespace
+
+struct Agent::StepSchedule {
+  std::vector<StepTask> tasks;
+  TaskGraph graph;
+  int planned_threads = 0;
+  std::vector<std::vector<int>> plan;  // per thread of a team of planned_threads
+  TaskStamps stamps;
+};
+
+Agent::Agent(Agent&&) noexcept = default;
+Agent& Agent::operator=(Agent&&) noexcept = default;
+Agent::~Agent() = default;
+
+// Costs in multiply-adds. A backward pass computes every layer's weight gradient and every layer's
+// input gradient but the first's, and took 1.1 times as long per multiply-add as a forward pass (2 x 256,
+// measured); Adam and the element-wise targets count 16 per value (a few operations on values that
+// stream from the cache).
+void Agent::build_step_schedule() {
+  auto sched = std::make_unique<StepSchedule>();
   const int e = int(qh_.size());
-  const Eigen::Index n = b.size;
-  if (task < e) {
-    qh_[task].output.head(n) = qh_[task].net.forward(b.sa.leftCols(n)).row(0).transpose().array();
-  } else if (task < 2 * e) {
-    qr_[task - e].output.head(n) = qr_[task - e].net.forward(b.sa.leftCols(n)).row(0).transpose().array();
-  } else if (task < 3 * e) {
-    qh_target_out_[task - 2 * e].head(n) = qh_target_[task - 2 * e].evaluate(b.sa.leftCols(n)).row(0).transpose().array();
-  } else if (task < 4 * e) {
-    qr_target_out_[task - 3 * e].head(n) = qr_target_[task - 3 * e].evaluate(b.sa.leftCols(n)).row(0).transpose().array();
-  } else if (task == 4 * e) {
-    // V_h(s) waits for V_h's own update (phase 2): nothing between the phases needs it.
-    v_h_next_.head(n) = vh_.net.evaluate(b.s_next.leftCols(n)).row(0).transpose().array();
-  } else if (task == 4 * e + 1) {
-    // V_r(s') keeps nothing; V_r(s) (the actor's advantages need it) is the pass its update differentiates.
-    v_r_next_.head(n) = vr_.net.evaluate(b.s_next.leftCols(n)).row(0).transpose().array();
-    vr_.output.head(n) = vr_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
-  } else {
-    actor_.mean(b.s.leftCols(n));  // the actor's own update (phase 2) goes on from this forward pass
+  const Eigen::Index n = config_.batch_size;
+  // Two column ranges per pass, whatever the team: the same ranges on every team keep the numbers
+  // the same, and two halves are what lets two threads end a step together (docs/performance.md).
+  std::vector<std::pair<Eigen::Index, Eigen::Index>> ranges{{0, n}};
+  const Eigen::Index half = n / 2 / Mlp<float>::column_alignment * Mlp<float>::column_alignment;
+  if (half > 0) ranges = {{0, half}, {half, n - half}};
+  const auto forward_cost = [](const Mlp<float>& net) { return double(net.shape().multiply_adds()); };
+  const auto update_cost = [&](const Mlp<float>& net) {
+    const double backward = 2 * forward_cost(net) - double(net.shape().width(0)) * double(net.shape().inputs);
+    return 1.1 * backward * double(n) + 16.0 * double(net.parameters().size());
+  };
+  const auto add = [&](StepTask task, double cost, std::vector<int> after) {
+    sched->tasks.push_back(task);
+    return sched->graph.add(cost, std::move(after));
+  };
+  const auto columns = [&](StepTaskKind kind, int member, const Mlp<float>& net) {
+    std::vector<int> ids;
+    for (const auto& [first, count] : ranges) ids.push_back(add({kind, member, first, count}, forward_cost(net) * double(count), {}));
+    return ids;
+  };
+  const auto joined = [](std::vector<std::vector<int>> lists) {
+    std::vector<int> all;
+    for (const auto& l : lists) all.insert(all.end(), l.begin(), l.end());
+    return all;
+  };
+  const double per_value = 16.0 * double(n);
+  std::vector<std::vector<int>> fqh, fqr, tqh, tqr;
+  for (int k = 0; k < e; ++k) fqh.push_back(columns(StepTaskKind::forward_qh, k, qh_[std::size_t(k)].net));
+  for (int k = 0; k < e; ++k) fqr.push_back(columns(StepTaskKind::forward_qr, k, qr_[std::size_t(k)].net));
+  for (int k = 0; k < e; ++k) tqh.push_back(columns(StepTaskKind::evaluate_qh_target, k, qh_target_[std::size_t(k)]));
+  for (int k = 0; k < e; ++k) tqr.push_back(columns(StepTaskKind::evaluate_qr_target, k, qr_target_[std::size_t(k)]));
+  const std::vector<int> vh_next = columns(StepTaskKind::evaluate_vh_next, 0, vh_.net);
+  const std::vector<int> vr_next = columns(StepTaskKind::evaluate_vr_next, 0, vr_.net);
+  const std::vector<int> vh_s = columns(StepTaskKind::forward_vh, 0, vh_.net);
+  const std::vector<int> vr_s = columns(StepTaskKind::forward_vr, 0, vr_.net);
+  const std::vector<int> mean = columns(StepTaskKind::actor_mean, 0, actor_.network());
+  const int max_qh = add({StepTaskKind::max_qh}, per_value * (e + 1), joined(fqh));
+  add({StepTaskKind::min_qr}, per_value * e, joined(fqr));
+  const int max_qh_target = add({StepTaskKind::max_qh_target}, per_value * e, joined(tqh));
+  const int min_qr_target = add({StepTaskKind::min_qr_target}, per_value * e, joined(tqr));
+  const int y_h = add({StepTaskKind::safety_targets}, per_value * 4, vh_next);
+  const int y_r = add({StepTaskKind::reward_targets}, per_value * 5, joined({vr_next, {max_qh}}));
+  const int weights = add({StepTaskKind::actor_weights}, per_value * 3, joined({vr_s, {min_qr_target}}));
+  // An update waits for the passes that read its parameters before it changes them. Its thread is the
+  // passes' home: a pass elsewhere writes activations, or reads parameters, that the update's core holds.
+  // Measured on 2 x 256 networks, two threads: a pass that keeps its activations took 1.36 times as long
+  // on the other core and made its update 1.15 times as long (together 1.6 times the pass's cost); a
+  // pass that keeps nothing took 1.1 times as long.
+  const auto homed = [&](int update, const std::vector<int>& kept, const std::vector<int>& read) {
+    for (int t : kept) sched->graph.set_home(t, update, 1.6 * sched->graph.cost[std::size_t(t)]);
+    for (int t : read) sched->graph.set_home(t, update, 1.1 * sched->graph.cost[std::size_t(t)]);
+  };
+  for (int k = 0; k < e; ++k) {
+    const auto m = std::size_t(k);
+    homed(add({StepTaskKind::update_qh, k}, update_cost(qh_[m].net), joined({fqh[m], tqh[m], {y_h}})), fqh[m], tqh[m]);
   }
+  for (int k = 0; k < e; ++k) {
+    const auto m = std::size_t(k);
+    homed(add({StepTaskKind::update_qr, k}, update_cost(qr_[m].net), joined({fqr[m], tqr[m], {y_r}})), fqr[m], tqr[m]);
+  }
+  homed(add({StepTaskKind::update_vh}, update_cost(vh_.net), joined({vh_s, vh_next, {max_qh_target}})), vh_s, vh_next);
+  homed(add({StepTaskKind::update_vr}, update_cost(vr_.net), joined({vr_s, vr_next, {min_qr_target, max_qh}})), vr_s, vr_next);
+  homed(add({StepTaskKind::update_actor}, update_cost(actor_.network()), joined({mean, {weights}})), mean, {});
+  sched->stamps = TaskStamps(sched->graph.size());
+  schedule_ = std::move(sched);
 }
 
-// Phase 2: each network's regression and Adam step (and a critic's target network follows its member).
-void Agent::update_task(int task, const Minibatch& b) {
+void Agent::run_task(int task, const Minibatch& b) {
+  const StepTask& t = schedule_->tasks[std::size_t(task)];
   const int e = int(qh_.size());
   const Eigen::Index n = b.size;
-  const auto finish = [&](TrainedNetwork& t) {
-    t.gradient.setZero();
-    t.net.backward(t.d_out.leftCols(n), t.gradient);
-    t.gradient_norm = adam_step(adam_, t.adam, t.net.parameters(), t.gradient);
+  const std::size_t k = std::size_t(t.member);
+  const auto part = [&](const FloatMatrix& m) { return m.middleCols(t.first, t.count); };
+  const auto into = [&](FloatArray& out, const auto& values) { out.segment(t.first, t.count) = values.row(0).transpose().array(); };
+  const auto finish = [&](TrainedNetwork& net) {
+    net.gradient.setZero();
+    net.net.backward(net.d_out.leftCols(n), net.gradient);
+    net.gradient_norm = adam_step(adam_, net.adam, net.net.parameters(), net.gradient);
   };
-  if (task < e) {  // Q_h member: regression to y_h (step 3)
-    TrainedNetwork& t = qh_[task];
-    t.residual.head(n) = y_h_.head(n) - t.output.head(n);
-    t.loss = regress_qh(config_, t.residual, n, t.d_out);
-    finish(t);
-    soft_update(qh_target_[task].parameters(), t.net.parameters(), config_.target_rate);
-  } else if (task < 2 * e) {  // Q_r member: MSE to y_r (step 4)
-    TrainedNetwork& t = qr_[task - e];
-    t.residual.head(n) = y_r_.head(n) - t.output.head(n);
-    t.loss = regress(SquaredLoss{}, t.residual, n, t.d_out);
-    finish(t);
-    soft_update(qr_target_[task - e].parameters(), t.net.parameters(), config_.target_rate);
-  } else if (task == 2 * e) {  // V_h: expectile tau_h of the targets' max Q_h (step 2)
-    vh_.output.head(n) = vh_.net.forward(b.s.leftCols(n)).row(0).transpose().array();
-    vh_.residual.head(n) = qh_target_max_.head(n) - vh_.output.head(n);
-    vh_.loss = regress(ExpectileLoss{config_.tau_h}, vh_.residual, n, vh_.d_out);
-    finish(vh_);
-  } else if (task == 2 * e + 1) {  // V_r: expectile tau_r of the targets' min Q_r (step 5)
-    vr_.residual.head(n) = qr_target_min_.head(n) - vr_.output.head(n);
-    vr_.loss = config_.v_r_safe_only ? regress_where(ExpectileLoss{config_.tau_r}, vr_.residual, v_r_mask_, n, vr_.d_out)
-                                     : regress(ExpectileLoss{config_.tau_r}, vr_.residual, n, vr_.d_out);
-    finish(vr_);
-  } else {  // actor: AWR (step 6)
-    actor_gradient_.setZero();
-    log_std_gradient_.setZero();
-    actor_loss_ = actor_.awr_loss_of_last_mean(b.a.leftCols(n), actor_weight_.head(n).matrix(), actor_gradient_,
-                                               log_std_gradient_);
-    actor_norm_ = adam_step(adam_, actor_adam_, actor_.network().parameters(), actor_gradient_);
-    adam_step(adam_, log_std_adam_, actor_.log_std_parameter(), log_std_gradient_);
+  switch (t.kind) {
+    case StepTaskKind::forward_qh: into(qh_[k].output, qh_[k].net.forward_columns(part(b.sa), t.first)); return;
+    case StepTaskKind::forward_qr: into(qr_[k].output, qr_[k].net.forward_columns(part(b.sa), t.first)); return;
+    case StepTaskKind::evaluate_qh_target: into(qh_target_out_[k], qh_target_[k].evaluate(part(b.sa))); return;
+    case StepTaskKind::evaluate_qr_target: into(qr_target_out_[k], qr_target_[k].evaluate(part(b.sa))); return;
+    // V_h(s) and V_r(s) are the passes their updates differentiate; V(s') keeps nothing.
+    case StepTaskKind::evaluate_vh_next: into(v_h_next_, vh_.net.evaluate(part(b.s_next))); return;
+    case StepTaskKind::evaluate_vr_next: into(v_r_next_, vr_.net.evaluate(part(b.s_next))); return;
+    case StepTaskKind::forward_vh: into(vh_.output, vh_.net.forward_columns(part(b.s), t.first)); return;
+    case StepTaskKind::forward_vr: into(vr_.output, vr_.net.forward_columns(part(b.s), t.first)); return;
+    case StepTaskKind::actor_mean: actor_.mean_columns(part(b.s), t.first); return;  // the actor's update goes on from it
+    // Targets (steps 1, 2, 4, 5, 6) on the values before this step.
+    case StepTaskKind::max_qh:
+      qh_max_.head(n) = qh_[0].output.head(n);
+      for (int m = 1; m < e; ++m) qh_max_.head(n) = qh_max_.head(n).max(qh_[std::size_t(m)].output.head(n));
+      // Eq. 12's floor r_min/(1-g) - Q_h is of the size of a whole return: through V_r's expectile even a
+      // small share of unsafe pairs drags the safe targets towards it (docs/results.md, CarCircle).
+      if (config_.v_r_safe_only) v_r_mask_.head(n) = (qh_max_.head(n) <= 0.0f).cast<float>();
+      return;
+    case StepTaskKind::min_qr:
+      qr_min_.head(n) = qr_[0].output.head(n);
+      for (int m = 1; m < e; ++m) qr_min_.head(n) = qr_min_.head(n).min(qr_[std::size_t(m)].output.head(n));
+      return;
+    case StepTaskKind::max_qh_target:
+      qh_target_max_.head(n) = qh_target_out_[0].head(n);
+      for (int m = 1; m < e; ++m) qh_target_max_.head(n) = qh_target_max_.head(n).max(qh_target_out_[std::size_t(m)].head(n));
+      return;
+    case StepTaskKind::min_qr_target:
+      qr_target_min_.head(n) = qr_target_out_[0].head(n);
+      for (int m = 1; m < e; ++m) qr_target_min_.head(n) = qr_target_min_.head(n).min(qr_target_out_[std::size_t(m)].head(n));
+      return;
+    // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
+    case StepTaskKind::safety_targets: safety_targets(psi_, b.h, v_h_next_, b.not_done, y_h_); return;
+    case StepTaskKind::reward_targets:
+      reward_targets(config_.reward_target, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
+      return;
+    case StepTaskKind::actor_weights:
+      actor_weight_.head(n) =
+          (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
+      return;
+    case StepTaskKind::update_qh: {  // Q_h member: regression to y_h (step 3)
+      TrainedNetwork& net = qh_[k];
+      net.residual.head(n) = y_h_.head(n) - net.output.head(n);
+      net.loss = regress_qh(config_, net.residual, n, net.d_out);
+      finish(net);
+      soft_update(qh_target_[k].parameters(), net.net.parameters(), config_.target_rate);
+      return;
+    }
+    case StepTaskKind::update_qr: {  // Q_r member: MSE to y_r (step 4)
+      TrainedNetwork& net = qr_[k];
+      net.residual.head(n) = y_r_.head(n) - net.output.head(n);
+      net.loss = regress(SquaredLoss{}, net.residual, n, net.d_out);
+      finish(net);
+      soft_update(qr_target_[k].parameters(), net.net.parameters(), config_.target_rate);
+      return;
+    }
+    case StepTaskKind::update_vh:  // V_h: expectile tau_h of the targets' max Q_h (step 2)
+      vh_.residual.head(n) = qh_target_max_.head(n) - vh_.output.head(n);
+      vh_.loss = regress(ExpectileLoss{config_.tau_h}, vh_.residual, n, vh_.d_out);
+      finish(vh_);
+      return;
+    case StepTaskKind::update_vr:  // V_r: expectile tau_r of the targets' min Q_r (step 5)
+      vr_.residual.head(n) = qr_target_min_.head(n) - vr_.output.head(n);
+      vr_.loss = config_.v_r_safe_only ? regress_where(ExpectileLoss{config_.tau_r}, vr_.residual, v_r_mask_, n, vr_.d_out)
+                                       : regress(ExpectileLoss{config_.tau_r}, vr_.residual, n, vr_.d_out);
+      finish(vr_);
+      return;
+    case StepTaskKind::update_actor:  // actor: AWR (step 6)
+      actor_gradient_.setZero();
+      log_std_gradient_.setZero();
+      actor_loss_ = actor_.awr_loss_of_last_mean(b.a.leftCols(n), actor_weight_.head(n).matrix(), actor_gradient_,
+                                                 log_std_gradient_);
+      actor_norm_ = adam_step(adam_, actor_adam_, actor_.network().parameters(), actor_gradient_);
+      adam_step(adam_, log_std_adam_, actor_.log_std_parameter(), log_std_gradient_);
+      return;
   }
-}
-
-// Costs in multiply-adds per sample. A backward pass computes every layer's weight gradient and every
-// layer's input gradient but the first's.
-void Agent::plan_phases(int threads) {
-  const int e = int(qh_.size());
-  const auto forward = [](const Mlp<float>& net) { return double(net.shape().multiply_adds()); };
-  const auto backward = [&](const Mlp<float>& net) {
-    return 2 * forward(net) - double(net.shape().width(0)) * double(net.shape().inputs);
-  };
-  const Mlp<float>&critic = qh_[0].net, &value = vh_.net, &actor = actor_.network();
-  std::vector<double> evaluate(std::size_t(4 * e), forward(critic)), update(std::size_t(2 * e), backward(critic));
-  evaluate.push_back(forward(value));                    // V_h(s')
-  evaluate.push_back(2 * forward(value));                // V_r(s'), V_r(s)
-  evaluate.push_back(forward(actor));                    // the actor's mean
-  update.push_back(forward(value) + backward(value));    // V_h at s, and its update
-  update.push_back(backward(value));                     // V_r
-  update.push_back(backward(actor));                     // the actor
-  evaluate_plan_ = plan_tasks(evaluate, threads);
-  update_plan_ = plan_tasks(update, threads);
-  planned_threads_ = threads;
 }
 
 StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
   const Eigen::Index n = b.size;
   if (n != config_.batch_size) throw std::invalid_argument("the minibatch must have the configured batch size");
-  // One team for both phases: the plans are made once per team size, and the threads meet at barriers
-  // rather than at a second fork.
+  for (TrainedNetwork* t : {&vh_, &vr_}) t->net.begin_forward(n);
+  for (std::size_t k = 0; k < qh_.size(); ++k) qh_[k].net.begin_forward(n), qr_[k].net.begin_forward(n);
+  actor_.begin_mean(n);
+  StepSchedule& sched = *schedule_;
+  const std::uint32_t epoch = sched.stamps.next_epoch();
+  // Each thread runs its list, waiting only for the tasks that its next task reads from: no barrier
+  // between the forward passes and the updates, so a thread that ends its passes early goes on.
 #pragma omp parallel
   {
 #pragma omp single
-    if (planned_threads_ != omp_get_num_threads()) plan_phases(omp_get_num_threads());
-    for (int task : evaluate_plan_[std::size_t(omp_get_thread_num())]) evaluate_task(task, b);
-#pragma omp barrier
-#pragma omp single
-    compute_targets(b);
-    for (int task : update_plan_[std::size_t(omp_get_thread_num())]) update_task(task, b);
+    if (sched.planned_threads != omp_get_num_threads()) {
+      sched.plan = plan_task_graph(sched.graph, omp_get_num_threads());
+      sched.planned_threads = omp_get_num_threads();
+    }
+    // A thread that shares its core with the one it waits for would only delay it by spinning.
+    const bool spin = omp_get_num_threads() <= omp_get_num_procs();
+    for (int task : sched.plan[std::size_t(omp_get_thread_num())]) {
+      for (int before : sched.graph.after[std::size_t(task)]) sched.stamps.await(before, epoch, spin);
+      run_task(task, b);
+      sched.stamps.finish(task, epoch);
+    }
   }
   ++steps_;
   return with_metrics ? metrics(n) : StepMetrics{};
-}
-
-// Targets (steps 1, 2, 4, 5, 6), on the values before this step.
-void Agent::compute_targets(const Minibatch& b) {
-  const int e = int(qh_.size());
-  const Eigen::Index n = b.size;
-  qh_max_.head(n) = qh_[0].output.head(n);
-  qr_min_.head(n) = qr_[0].output.head(n);
-  qh_target_max_.head(n) = qh_target_out_[0].head(n);
-  qr_target_min_.head(n) = qr_target_out_[0].head(n);
-  for (int k = 1; k < e; ++k) {
-    qh_max_.head(n) = qh_max_.head(n).max(qh_[k].output.head(n));
-    qr_min_.head(n) = qr_min_.head(n).min(qr_[k].output.head(n));
-    qh_target_max_.head(n) = qh_target_max_.head(n).max(qh_target_out_[k].head(n));
-    qr_target_min_.head(n) = qr_target_min_.head(n).min(qr_target_out_[k].head(n));
-  }
-  // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
-  safety_targets(psi_, b.h, v_h_next_, b.not_done, y_h_);
-  reward_targets(config_.reward_target, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
-  // Eq. 12's floor r_min/(1-g) - Q_h is of the size of a whole return: through V_r's expectile even a
-  // small share of unsafe pairs drags the safe targets towards it (docs/results.md, CarCircle).
-  if (config_.v_r_safe_only) v_r_mask_.head(n) = (qh_max_.head(n) <= 0.0f).cast<float>();
-  actor_weight_.head(n) = (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
 }
 
 StepMetrics Agent::metrics(Eigen::Index n) const {

@@ -30,6 +30,12 @@ const Matrix<S>& GaussianActor<S>::mean(const Eigen::Ref<const Matrix<S>>& s) {
 }
 
 template <class S>
+void GaussianActor<S>::mean_columns(const Eigen::Ref<const Matrix<S>>& s, Eigen::Index first) {
+  const auto out = net_.forward_columns(s, first);
+  mean_.middleCols(first, s.cols()) = out.array().tanh().matrix();
+}
+
+template <class S>
 Vector<S> GaussianActor<S>::log_std() const {
   return log_std_.array().max(S(log_std_min)).min(S(log_std_max)).matrix();
 }

@@ -174,14 +174,30 @@ void Mlp<S>::layer_forward(std::size_t l, const S* in, Eigen::Index in_stride, S
 template <class S>
 Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward(const Eigen::Ref<const Matrix<S>>& x) {
   check_input("forward", x);
-  const Eigen::Index n = x.cols();
+  begin_forward(x.cols());
+  return forward_columns(x, 0);
+}
+
+template <class S>
+void Mlp<S>::begin_forward(Eigen::Index n) {
+  if (n < 1 || n > max_batch_)
+    throw std::invalid_argument(fmt::format("Mlp::begin_forward: {} columns; the network takes 1 to {}", n, max_batch_));
   batch_ = int(n);
-  input_.leftCols(n) = x;
+}
+
+template <class S>
+Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> Mlp<S>::forward_columns(const Eigen::Ref<const Matrix<S>>& x,
+                                                                                     Eigen::Index first) {
+  const Eigen::Index count = x.cols();
+  if (x.rows() != shape_.inputs || first < 0 || count < 1 || first + count > batch_)
+    throw std::invalid_argument(fmt::format("Mlp::forward_columns: columns {} to {} of {} rows; the pass begun has {} columns of {}",
+                                            first, first + count, x.rows(), batch_, shape_.inputs));
+  input_.middleCols(first, count) = x;
   for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
-    layer_forward(l, in.data(), in.rows(), a_[l].data(), n);
+    layer_forward(l, in.col(first).data(), in.rows(), a_[l].col(first).data(), count);
   }
-  return a_.back().leftCols(n);
+  return a_.back().middleCols(first, count);
 }
 
 template <class S>

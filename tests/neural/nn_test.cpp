@@ -12,8 +12,10 @@
 
 #include <fmt/ranges.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
+#include <numeric>
 #include <thread>
 
 using namespace gdcbf;
@@ -145,6 +147,58 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
                  evaluated_b.rows(), evaluated_b.cols());
   }
   CHECK(cases.failures() == 0);
+}
+
+// The trainer fills each forward pass in two column ranges, on whichever threads its plan says; the
+// numbers must not depend on that. (Eigen's products take columns 4 and 8 at a time from a product's
+// first column, so ranges that start at multiples of 8 see every column in the same kernel path.)
+TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs and gradients bit for bit") {
+  constexpr std::uint64_t seed = 43;
+  test::Draw draw(seed);
+  test::Cases cases("forward in column ranges", seed);
+  for (std::size_t k = 0; k < 80; ++k) {
+    MlpShape shape{int(1 + draw.index(40)), {}, int(1 + draw.index(3))};
+    for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
+    shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
+    const Eigen::Index n = Eigen::Index(1 + draw.index(140));
+    // Range starts: multiples of 8 below n, one to three ranges, in a random order of filling.
+    std::vector<Eigen::Index> starts{0};
+    for (std::size_t r = draw.index(3); r > 0 && n > 8; --r) starts.push_back(8 * Eigen::Index(1 + draw.index(std::size_t((n - 1) / 8))));
+    std::sort(starts.begin(), starts.end());
+    starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+    Mlp<float> whole(shape, int(n));
+    whole.initialize(draw.engine());
+    Mlp<float> parts = whole;
+    const Matrix<float> x = random_matrix(draw.engine(), shape.inputs, n).cast<float>();
+    const Matrix<float> d_out = random_matrix(draw.engine(), shape.outputs, n).cast<float>();
+    const Matrix<float> expected = whole.forward(x);
+    Vector<float> expected_gradient = Vector<float>::Zero(whole.parameters().size());
+    Matrix<float> expected_d_input(shape.inputs, n), d_input(shape.inputs, n);
+    whole.backward(d_out, expected_gradient, &expected_d_input);
+
+    parts.begin_forward(n);
+    Matrix<float> out(shape.outputs, n);
+    std::vector<std::size_t> fill(starts.size());
+    std::iota(fill.begin(), fill.end(), 0);
+    std::shuffle(fill.begin(), fill.end(), draw.engine());
+    for (std::size_t r : fill) {
+      const Eigen::Index first = starts[r], count = (r + 1 < starts.size() ? starts[r + 1] : n) - first;
+      out.middleCols(first, count) = parts.forward_columns(x.middleCols(first, count), first);
+    }
+    Vector<float> gradient = Vector<float>::Zero(parts.parameters().size());
+    parts.backward(d_out, gradient, &d_input);
+    cases.expect(out == expected, k, "{} -> {} -> {}, batch {}, ranges from {}: outputs differ", shape.inputs,
+                 fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
+    cases.expect(gradient == expected_gradient && d_input == expected_d_input, k,
+                 "{} -> {} -> {}, batch {}, ranges from {}: gradients differ", shape.inputs, fmt::join(shape.hidden, ","),
+                 shape.outputs, n, fmt::join(starts, ","));
+  }
+  CHECK(cases.failures() == 0);
+  Mlp<float> net(MlpShape{3, {4}, 2}, 16);
+  CHECK_THROWS_WITH_AS(net.begin_forward(17), "Mlp::begin_forward: 17 columns; the network takes 1 to 16", std::invalid_argument);
+  net.begin_forward(10);
+  CHECK_THROWS_WITH_AS(net.forward_columns(Matrix<float>::Zero(3, 4), 8),
+                       "Mlp::forward_columns: columns 8 to 12 of 3 rows; the pass begun has 10 columns of 3", std::invalid_argument);
 }
 
 // Shape checks are errors, not assertions: they hold in Release builds and name both shapes.

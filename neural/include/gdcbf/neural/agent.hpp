@@ -13,6 +13,7 @@
 #include "gdcbf/neural/mlp.hpp"
 
 #include <map>
+#include <memory>
 #include <random>
 #include <string>
 #include <vector>
@@ -70,6 +71,9 @@ struct TrainedNetwork {
 class Agent {
  public:
   Agent(const AgentConfig& config, int observations, int actions, double r_min);
+  Agent(Agent&&) noexcept;
+  Agent& operator=(Agent&&) noexcept;
+  ~Agent();
 
   // Seeds every network from config.seed (PyTorch's initialisation); targets start as copies.
   void initialize();
@@ -121,14 +125,13 @@ class Agent {
   // Calls f(name, vector) and f(name, adam_state) for every part of the state, in a fixed order.
   template <class Self, class F>
   static void visit_state(Self& self, F&& f);
-  void evaluate_task(int task, const Minibatch& batch);
-  void compute_targets(const Minibatch& batch);
-  void update_task(int task, const Minibatch& batch);
   StepMetrics metrics(Eigen::Index n) const;
-  // Each phase's tasks, per thread of a team of planned_threads_ (task_plan.hpp).
-  void plan_phases(int threads);
-  int planned_threads_ = 0;
-  std::vector<std::vector<int>> evaluate_plan_, update_plan_;
+
+  // A training step as a graph of tasks, the threads' plan and the stamps they wait on (agent.cpp).
+  struct StepSchedule;
+  std::unique_ptr<StepSchedule> schedule_;
+  void build_step_schedule();
+  void run_task(int task, const Minibatch& batch);
 };
 
 }  // namespace gdcbf::neural

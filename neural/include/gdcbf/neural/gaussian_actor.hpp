@@ -21,6 +21,9 @@ class GaussianActor {
 
   // The mean tanh(MLP(s)) of a batch (actions x n), a view valid until the next call.
   const Matrix<S>& mean(const Eigen::Ref<const Matrix<S>>& s);
+  // The same in column ranges, as Mlp::begin_forward and forward_columns: begin_mean(n), then each range.
+  void begin_mean(Eigen::Index n) { net_.begin_forward(n); }
+  void mean_columns(const Eigen::Ref<const Matrix<S>>& s, Eigen::Index first);
   // The clipped log standard deviation.
   Vector<S> log_std() const;
 

@@ -63,6 +63,15 @@ class Mlp {
   // valid until the next forward). Caches what backward needs.
   Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> forward(const Eigen::Ref<const Matrix<S>>& x);
 
+  // The same forward pass in column ranges, which threads may fill at once, each its own range:
+  // begin_forward(n), then forward_columns(x.middleCols(first, count), first) for ranges that cover the
+  // n columns; backward then differentiates all n. A column's outputs are forward's own bits when each
+  // range starts at a multiple of column_alignment (Eigen's products take columns 4 and 8 at a time).
+  static constexpr Eigen::Index column_alignment = 8;
+  void begin_forward(Eigen::Index n);
+  Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> forward_columns(const Eigen::Ref<const Matrix<S>>& x,
+                                                                                Eigen::Index first);
+
   // The same outputs as forward (the same sums in the same order), for a pass that no backward follows:
   // nothing is kept in the network, and the activations live in the calling thread's scratch, where
   // they stay in cache. The view is valid until the thread's next evaluate, of any network, and is
