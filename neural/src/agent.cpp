@@ -281,13 +281,14 @@ void Agent::build_step_schedule() {
   const int y_h = add({StepTaskKind::safety_targets}, per_value * 4, vh_next);
   const int y_r = add({StepTaskKind::reward_targets}, per_value * 5, joined({vr_next, {max_qh}}));
   const int weights = add({StepTaskKind::actor_weights}, per_value * 3, joined({vr_s, {min_qr_target}}));
-  // An update waits for the passes that read its parameters before it changes them. Its thread is the
-  // passes' home: a pass elsewhere writes activations, or reads parameters, that the update's core holds.
-  // Measured on 2 x 256 networks, two threads: a pass that keeps its activations took 1.36 times as long
-  // on the other core and made its update 1.15 times as long (together 1.6 times the pass's cost); a
-  // pass that keeps nothing took 1.1 times as long.
+  // An update waits for the passes that read its parameters before it changes them, and its thread is
+  // their home. A pass that keeps its activations runs there: elsewhere it writes them into the other
+  // core's cache lines, and the update reads them back across (timers around every task, two threads:
+  // such a pass took 1.36 times as long at 2 x 256 and twice as long at 2 x 64, and its update about
+  // 1.15 times). A pass that keeps nothing only reads parameters that the update's core wrote, 1.1
+  // times as long elsewhere at 2 x 256: these passes balance the threads.
   const auto homed = [&](int update, const std::vector<int>& kept, const std::vector<int>& read) {
-    for (int t : kept) sched->graph.set_home(t, update, 1.6 * sched->graph.cost[std::size_t(t)]);
+    for (int t : kept) sched->graph.set_home(t, update, std::numeric_limits<double>::infinity());
     for (int t : read) sched->graph.set_home(t, update, 1.1 * sched->graph.cost[std::size_t(t)]);
   };
   for (int k = 0; k < e; ++k) {

@@ -22,6 +22,8 @@ int TaskGraph::add(double task_cost, std::vector<int> waits_for) {
 void TaskGraph::set_home(int task, int home_task, double cost_away_from_home) {
   if (task < 0 || home_task <= task || std::size_t(home_task) >= size())
     throw std::invalid_argument("a task's home is a task added after it");
+  if (!(cost_away_from_home >= cost[std::size_t(task)]))
+    throw std::invalid_argument("a task costs at least as much away from its home as at home");
   home[std::size_t(task)] = home_task;
   away_cost[std::size_t(task)] = cost_away_from_home;
 }

@@ -16,7 +16,7 @@ struct TaskGraph {
   // A task whose data another task (its home, one that waits for it) writes or reads in bulk costs
   // more on any other thread: the data cross between the cores' caches.
   std::vector<int> home;                 // -1: none
-  std::vector<double> away_cost;
+  std::vector<double> away_cost;         // infinite: the task runs on its home's thread
 
   int add(double task_cost, std::vector<int> waits_for);
   // Its home: a task added later that waits for it (before the plan is made).

@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <limits>
 #include <stdexcept>
 #include <vector>
 
@@ -41,10 +42,12 @@ TEST_CASE("a plan lists every task once, and its threads, run for real, never wa
         if (draw.index(8) == 0) after.push_back(int(d));
       graph.add(draw.coin() ? 0.0 : draw.uniform(0.0, 10.0), after);
     }
-    for (std::size_t t = 0; t < n; ++t)  // homes: some later task that waits for it
+    std::vector<bool> pinned(n, false);
+    for (std::size_t t = 0; t < n; ++t)  // homes: some later task that waits for it; some tasks pinned there
       for (std::size_t h = t + 1; h < n; ++h)
         if (std::find(graph.after[h].begin(), graph.after[h].end(), int(t)) != graph.after[h].end() && draw.coin()) {
-          graph.set_home(int(t), int(h), graph.cost[t] * draw.uniform(1.0, 2.0));
+          pinned[t] = draw.index(4) == 0;
+          graph.set_home(int(t), int(h), pinned[t] ? std::numeric_limits<double>::infinity() : graph.cost[t] * draw.uniform(1.0, 2.0));
           break;
         }
     const int team = int(1 + draw.index(4));
@@ -52,6 +55,9 @@ TEST_CASE("a plan lists every task once, and its threads, run for real, never wa
     const std::vector<int> thread = threads_of(graph, plan);
     cases.expect(plan.size() == std::size_t(team) && std::all_of(thread.begin(), thread.end(), [](int x) { return x >= 0; }), k,
                  "{} tasks on {} threads: a task missing or listed twice", n, team);
+    for (std::size_t t = 0; t < n; ++t)
+      cases.expect(!pinned[t] || thread[t] == thread[std::size_t(graph.home[t])], k, "{} tasks on {} threads: task {} away from its home {}",
+                   n, team, t, graph.home[t]);
     double length = -1;
     try {
       length = plan_length(graph, plan);
@@ -60,7 +66,7 @@ TEST_CASE("a plan lists every task once, and its threads, run for real, never wa
     // Some thread always runs a task (the first unfinished one in the order the threads share can
     // run): at most the costs' sum, each task at its dearer cost.
     double total = 0, dearest = 0;
-    for (std::size_t t = 0; t < n; ++t) total += graph.cost[t], dearest += std::max(graph.cost[t], graph.away_cost[t]);
+    for (std::size_t t = 0; t < n; ++t) total += graph.cost[t], dearest += pinned[t] ? graph.cost[t] : graph.away_cost[t];
     cases.expect(length >= total / team * (1 - 1e-12) && length <= dearest * (1 + 1e-12), k,
                  "{} tasks on {} threads: length {}, costs {} ({} at most)", n, team, length, total, dearest);
     // The same plan on a real team: each task checks that what it waits for is done.
@@ -120,6 +126,7 @@ TEST_CASE("a graph and a plan that are not well formed are refused") {
   CHECK_THROWS_WITH_AS(g.add(1, {0}), "a task can wait only for a task added before it", std::invalid_argument);
   const int a = g.add(1, {}), b = g.add(1, {a}), c = g.add(1, {}), d = g.add(1, {c});
   CHECK_THROWS_WITH_AS(g.set_home(b, a, 2), "a task's home is a task added after it", std::invalid_argument);
+  CHECK_THROWS_WITH_AS(g.set_home(a, b, 0.5), "a task costs at least as much away from its home as at home", std::invalid_argument);
   // Thread 0 waits (before b) for a, behind d on thread 1, which waits for c, behind b on thread 0.
   CHECK_THROWS_AS(plan_length(g, {{b, c}, {d, a}}), std::logic_error);
   CHECK(plan_length(g, {{a, b}, {c, d}}) == doctest::Approx(2).epsilon(1e-12));
