@@ -123,9 +123,10 @@ std::vector<std::vector<int>> plan_task_graph(const TaskGraph& graph, int thread
   auto other = reverse_list_schedule(graph, threads, chain);
   if (plan_length(graph, other) < plan_length(graph, plan)) plan = std::move(other);
   if (team == 1) return plan;
-  // Then single tasks moved to another thread while that shortens the plan, every thread keeping one
-  // order of all the tasks (the tasks sorted by their start in the plan), which keeps it deadlock-free:
-  // the list schedules place a task without knowing where its home's other tasks go.
+  // Then, while that shortens the plan: single tasks moved to another thread or another place, and
+  // pairs exchanged between threads (the list schedules place a task without knowing where its home's
+  // other tasks go). Every thread keeps to one order of all the tasks (at first, by their start in
+  // the plan), which keeps the plan deadlock-free.
   std::vector<double> start(n, 0.0), free_at(team, 0.0);
   std::vector<int> thread_of(n, -1);
   {
@@ -162,13 +163,32 @@ std::vector<std::vector<int>> plan_task_graph(const TaskGraph& graph, int thread
       better = true;
       return true;
     };
-    for (int task : order)
-      for (std::size_t k = 0; k < team; ++k) {
-        const int was = thread_of[std::size_t(task)];
-        if (int(k) == was) continue;
-        thread_of[std::size_t(task)] = int(k);
-        if (!keep_if_shorter()) thread_of[std::size_t(task)] = was;
+    // A task to another thread or another place in the order: anywhere after what it waits for and
+    // before what waits for it, so the order stays one the threads can follow.
+    for (std::size_t task = 0; task < n; ++task) {
+      const auto at = std::size_t(std::find(order.begin(), order.end(), int(task)) - order.begin());
+      const int was_thread = thread_of[task];
+      order.erase(order.begin() + std::ptrdiff_t(at));
+      std::size_t lo = 0, hi = order.size();
+      for (std::size_t i = 0; i < order.size(); ++i) {
+        const auto other = std::size_t(order[i]);
+        if (std::find(graph.after[task].begin(), graph.after[task].end(), int(other)) != graph.after[task].end()) lo = i + 1;
+        if (hi == order.size() && std::find(graph.after[other].begin(), graph.after[other].end(), int(task)) != graph.after[other].end())
+          hi = i;
       }
+      std::size_t best_at = at;
+      int best_thread = was_thread;
+      for (std::size_t k = 0; k < team; ++k)
+        for (std::size_t place = lo; place <= hi; ++place) {
+          if (int(k) == was_thread && place == at) continue;
+          order.insert(order.begin() + std::ptrdiff_t(place), int(task));
+          thread_of[task] = int(k);
+          if (keep_if_shorter()) best_at = place, best_thread = int(k);
+          order.erase(order.begin() + std::ptrdiff_t(place));
+        }
+      thread_of[task] = best_thread;
+      order.insert(order.begin() + std::ptrdiff_t(best_at), int(task));
+    }
     // Exchanges: a move that would unbalance the threads may pay off with one back.
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t j = i + 1; j < n; ++j) {
