@@ -71,11 +71,16 @@ std::vector<std::vector<int>> reverse_list_schedule(const TaskGraph& graph, int 
 
 }  // namespace
 
-double plan_length(const TaskGraph& graph, const std::vector<std::vector<int>>& plan) {
+namespace {
+
+// Runs the plan by the graph's costs, each thread starting a task as soon as it and the task's inputs
+// are free: each task's start, and the plan's length.
+double simulate(const TaskGraph& graph, const std::vector<std::vector<int>>& plan, std::vector<double>& start) {
   std::vector<double> end(graph.size(), -1.0), free_at(plan.size(), 0.0);
   std::vector<int> thread_of(graph.size(), -1);
   for (std::size_t k = 0; k < plan.size(); ++k)
     for (int task : plan[k]) thread_of[std::size_t(task)] = int(k);
+  start.assign(graph.size(), 0.0);
   std::vector<std::size_t> next(plan.size(), 0);
   std::size_t done = 0;
   for (bool moved = true; moved;) {
@@ -83,20 +88,28 @@ double plan_length(const TaskGraph& graph, const std::vector<std::vector<int>>& 
     for (std::size_t k = 0; k < plan.size(); ++k)
       for (; next[k] < plan[k].size(); ++next[k]) {
         const auto task = std::size_t(plan[k][next[k]]);
-        double start = free_at[k];
+        double at = free_at[k];
         bool ready = true;
         for (int d : graph.after[task]) {
           ready = ready && end[std::size_t(d)] >= 0;
-          start = std::max(start, end[std::size_t(d)]);
+          at = std::max(at, end[std::size_t(d)]);
         }
         if (!ready) break;
-        end[task] = free_at[k] = start + graph.cost_on(task, k, thread_of);
+        start[task] = at;
+        end[task] = free_at[k] = at + graph.cost_on(task, k, thread_of);
         ++done;
         moved = true;
       }
   }
   if (done != graph.size()) throw std::logic_error("a plan whose threads wait for each other forever");
   return *std::max_element(free_at.begin(), free_at.end());
+}
+
+}  // namespace
+
+double plan_length(const TaskGraph& graph, const std::vector<std::vector<int>>& plan) {
+  std::vector<double> start;
+  return simulate(graph, plan, start);
 }
 
 namespace {
@@ -127,28 +140,11 @@ std::vector<std::vector<int>> plan_task_graph(const TaskGraph& graph, int thread
   // pairs exchanged between threads (the list schedules place a task without knowing where its home's
   // other tasks go). Every thread keeps to one order of all the tasks (at first, by their start in
   // the plan), which keeps the plan deadlock-free.
-  std::vector<double> start(n, 0.0), free_at(team, 0.0);
+  std::vector<double> start;
+  simulate(graph, plan, start);
   std::vector<int> thread_of(n, -1);
-  {
-    std::vector<double> end(n, -1.0);
-    std::vector<std::size_t> next(team, 0);
-    for (std::size_t k = 0; k < team; ++k)
-      for (int task : plan[k]) thread_of[std::size_t(task)] = int(k);
-    for (bool moved = true; moved;) {
-      moved = false;
-      for (std::size_t k = 0; k < team; ++k)
-        for (; next[k] < plan[k].size(); ++next[k]) {
-          const auto task = std::size_t(plan[k][next[k]]);
-          double at = free_at[k];
-          bool ready = true;
-          for (int d : graph.after[task]) ready = ready && end[std::size_t(d)] >= 0, at = std::max(at, end[std::size_t(d)]);
-          if (!ready) break;
-          start[task] = at;
-          end[task] = free_at[k] = at + graph.cost_on(task, k, thread_of);
-          moved = true;
-        }
-    }
-  }
+  for (std::size_t k = 0; k < team; ++k)
+    for (int task : plan[k]) thread_of[std::size_t(task)] = int(k);
   std::vector<int> order(n);
   for (std::size_t t = 0; t < n; ++t) order[t] = int(t);
   // Ties by index: a task's inputs come before it (a zero-cost task starts when its input ends).
