@@ -217,6 +217,16 @@ struct StepTask {
   Eigen::Index first = 0, count = 0;     // the columns of a forward pass
 };
 
+// out = an ensemble's element-wise max or min, folded in member order: output(0), then fold with 1, 2...
+template <class Output, class Fold>
+void fold_members(FloatArray& out, Eigen::Index n, int members, Output output, Fold fold) {
+  out.head(n) = output(0).head(n);
+  for (int m = 1; m < members; ++m) out.head(n) = fold(out.head(n), output(m).head(n));
+}
+
+const auto largest = [](const auto& a, const auto& b) { return a.max(b); };
+const auto smallest = [](const auto& a, const auto& b) { return a.min(b); };
+
 }  // namespace
 
 struct Agent::StepSchedule {
@@ -331,23 +341,19 @@ void Agent::run_task(int task, const Minibatch& b) {
     case StepTaskKind::actor_mean: actor_.mean_columns(part(b.s), t.first); return;  // the actor's update goes on from it
     // Targets (steps 1, 2, 4, 5, 6) on the values before this step.
     case StepTaskKind::max_qh:
-      qh_max_.head(n) = qh_[0].output.head(n);
-      for (int m = 1; m < e; ++m) qh_max_.head(n) = qh_max_.head(n).max(qh_[std::size_t(m)].output.head(n));
+      fold_members(qh_max_, n, e, [&](int m) -> const FloatArray& { return qh_[std::size_t(m)].output; }, largest);
       // Eq. 12's floor r_min/(1-g) - Q_h is of the size of a whole return: through V_r's expectile even a
       // small share of unsafe pairs drags the safe targets towards it (docs/results.md, CarCircle).
       if (config_.v_r_safe_only) v_r_mask_.head(n) = (qh_max_.head(n) <= 0.0f).cast<float>();
       return;
     case StepTaskKind::min_qr:
-      qr_min_.head(n) = qr_[0].output.head(n);
-      for (int m = 1; m < e; ++m) qr_min_.head(n) = qr_min_.head(n).min(qr_[std::size_t(m)].output.head(n));
+      fold_members(qr_min_, n, e, [&](int m) -> const FloatArray& { return qr_[std::size_t(m)].output; }, smallest);
       return;
     case StepTaskKind::max_qh_target:
-      qh_target_max_.head(n) = qh_target_out_[0].head(n);
-      for (int m = 1; m < e; ++m) qh_target_max_.head(n) = qh_target_max_.head(n).max(qh_target_out_[std::size_t(m)].head(n));
+      fold_members(qh_target_max_, n, e, [&](int m) -> const FloatArray& { return qh_target_out_[std::size_t(m)]; }, largest);
       return;
     case StepTaskKind::min_qr_target:
-      qr_target_min_.head(n) = qr_target_out_[0].head(n);
-      for (int m = 1; m < e; ++m) qr_target_min_.head(n) = qr_target_min_.head(n).min(qr_target_out_[std::size_t(m)].head(n));
+      fold_members(qr_target_min_, n, e, [&](int m) -> const FloatArray& { return qr_target_out_[std::size_t(m)]; }, smallest);
       return;
     // safety_targets and reward_targets work on whole arrays: n equals the buffers' size in training.
     case StepTaskKind::safety_targets: safety_targets(psi_, b.h, v_h_next_, b.not_done, y_h_); return;

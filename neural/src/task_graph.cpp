@@ -35,6 +35,14 @@ double TaskGraph::cost_on(std::size_t task, std::size_t thread, const std::vecto
 
 namespace {
 
+// Which thread runs each task of a plan (-1: none).
+std::vector<int> threads_of(const std::vector<std::vector<int>>& plan, std::size_t tasks) {
+  std::vector<int> thread(tasks, -1);
+  for (std::size_t k = 0; k < plan.size(); ++k)
+    for (int task : plan[k]) thread[std::size_t(task)] = int(k);
+  return thread;
+}
+
 // A list schedule of the graph's reverse: the tasks nothing waits for are placed first, each ready
 // task on the thread free soonest (in reversed time), `priority` deciding among the ready ones.
 std::vector<std::vector<int>> reverse_list_schedule(const TaskGraph& graph, int threads, const std::vector<double>& priority) {
@@ -77,9 +85,7 @@ namespace {
 // are free: each task's start, and the plan's length.
 double simulate(const TaskGraph& graph, const std::vector<std::vector<int>>& plan, std::vector<double>& start) {
   std::vector<double> end(graph.size(), -1.0), free_at(plan.size(), 0.0);
-  std::vector<int> thread_of(graph.size(), -1);
-  for (std::size_t k = 0; k < plan.size(); ++k)
-    for (int task : plan[k]) thread_of[std::size_t(task)] = int(k);
+  const std::vector<int> thread_of = threads_of(plan, graph.size());
   start.assign(graph.size(), 0.0);
   std::vector<std::size_t> next(plan.size(), 0);
   std::size_t done = 0;
@@ -142,9 +148,7 @@ std::vector<std::vector<int>> plan_task_graph(const TaskGraph& graph, int thread
   // the plan), which keeps the plan deadlock-free.
   std::vector<double> start;
   simulate(graph, plan, start);
-  std::vector<int> thread_of(n, -1);
-  for (std::size_t k = 0; k < team; ++k)
-    for (int task : plan[k]) thread_of[std::size_t(task)] = int(k);
+  std::vector<int> thread_of = threads_of(plan, n);
   std::vector<int> order(n);
   for (std::size_t t = 0; t < n; ++t) order[t] = int(t);
   // Ties by index: a task's inputs come before it (a zero-cost task starts when its input ends).
