@@ -201,6 +201,45 @@ TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs
                        "Mlp::forward_columns: columns 8 to 12 of 3 rows; the pass begun has 10 columns of 3", std::invalid_argument);
 }
 
+// Backward runs a one-unit layer's input gradient as an outer product, with the derivative of the layer
+// below applied column by column. A two-unit copy whose second unit has zero weights and a zero d_out
+// runs the matrix-product path instead, and its sums of one nonzero term are the same products: the
+// layers below and the input must get the same numbers.
+TEST_CASE("a one-unit layer's backward pass gives the layers below what the matrix-product path gives") {
+  constexpr std::uint64_t seed = 47;
+  test::Draw draw(seed);
+  test::Cases cases("one-unit layer's backward", seed);
+  for (std::size_t k = 0; k < 60; ++k) {
+    MlpShape shape{int(1 + draw.index(40)), {}, 1};
+    for (std::size_t l = 0, layers = draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
+    shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
+    const Eigen::Index n = Eigen::Index(1 + draw.index(140));
+    Mlp<float> one(shape, int(n));
+    one.initialize(draw.engine());
+    MlpShape wider = shape;
+    wider.outputs = 2;
+    Mlp<float> two(wider, int(n));
+    const std::size_t top = shape.num_layers() - 1;
+    two.parameters().setZero();
+    for (std::size_t l = 0; l < top; ++l) two.weight(l) = one.weight(l), two.bias(l) = one.bias(l);
+    two.weight(top).row(0) = one.weight(top);
+    two.bias(top)(0) = one.bias(top)(0);
+    const Matrix<float> x = random_matrix(draw.engine(), shape.inputs, n).cast<float>();
+    Matrix<float> d_out = Matrix<float>::Zero(2, n);
+    d_out.row(0) = random_matrix(draw.engine(), 1, n).cast<float>();
+    one.forward(x);
+    two.forward(x);
+    Vector<float> g_one = Vector<float>::Zero(one.parameters().size()), g_two = Vector<float>::Zero(two.parameters().size());
+    Matrix<float> in_one(shape.inputs, n), in_two(shape.inputs, n);
+    one.backward(d_out.topRows(1), g_one, &in_one);
+    two.backward(d_out, g_two, &in_two);
+    const Eigen::Index below = g_one.size() - Eigen::Index(shape.fan_in(top) + 1);  // every layer's but the top's
+    cases.expect(in_one == in_two && g_one.head(below) == g_two.head(below), k, "{} -> {} -> 1 ({}), batch {}: the paths differ",
+                 shape.inputs, fmt::join(shape.hidden, ","), to_string(shape.hidden_activation), n);
+  }
+  CHECK(cases.failures() == 0);
+}
+
 // Shape checks are errors, not assertions: they hold in Release builds and name both shapes.
 TEST_CASE("forward, evaluate and backward refuse inputs of the wrong shape, naming the shapes") {
   std::mt19937_64 rng(3);
@@ -329,6 +368,35 @@ TEST_CASE("Adam follows its bias-corrected formula; clipping bounds the gradient
   soft_update(target, online, 0.25);
   CHECK(target(0) == doctest::Approx(1.5));
   CHECK(target(1) == doctest::Approx(0.5));
+}
+
+// adam_step updates m, v and theta chunk by chunk; the whole-vector formula is the reference, bit for
+// bit, on lengths around the chunks' size.
+TEST_CASE("Adam in chunks gives the whole-vector update's bits") {
+  constexpr std::uint64_t seed = 53;
+  test::Draw draw(seed);
+  test::Cases cases("Adam in chunks", seed);
+  AdamOptions o;
+  std::size_t k = 0;
+  for (const Eigen::Index size : {1, 15, 1023, 1024, 1025, 4097, 66305}) {
+    Vector<float> theta = random_matrix(draw.engine(), size, 1).cast<float>(), expected = theta;
+    AdamState<float> state, reference;
+    state.reset(size);
+    reference.reset(size);
+    for (int t = 1; t <= 3; ++t, ++k) {
+      Vector<float> g = random_matrix(draw.engine(), size, 1).cast<float>(), g_ref = g;
+      adam_step(o, state, theta, g);
+      ++reference.steps;
+      const float b1 = float(o.beta1), b2 = float(o.beta2);
+      reference.m = b1 * reference.m + (1.0f - b1) * g_ref;
+      reference.v = b2 * reference.v + (1.0f - b2) * g_ref.cwiseAbs2();
+      const double c1 = 1.0 - std::pow(o.beta1, double(t)), c2 = 1.0 - std::pow(o.beta2, double(t));
+      const float step = float(o.learning_rate / c1), root_c2 = float(std::sqrt(c2)), eps = float(o.epsilon);
+      expected.array() -= step * reference.m.array() / (reference.v.array().sqrt() / root_c2 + eps);
+      cases.expect(theta == expected && state.m == reference.m && state.v == reference.v, k, "{} values, step {}: differ", size, t);
+    }
+  }
+  CHECK(cases.failures() == 0);
 }
 
 TEST_CASE("initialisation follows PyTorch's nn.Linear: uniform in +-1/sqrt(fan_in), seeded") {

@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 
@@ -39,12 +40,21 @@ double adam_step(const AdamOptions& o, AdamState<S>& state, Eigen::Matrix<S, Eig
   if (o.weight_decay > 0) gradient += S(o.weight_decay) * theta;
   ++state.steps;
   const S b1 = S(o.beta1), b2 = S(o.beta2);
-  state.m = b1 * state.m + (S(1) - b1) * gradient;
-  state.v = b2 * state.v + (S(1) - b2) * gradient.cwiseAbs2();
   const double c1 = 1.0 - std::pow(o.beta1, double(state.steps)), c2 = 1.0 - std::pow(o.beta2, double(state.steps));
-  // theta -= lr m_hat / (sqrt(v_hat) + eps), with m_hat = m / c1 and v_hat = v / c2.
   const S step = S(o.learning_rate / c1), root_c2 = S(std::sqrt(c2)), eps = S(o.epsilon);
-  theta.array() -= step * state.m.array() / (state.v.array().sqrt() / root_c2 + eps);
+  // The three updates chunk by chunk, so that m, v and the gradient are read from the L1 cache by the
+  // second and third (a 2 x 256 network's state is 1 MB): each element's operations are unchanged.
+  constexpr Eigen::Index chunk = 1024;
+  for (Eigen::Index first = 0; first < theta.size(); first += chunk) {
+    const Eigen::Index size = std::min(chunk, theta.size() - first);
+    auto m = state.m.segment(first, size);
+    auto v = state.v.segment(first, size);
+    const auto g = gradient.segment(first, size);
+    m = b1 * m + (S(1) - b1) * g;
+    v = b2 * v + (S(1) - b2) * g.cwiseAbs2();
+    // theta -= lr m_hat / (sqrt(v_hat) + eps), with m_hat = m / c1 and v_hat = v / c2.
+    theta.segment(first, size).array() -= step * m.array() / (v.array().sqrt() / root_c2 + eps);
+  }
   return norm;
 }
 
