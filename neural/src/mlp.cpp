@@ -240,14 +240,13 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     return Eigen::Map<Matrix<S>>(scratch.delta[l % 2].at_least(std::size_t(w * n)), w, n);
   };
   delta_of(layers - 1) = d_out;
-  bool derivative_applied = false;  // by the layer above, as it wrote this layer's delta
   for (std::size_t l = layers; l-- > 0;) {
     const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
     Eigen::Map<Matrix<S>> delta = delta_of(l);
     const bool last = l + 1 == layers;
-    if (!derivative_applied)
+    // A one-unit layer above applied f'(z) as it wrote this delta (below).
+    if (last || shape_.width(l + 1) != 1)
       multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, delta.data(), a_[l].data(), w * n);
-    derivative_applied = false;
     Eigen::Map<Vector<S>> grad_b(gradient.data() + offset_[l] + std::size_t(w) * f, w);
     const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
     // dW += delta in^T: `in` (f x n, column-major) read row-major is in^T.
@@ -261,7 +260,6 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     // The layer below's delta, or the caller's d_input (f x n at the start of a matrix of f rows).
     if (l == 0 && !d_input) continue;
     Eigen::Map<Matrix<S>> below = l > 0 ? delta_of(l - 1) : Eigen::Map<Matrix<S>>(d_input->data(), f, n);
-    // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
     // A one-unit layer's W^T delta is an outer product. Column by column, with W's row as a contiguous
     // vector (Eigen runs its strided row as scalars), and the layer below's f'(z) applied to each column
     // while it is in cache: the same products and factors as the whole-matrix passes.
@@ -271,9 +269,9 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
         below.col(j).noalias() = w_row * delta(0, j);
         if (l > 0) multiply_derivative(shape_.hidden_activation, below.col(j).data(), a_[l - 1].col(j).data(), f);
       }
-      derivative_applied = l > 0;
       continue;
     }
+    // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
     below.setZero();
     detail::multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
                                                            gemm_->input[l]);
