@@ -1,8 +1,4 @@
-# The options of gdcbf train and the config files that set them: a library of their own, so that the
-# fuzz build reads config files without building the program.
-add_library(gdcbf_train_options STATIC train_options.cpp)
-target_link_libraries(gdcbf_train_options PUBLIC gdcbf::neural CLI11::CLI11 PRIVATE gdcbf::tabular fmt::fmt gdcbf_warnings)
-target_include_directories(gdcbf_train_options PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+# The fuzz build reads config files through the libraries (neural/run_settings.hpp) and needs no program.
 if(GDCBF_FUZZ)
   return()
 endif()
@@ -28,9 +24,10 @@ add_library(gdcbf_learning_verbs OBJECT
   verb_critics.cpp
   verb_eval.cpp
   verb_report.cpp
-  verb_train.cpp)
+  verb_train.cpp
+  train_options.cpp)
 target_link_libraries(gdcbf_exact_engine_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)
-target_link_libraries(gdcbf_learning_verbs PUBLIC ${gdcbf_cli_libraries} gdcbf_train_options PRIVATE gdcbf_warnings)
+target_link_libraries(gdcbf_learning_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)
 foreach(verbs gdcbf_exact_engine_verbs gdcbf_learning_verbs)
   gdcbf_precompile(${verbs} <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
   set_target_properties(${verbs} PROPERTIES UNITY_BUILD ${GDCBF_PCH} UNITY_BUILD_BATCH_SIZE 5)

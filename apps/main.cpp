@@ -9,7 +9,7 @@
 #endif
 
 #include "gdcbf/tabular/huge_page_setting.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 
 #include <fmt/core.h>
 

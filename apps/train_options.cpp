@@ -3,12 +3,14 @@
 #include "number_checks.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/text_file.hpp"
+#include "gdcbf/neural/run_settings.hpp"
 
 #include <fmt/core.h>
 
 #include <algorithm>
-#include <sstream>
+#include <filesystem>
+#include <utility>
 
 namespace gdcbf::app {
 namespace {
@@ -19,84 +21,57 @@ std::string option_of(std::string_view field) {
   return "--" + name;
 }
 
-// CLI11's message for an option's value starts with the option ("--threads: ..."), and a field's own
-// check with the field ("hidden: ..."): after "file: key: " either says the key again.
-std::string without_option_name(std::string message, const std::string& key) {
-  if (message.starts_with("--"))
-    if (const auto colon = message.find(": "); colon != std::string::npos) message.erase(0, colon + 2);
-  if (message.starts_with(key + ": ")) message.erase(0, key.size() + 2);
-  return message;
-}
-
 }  // namespace
 
-// Applies a TOML or INI text's keys (top level or a [train] section) to the options not given on the
-// command line, which therefore wins. (CLI11's own set_config would only read it before the verb.)
-// Keys are the option names with '_' or '-' alike, so a config.json's keys serve in TOML too.
-void apply_option_text(CLI::App& verb, const std::string& text, bool ini, const std::string& path) {
-  std::vector<CLI::ConfigItem> items;
-  try {
-    std::istringstream in(text);
-    items = ini ? CLI::ConfigINI().from_config(in) : CLI::ConfigTOML().from_config(in);
-  } catch (const CLI::Error& e) {
-    throw InputError(path, "", e.what());
-  }
-  for (const CLI::ConfigItem& item : items) {
-    if (item.name == "++" || item.name == "--") continue;  // section markers
-    if (!(item.parents.empty() || (item.parents.size() == 1 && item.parents[0] == "train")))
-      throw InputError(path, item.fullname(), "only top-level keys or a [train] section");
-    CLI::Option* option = verb.get_option_no_throw(option_of(item.name));
-    if (!option || item.name == "config") throw InputError(path, item.name, "not an option of gdcbf train");
-    if (option->count() > 0) continue;
-    // `key = [` (an unclosed list) reaches here with no value at all, and CLI11's flag callback reads the
-    // first value unchecked.
-    if (item.inputs.empty()) throw InputError(path, item.name, "has no value");
-    // A list (hidden = [64, 64]) is one value of the command line's form, "64,64".
-    std::string joined;
-    for (const std::string& input : item.inputs) joined += (joined.empty() ? "" : ",") + input;
-    option->add_result(item.inputs.size() > 1 ? std::vector<std::string>{joined} : item.inputs);
-    try {
-      option->run_callback();
-    } catch (const CLI::Error& e) {
-      throw InputError(path, item.name, without_option_name(e.what(), item.name));
-    }
-  }
-}
-
-// The configuration: the preset and --method (a TOML/INI file may give it), then a JSON --config file (a run's config.json), then every field given
-// on the command line or by a TOML/INI --config file.
-neural::AgentConfig configuration(TrainArgs& args) {
-  const bool json = args.config_file.ends_with(".json");
-  if (!json && !args.config_file.empty())
-    apply_option_text(*args.verb, tabular::read_text_file(args.config_file), args.config_file.ends_with(".ini"), args.config_file);  // may give --method
-  neural::AgentConfig c = args.preset == "code"    ? neural::AgentConfig::public_code()
-                          : args.preset == "paper" ? neural::AgentConfig::paper()
-                                                   : neural::AgentConfig::recommended();
-  if (!args.method.empty()) neural::apply_method(c, args.method);
-  if (json) {
-    try {
-      c = neural::config_from_json(tabular::read_text_file(args.config_file), c);
-    } catch (const std::exception& e) {
-      throw InputError(args.config_file, "", e.what());
-    }
+// The settings in make_config's order (neural/run_settings.hpp): the preset and --method (a TOML or INI
+// file may give either), a JSON --config file (a run's config.json; on --resume the run's own), a TOML
+// or INI file's keys, then every option given on the command line.
+neural::TrainOptions configuration(TrainArgs& args) {
+  const CLI::App& verb = *args.verb;
+  const std::string& file = args.config_file;
+  neural::SettingsSources sources;
+  sources.preset = verb.count("--preset") > 0 ? args.preset : "";
+  sources.method = args.method;
+  const std::string own_record = neural::run_config_path(args.options.run_dir);
+  if (file.ends_with(".json")) {
+    sources.record = read_text_file(file);
+    sources.record_name = file;
+  } else if (!file.empty()) {
+    sources.file = neural::read_settings_text(read_text_file(file), file.ends_with(".ini"), file);
+    sources.file_name = file;
+  } else if (args.options.resume && std::filesystem::exists(own_record)) {
+    sources.record = read_text_file(own_record);
+    sources.record_name = own_record;
   }
   for (const neural::ConfigField& field : neural::config_fields()) {
-    if (field.name == "method") continue;  // --method, above
-    const std::string option = option_of(field.name);
-    if (args.verb->count(option) == 0) continue;
-    try {
-      neural::set_config_field(c, field.name, field.flag ? (args.flags[std::string(field.name)] ? "true" : "false")
-                                                         : args.values[std::string(field.name)]);
-    } catch (const std::invalid_argument& e) {
-      throw InputError(option, "", e.what());
+    if (field.name == "method" || verb.count(option_of(field.name)) == 0) continue;
+    sources.overrides.emplace_back(field.name, field.flag ? (args.flags[std::string(field.name)] ? "true" : "false")
+                                                          : args.values[std::string(field.name)]);
+  }
+  const neural::TrainOptions& given = args.options;
+  for (const auto& [key, value] : {std::pair{"steps", given.steps}, std::pair{"metrics_every", given.metrics_every},
+                                   std::pair{"checkpoint_every", given.checkpoint_every}})
+    if (verb.count(option_of(key)) > 0) sources.overrides.emplace_back(key, std::to_string(value));
+  if (verb.count("--data") > 0) sources.overrides.emplace_back("data", given.data_path);
+  neural::RunSettings settings;
+  try {
+    settings = neural::make_config(sources);
+  } catch (const neural::SettingsError& e) {
+    using Source = neural::SettingsError::Source;
+    switch (e.source) {
+      case Source::preset:
+      case Source::method: throw InputError(sources.file.empty() ? "--" + e.key : file, e.key, e.problem);
+      case Source::record: throw InputError(sources.record_name, e.key, e.problem);
+      case Source::file: throw InputError(file, e.key, e.problem);
+      case Source::override: throw InputError(option_of(e.key), "", e.problem);
+      case Source::range: throw InputError("gdcbf train", "", e.what());
     }
   }
-  try {
-    neural::validate(c);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("gdcbf train", "", e.what());
-  }
-  return c;
+  neural::TrainOptions o = neural::train_options(settings);
+  o.run_dir = given.run_dir;
+  o.resume = given.resume;
+  o.threads = verb.count("--threads") == 0 && settings.threads >= 0 ? settings.threads : given.threads;
+  return o;
 }
 
 void declare_train_options(CLI::App& verb, TrainArgs& a) {

@@ -1,7 +1,7 @@
-// The options of gdcbf train and how they make its configuration: every hyperparameter is an option
-// named after its AgentConfig field (one table, neural/agent_config.hpp) and a key of --config (a
-// run's config.json, or a TOML or INI file). Apart from the verb so that the config readers can be
-// fuzzed without the trainer's program.
+// The options of gdcbf train: every hyperparameter is an option named after its AgentConfig field (one
+// table, neural/agent_config.hpp) and a key of --config (a run's config.json, or a TOML or INI file).
+// How they combine is the library's (neural/run_settings.hpp: make_config), shared with the Python
+// module; this file only declares the options and hands what was given to it.
 #pragma once
 
 #include "gdcbf/neural/trainer.hpp"
@@ -28,11 +28,8 @@ struct TrainArgs {
 // Declares every option of gdcbf train on `verb`, bound to `args` (which must outlive it).
 void declare_train_options(CLI::App& verb, TrainArgs& args);
 
-// A TOML (or, with `ini`, INI) text's keys, top level or in a [train] section, applied to the options
-// not given on the command line; InputError names `path` and the key.
-void apply_option_text(CLI::App& verb, const std::string& text, bool ini, const std::string& path);
-
-// The preset and --method, then a --config file, then every option given: validated.
-neural::AgentConfig configuration(TrainArgs& args);
+// The run's options from the preset, --method, a --config file and every option given, in
+// neural::make_config's order; InputError names the file or option and the key at fault.
+neural::TrainOptions configuration(TrainArgs& args);
 
 }  // namespace gdcbf::app

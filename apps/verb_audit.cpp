@@ -9,10 +9,11 @@
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/audit.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 
 #include <fmt/core.h>
+#include <fmt/ranges.h>
 
 #include <filesystem>
 #include <memory>
@@ -29,8 +30,6 @@ struct AuditArgs {
   std::string json, markdown;
 };
 
-constexpr const char* psi_columns[] = {"maximum", "smooth", "additive"};
-
 std::string cell_text(const tabular::AuditCell& cell) {
   const std::size_t decided = cell.holds + cell.fails;
   if (decided + cell.undecided == 0) return "n/a";
@@ -45,10 +44,14 @@ std::string markdown_table(const tabular::AuditResult& r, std::uint64_t seed) {
   std::ostringstream out;
   out << fmt::format("Audit of {} models (seed {}): `holds k/n` holds in k of the n models where the statement applies,\n"
                      "`fails k/n` fails in k of them.\n\n", r.completed, seed);
-  out << "| id | paper | statement | maximum | smooth | additive |\n|---|---|---|---|---|---|\n";
+  out << "| id | paper | statement |";
+  for (const PsiInfo& psi : builtin_psis) out << ' ' << psi.name << " |";
+  out << "\n|---|---|---|";
+  for (std::size_t i = 0; i < builtin_psis.size(); ++i) out << "---|";
+  out << '\n';
   for (const auto& s : tabular::statements()) {
     out << fmt::format("| {} | {} | {} |", s.id, s.paper, s.text);
-    for (const char* psi : psi_columns) out << ' ' << cell_text(r.cell(s.id, psi)) << " |";
+    for (const PsiInfo& psi : builtin_psis) out << ' ' << cell_text(r.cell(s.id, psi.name)) << " |";
     out << '\n';
   }
   return out.str();
@@ -80,10 +83,12 @@ int run_audit(const AuditArgs& args) {
 
   fmt::print("audit: {} of {} models in {:.1f} s (seed {}):", r.completed, r.cases, r.seconds, args.seed);
   for (const auto& [family, count] : r.families) fmt::print(" {} {}", count, family);
-  fmt::print("\n\n{:<3} {:<20} {:<62} {:<18} {:<18} {:<18}\n", "id", "paper", "statement", "maximum", "smooth", "additive");
+  fmt::print("\n\n{:<3} {:<20} {:<62}", "id", "paper", "statement");
+  for (const PsiInfo& psi : builtin_psis) fmt::print(" {:<18}", psi.name);
+  fmt::print("\n");
   for (const auto& s : tabular::statements()) {
     fmt::print("{:<3} {:<20} {:<62}", s.id, s.paper, s.text);
-    for (const char* psi : psi_columns) fmt::print(" {:<18}", cell_text(r.cell(s.id, psi)));
+    for (const PsiInfo& psi : builtin_psis) fmt::print(" {:<18}", cell_text(r.cell(s.id, psi.name)));
     fmt::print("\n");
   }
 
@@ -108,9 +113,9 @@ int run_audit(const AuditArgs& args) {
                cell.smallest_check->witness);
   }
   if (!args.markdown.empty())
-    tabular::write_file_atomically(args.markdown, [&](std::ostream& out) { out << markdown_table(r, args.seed); });
+    write_file_atomically(args.markdown, [&](std::ostream& out) { out << markdown_table(r, args.seed); });
   if (!args.json.empty())
-    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << experiments::audit_json(r, args.seed) << '\n'; });
+    write_file_atomically(args.json, [&](std::ostream& out) { out << experiments::audit_json(r, args.seed) << '\n'; });
   if (r.interrupted) {
     fmt::print(stderr, "gdcbf: audit interrupted after {} of {} models; the tables above count those\n", r.completed, r.cases);
     return 130;
@@ -122,10 +127,11 @@ int run_audit(const AuditArgs& args) {
 
 Runner register_audit(CLI::App& verb) {
   auto args = std::make_shared<AuditArgs>();
-  verb.footer("Example: gdcbf audit --cases 5000 --markdown audit.md\n"
-              "Each case is a generated model (random MDP, gridworld, corridor or chute; gamma 0.6/0.9/0.99; cost\n"
-              "scale 1/4/25) checked for maximum, smooth and additive. `gdcbf verify SPEC --cost-scale M --psi P`\n"
-              "reproduces a case from the spec printed with its counterexample.");
+  verb.footer(fmt::format("Example: gdcbf audit --cases 5000 --markdown audit.md\n"
+                          "Each case is a generated model (random MDP, gridworld, corridor or chute; gamma 0.6/0.9/0.99; cost\n"
+                          "scale 1/4/25) checked for each built-in mixing function ({}). `gdcbf verify SPEC --cost-scale M\n"
+                          "--psi P` reproduces a case from the spec printed with its counterexample.",
+                          fmt::join(builtin_psi_names(), ", ")));
   verb.add_option("--cases", args->cases, "Number of generated models")->check(positive_number())->capture_default_str();
   verb.add_option("--seed", args->seed, "Seed of the model generator")->check(non_negative_number())->capture_default_str();
   verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(number_from(0, max_threads));

@@ -8,13 +8,11 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/memory_limit.hpp"
-#include "gdcbf/envs/double_integrator.hpp"
 #include "gdcbf/experiments/certification_output.hpp"
-#include "gdcbf/experiments/double_integrator_certification.hpp"
-#include "gdcbf/experiments/double_integrator_simulation.hpp"
 #include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/experiments/task_capabilities.hpp"
 #include "gdcbf/neural/trainer.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -59,19 +57,21 @@ int run_certify(const CertifyArgs& args) {
   neural::LoadedRun run = neural::load_run(args.run_dir, 1);
   const RunTask run_task = task_of_run(args.task, neural::read_dataset(run.data_path));
   const std::string& task_spec = run_task.spec;
-  const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(run_task.task.get());
-  if (!di) throw InputError(task_spec, "", "certify needs known dynamics: only DoubleIntegrator has a sound abstraction so far");
+  const experiments::CertificationCapability* certification = experiments::task_capabilities(run_task.task->name()).certification;
+  if (!certification)
+    throw InputError(task_spec, "", fmt::format("certify needs known dynamics: only {} has a sound abstraction so far",
+                                                experiments::certifiable_task_names()));
   check_run_fits_task(args.run_dir, run.agent->observation_size(), run.agent->action_size(), run_task);
   const auto [p_cells, v_cells] = cell_grid(args.cells);
   const bool tracked = args.phase == "tracked";
   const int arcs = args.arcs > 0 ? args.arcs : tracked ? 1 : 8;
-  std::unique_ptr<experiments::DoubleIntegratorDomain> made;
+  std::unique_ptr<experiments::CertificationDomain> made;
   try {
-    made = std::make_unique<experiments::DoubleIntegratorDomain>(di->params(), p_cells, v_cells, arcs, tracked);
+    made = certification->domain(*run_task.task, {p_cells, v_cells, arcs, tracked});
   } catch (const std::invalid_argument& e) {
     throw InputError(task_spec, "", e.what());
   }
-  const experiments::DoubleIntegratorDomain& domain = *made;
+  const experiments::CertificationDomain& domain = *made;
   experiments::SafetyCritic critic{run.agent->safety_members(), run.normalizer};
   experiments::CellVerdicts v;
   ProgressLine progress("certify");
@@ -115,7 +115,7 @@ int run_certify(const CertifyArgs& args) {
                args.samples, v.sampled_invariant_cells, domain.candidate_actions().cols(), fmt::join(v.sampled_choice_count, " "));
   experiments::SimulationCheck check;
   if (args.simulate > 0 && v.certified_cells > 0) {
-    check = experiments::simulate_certified(domain, critic, v, args.simulate, args.simulate_steps, args.seed, args.tie_margin);
+    check = certification->simulate(domain, critic, v, args.simulate, args.simulate_steps, args.seed, args.tie_margin);
     fmt::print("simulated: {} random states of certified cells (random target phases, seed {}) for {} steps of the float32 "
                "policy on the task's dynamics: {} violations{}\n",
                check.starts, args.seed, check.steps, check.violations,
@@ -127,7 +127,7 @@ int run_certify(const CertifyArgs& args) {
     const std::filesystem::path json(args.json);
     const std::string csv = std::filesystem::path(json).replace_extension(".csv").string();
     const std::string png = std::filesystem::path(json).replace_extension(".png").string();
-    tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
+    write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
     experiments::write_certification_json({args.run_dir, task_spec, std::filesystem::path(csv).filename().string(), p_cells,
                                            v_cells, args.split, arcs, domain.phase_bins(), args.refine, args.horizon,
                                            args.branches, args.tie_margin, check.starts, check.steps, check.violations},

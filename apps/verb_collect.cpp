@@ -7,7 +7,7 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/collect.hpp"
-#include "gdcbf/envs/double_integrator.hpp"
+#include "gdcbf/envs/task_registry.hpp"
 
 #include <fmt/core.h>
 
@@ -76,15 +76,19 @@ Runner register_collect(CLI::App& verb) {
 
 Runner register_tasks(CLI::App& verb) {
   std::string settings;
-  for (const auto& field : envs::double_integrator_fields()) settings += (settings.empty() ? "" : ", ") + std::string(field.name);
+  for (const envs::TaskRegistration& r : envs::task_registry()) {
+    if (r.settings.empty()) continue;
+    settings += fmt::format("\n{}'s settings:", r.name);
+    for (const envs::TaskSetting& s : r.settings) settings += fmt::format("\n  {:<18} {}", s.name, s.help);
+  }
   verb.footer("Example: gdcbf tasks\nA task spec may set parameters, recorded in the collected data and used by eval: "
-              "DoubleIntegrator:dt=0.05:max_force=2\n(DoubleIntegrator's settings: " + settings + ")");
+              "DoubleIntegrator:dt=0.05:max_force=2" + settings);
   return [] {
     fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
-    for (const auto& name : envs::task_names()) {
-      const auto t = envs::make_task(name);
-      fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  [{}, {}]\n", name, t->observation_size(), t->action_size(),
-                 t->episode_length(), t->cost_limit(), t->action_low(), t->action_high());
+    for (const envs::TaskRegistration& r : envs::task_registry()) {
+      const auto t = r.make({});
+      fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  [{}, {}]  {}\n", r.name, t->observation_size(), t->action_size(),
+                 t->episode_length(), t->cost_limit(), t->action_low(), t->action_high(), r.summary);
     }
     return 0;
   };

@@ -6,8 +6,8 @@
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/drn.hpp"
-#include "gdcbf/tabular/file_io.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/prism_explicit.hpp"
 
@@ -52,9 +52,9 @@ int run_convert(const ConvertArgs& args) {
   } else if (args.out.ends_with(".tra")) {
     tabular::write_prism_explicit(m, loaded.labels, loaded.state_variables, args.out);
   } else if (args.out.ends_with(".drn")) {
-    tabular::write_file_atomically(args.out, [&](std::ostream& out) { tabular::write_drn(m, loaded.labels, out); });
+    write_file_atomically(args.out, [&](std::ostream& out) { tabular::write_drn(m, loaded.labels, out); });
   } else {
-    throw tabular::InputError(args.out, "", "unknown output format (expected .json, .tra, .drn or .h5)");
+    throw InputError(args.out, "", "unknown output format (expected .json, .tra, .drn or .h5)");
   }
   fmt::print("wrote {} ({} states, {} choices, {} transitions)\n", args.out, m.num_states(), m.num_choices(),
              m.num_transitions());

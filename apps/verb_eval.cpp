@@ -6,10 +6,10 @@
 #include "run_task.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/experiments/double_integrator_safe_set.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/evaluation_json.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/experiments/task_capabilities.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 
 #include <fmt/core.h>
 
@@ -50,8 +50,8 @@ int run_eval(const EvalArgs& args) {
              reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
              r.cost_std, r.safe() ? "safe" : "UNSAFE");
   double iou = NAN;
-  if (const auto* di = dynamic_cast<const envs::DoubleIntegrator*>(task)) {
-    const auto set = experiments::compare_double_integrator_safe_set(policy, di->params());
+  if (const auto* exact = experiments::task_capabilities(task->name()).exact_safe_set) {
+    const auto set = exact->compare(policy, *task);
     iou = set.iou;
     fmt::print("learnt safe set {{min_u Q_h <= 0}} against the exact one on a {}x{} (p, v) grid: IoU {:.3f} "
                "(over {} target phases: {:.3f} .. {:.3f}; {:.0f} learnt, {} exact, {:.0f} both cells)\n",
@@ -61,9 +61,9 @@ int run_eval(const EvalArgs& args) {
     std::string csv = args.safe_set;
     if (csv.empty() && !args.json.empty()) csv = std::filesystem::path(args.json).replace_extension(".safe-set.csv").string();
     if (!csv.empty())
-      tabular::write_file_atomically(csv, [&](std::ostream& out) { experiments::write_safe_set_csv(set, out); });
+      write_file_atomically(csv, [&](std::ostream& out) { experiments::write_safe_set_csv(set, out); });
   } else if (!args.safe_set.empty()) {
-    throw InputError(args.safe_set, "", "--safe-set is only for DoubleIntegrator, whose exact safe set is known");
+    throw InputError(args.safe_set, "", fmt::format("--safe-set needs a task whose exact safe set is known; {} has none", task->name()));
   }
   if (!args.json.empty())
     experiments::write_evaluation_json({args.run_dir, task_spec, data_path, std::string(neural::to_string(rule)), args.seeds, r, iou},

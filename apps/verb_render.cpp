@@ -8,8 +8,8 @@
 #include "gdcbf/core/external_program.hpp"
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
-#include "gdcbf/tabular/file_io.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/load_model.hpp"
 #include "gdcbf/tabular/render.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
@@ -38,7 +38,7 @@ std::string extension_of(const std::string& path) { return std::filesystem::path
 int run_render(const RenderArgs& args) {
   const std::string ext = extension_of(args.out);
   if (ext != ".dot" && ext != ".svg" && ext != ".png")
-    throw tabular::InputError(args.out, "", "the picture must end in .dot, .svg or .png");
+    throw InputError(args.out, "", "the picture must end in .dot, .svg or .png");
   const tabular::Model m = args.model.load_model();
   tabular::SolveOptions options;
   options.tol = 1e-12;
@@ -59,12 +59,12 @@ int run_render(const RenderArgs& args) {
     tabular::write_dot(m, solutions.front(), exact, render, dot);
   } else {
     if (m.position.size() != m.num_states() || !tabular::renders_in_full(m, render))
-      throw tabular::InputError(args.model.spec, "", "several --psi side by side need a model with a layout (a .map, gen:grid, gen:corridor or gen:chute)");
+      throw InputError(args.model.spec, "", "several --psi side by side need a model with a layout (a .map, gen:grid, gen:corridor or gen:chute)");
     tabular::write_grid_panels(m, panels, exact, render, dot);
   }
 
   if (ext == ".dot") {
-    tabular::write_file_atomically(args.out, [&](std::ostream& out) { out << dot.str(); });
+    write_file_atomically(args.out, [&](std::ostream& out) { out << dot.str(); });
   } else {
     // Graphviz writes to a temporary beside the target, renamed into place only on success.
     const DrawingFiles files = drawing_files(args.out, ".dot", ext);

@@ -8,8 +8,9 @@
 
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/solve_pipeline.hpp"
+#include "gdcbf/tabular/solve_settings.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/tabular/load_model.hpp"
 #include "gdcbf/tabular/solution_json.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
@@ -28,12 +29,7 @@ struct SolveArgs {
   ModelArgument model;
   std::string psi = "smooth";
   double gamma = 0;  // 0: the model's
-  std::string aggregate = "max";
-  double tau = 0.9;
-  double tol = 1e-10;
-  std::size_t max_iter = 100000;
-  std::string sweep = "jacobi";
-  int threads = 0;
+  tabular::SolveSettings settings;
   std::string out;
   std::size_t show = 20;
   bool exact_set = false;
@@ -66,13 +62,7 @@ int run_solve(const SolveArgs& args) {
   if (!args.q0.empty()) pipeline.q0 = tabular::read_solution_q(model, args.q0);
   const double gamma = args.gamma > 0 ? args.gamma : model.gamma;
   const PsiKind kind = *parse_psi_kind(args.psi);
-  tabular::SolveOptions options;
-  options.tol = args.tol;
-  options.max_iter = args.max_iter;
-  options.threads = args.threads;
-  options.sweep = args.sweep == "gauss-seidel" ? tabular::Sweep::gauss_seidel : tabular::Sweep::jacobi;
-  if (args.aggregate == "expectile") options.aggregation = tabular::Aggregation::expectile(args.tau);
-  if (args.aggregate == "quantile") options.aggregation = tabular::Aggregation::quantile(args.tau);
+  tabular::SolveOptions options = tabular::make_solve_options(args.settings);
   options.on_sweep = SweepProgress{};
 
   const auto start = std::chrono::steady_clock::now();
@@ -94,7 +84,7 @@ int run_solve(const SolveArgs& args) {
   fmt::print("model {}: {} states, {} choices, {} transitions\n", model.name.empty() ? args.model.spec : model.name,
              model.num_states(), model.num_choices(), model.num_transitions());
   fmt::print("psi {} gamma {} aggregation {}{}\n", to_string(kind), gamma, tabular::to_string(options.aggregation.kind),
-             options.aggregation.kind == tabular::Aggregation::Kind::max ? "" : fmt::format(" tau {}", args.tau));
+             options.aggregation.kind == tabular::Aggregation::Kind::max ? "" : fmt::format(" tau {}", args.settings.tau));
   if (solution.iterations == 0)
     fmt::print("no sweep (--max-iter 0): Q = Q0, error bound infinite, every numeric verdict uncertain\n");
   else
@@ -123,7 +113,7 @@ int run_solve(const SolveArgs& args) {
   if (!args.out.empty()) {
     const tabular::SolutionHeader header{to_string(kind), gamma, options.aggregation, exact ? &*exact : nullptr,
                                          restricted ? &restricted->seen : nullptr};
-    tabular::write_file_atomically(args.out, [&](std::ostream& out) {
+    write_file_atomically(args.out, [&](std::ostream& out) {
       tabular::write_solution_json(model, solution, header, out);
     });
     fmt::print("wrote {}\n", args.out);
@@ -132,9 +122,9 @@ int run_solve(const SolveArgs& args) {
     fmt::print(stderr, "gdcbf: solve interrupted after {} sweeps (residual {:.3e})\n", solution.iterations, solution.residual);
     return 130;
   }
-  if (!solution.converged && args.max_iter > 0) {
+  if (!solution.converged && args.settings.max_iter > 0) {
     fmt::print(stderr, "gdcbf: solve did not converge within {} sweeps (residual {:.3e} > tol {:.3e})\n",
-               solution.iterations, solution.residual, args.tol);
+               solution.iterations, solution.residual, args.settings.tol);
     return 1;
   }
   return 0;
@@ -152,16 +142,16 @@ Runner register_solve(CLI::App& verb) {
   verb.add_option("--psi", args->psi, "Mixing function")->check(psi_spelling())
       ->capture_default_str();
   verb.add_option("--gamma", args->gamma, "Discount (default: the model's)")->check(number_from(1e-12, 1.0 - 1e-12));
-  verb.add_option("--aggregate", args->aggregate, "Successor aggregation: max (Eq. 7) or expectile/quantile (Eq. 11)")
-      ->check(CLI::IsMember({"max", "expectile", "quantile"}))->capture_default_str();
-  verb.add_option("--tau", args->tau, "Level of the expectile or quantile")->check(number_from(0.0, 1.0))
+  verb.add_option("--aggregate", args->settings.aggregate, "Successor aggregation: max (Eq. 7) or expectile/quantile (Eq. 11)")
+      ->check(CLI::IsMember(tabular::aggregate_names()))->capture_default_str();
+  verb.add_option("--tau", args->settings.tau, "Level of the expectile or quantile")->check(number_from(0.0, 1.0))
       ->capture_default_str();
-  verb.add_option("--tol", args->tol, "Stop when the sup-norm change is <= this")->check(positive_number())
+  verb.add_option("--tol", args->settings.tol, "Stop when the sup-norm change is <= this")->check(positive_number())
       ->capture_default_str();
-  verb.add_option("--max-iter", args->max_iter, "Most sweeps")->check(non_negative_number())->capture_default_str();
-  verb.add_option("--sweep", args->sweep, "jacobi or gauss-seidel")->check(CLI::IsMember({"jacobi", "gauss-seidel"}))
+  verb.add_option("--max-iter", args->settings.max_iter, "Most sweeps")->check(non_negative_number())->capture_default_str();
+  verb.add_option("--sweep", args->settings.sweep, "jacobi or gauss-seidel")->check(CLI::IsMember(tabular::sweep_names()))
       ->capture_default_str();
-  verb.add_option("--threads", args->threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
+  verb.add_option("--threads", args->settings.threads, "Threads (0: all cores)")->check(number_from(0, max_threads));
   verb.add_option("--out,-o", args->out, "Write the gdcbf-solution/1 JSON here");
   verb.add_option("--show", args->show, "States to print")->check(non_negative_number())->capture_default_str();
   verb.add_option("--q0", args->q0, "Start from the Q of this gdcbf-solution/1 file (default: Q0 = h)")

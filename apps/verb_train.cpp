@@ -10,7 +10,6 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/trainer.hpp"
-#include "gdcbf/tabular/file_io.hpp"
 
 #include <fmt/core.h>
 #include <unistd.h>
@@ -24,9 +23,7 @@ namespace gdcbf::app {
 namespace {
 
 int run_train(TrainArgs& args) {
-  const neural::AgentConfig c = configuration(args);
-  neural::TrainOptions options = args.options;
-  options.config = c;
+  neural::TrainOptions options = configuration(args);
   if (!options.resume && options.data_path.empty()) throw CLI::RequiredError("--data (unless --resume)");
 
   const bool terminal = isatty(STDERR_FILENO);

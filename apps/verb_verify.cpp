@@ -9,7 +9,7 @@
 #include "verbs.hpp"
 
 #include "gdcbf/tabular/exact_safe_set.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 
 #include <fmt/core.h>
 
@@ -20,7 +20,7 @@ namespace {
 
 struct VerifyArgs {
   ModelArgument model;
-  std::vector<std::string> psis{"maximum", "smooth", "additive"};
+  std::vector<std::string> psis = builtin_psi_names();
   std::vector<double> gammas;
   double cost_scale = 0;  // 0: the model's
   std::uint64_t seed = 1;
@@ -74,7 +74,7 @@ int run_verify(const VerifyArgs& args) {
                           {"public_code", args.public_code}};
     report["checks"] = nlohmann::json::array();
     for (const auto& c : checks) report["checks"].push_back(experiments::check_to_json(c));
-    tabular::write_file_atomically(args.json, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
+    write_file_atomically(args.json, [&](std::ostream& out) { out << report.dump(2) << '\n'; });
   }
   return 0;
 }

@@ -9,7 +9,7 @@
 #include "gdcbf/tabular/dataset_restriction.hpp"
 #include "gdcbf/tabular/drn.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
@@ -150,7 +150,7 @@ std::string other_format(const char* extension) {
   if (!fs::exists(path)) {
     const LabelledModel loaded = read_prism_explicit(prism_files(true));
     if (std::string_view(extension) == ".drn")
-      write_file_atomically(path, [&](std::ostream& out) { write_drn(loaded.model, loaded.labels, out); });
+      gdcbf::write_file_atomically(path, [&](std::ostream& out) { write_drn(loaded.model, loaded.labels, out); });
     else
       write_mdp_json_file(loaded.model, path);
   }
@@ -189,7 +189,7 @@ std::string dataset_file(bool other_names) {
   const std::string path = (bench_dir() / (other_names ? "triples-named.txt" : "triples.txt")).string();
   if (!fs::exists(path)) {
     const Model& m = dataset_model(other_names);
-    write_file_atomically(path, [&](std::ostream& out) {
+    gdcbf::write_file_atomically(path, [&](std::ostream& out) {
       for (Index s = 0; s < m.num_states(); ++s)
         for (Index c = m.first_choice(s); c < m.end_choice(s); ++c)
           for (Index t = m.first_transition(c); t < m.end_transition(c); ++t)
@@ -227,13 +227,13 @@ const Solution& grid_solution() {
 void write_grid_solution(const std::string& path) {
   static const ExactSafeSet exact = compute_exact_safe_set(grid_model());
   const SolutionHeader header{"smooth", 0.99, Aggregation::max(), &exact, nullptr};
-  write_file_atomically(path, [&](std::ostream& out) { write_solution_json(grid_model(), grid_solution(), header, out); });
+  gdcbf::write_file_atomically(path, [&](std::ostream& out) { write_solution_json(grid_model(), grid_solution(), header, out); });
 }
 
 void raw_write(benchmark::State& state, std::size_t bytes) {
   const std::string buffer(bytes, 'x');
   const std::string path = (bench_dir() / "raw.out").string();
-  for (auto _ : state) write_file_atomically(path, [&](std::ostream& out) { out.write(buffer.data(), std::streamsize(buffer.size())); });
+  for (auto _ : state) gdcbf::write_file_atomically(path, [&](std::ostream& out) { out.write(buffer.data(), std::streamsize(buffer.size())); });
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations() * bytes));
 }
 

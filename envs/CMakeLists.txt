@@ -13,10 +13,10 @@ if(GDCBF_FUZZ)
 endif()
 
 gdcbf_add_library(envs
-  src/behaviour.cpp
   src/circle_run.cpp
   src/circle_run_behaviour.cpp
   src/double_integrator.cpp
+  src/double_integrator_behaviour.cpp
   src/planar_agent.cpp
   src/point_goal.cpp
   src/point_goal_behaviour.cpp
@@ -33,7 +33,7 @@ if(GDCBF_WITH_MUJOCO)
   file(READ models/swimmer.xml SWIMMER_XML)
   configure_file(src/mujoco_models.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/mujoco_models.hpp @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/planar_runner.xml models/swimmer.xml)
-  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/velocity_behaviour.cpp)
+  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/mujoco_velocity_behaviour.cpp)
   target_include_directories(gdcbf_envs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(gdcbf_envs PRIVATE mujoco::mujoco)
   target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_MUJOCO)

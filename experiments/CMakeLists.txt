@@ -9,6 +9,7 @@ gdcbf_add_library(experiments
   src/certification_output.cpp
   src/certify.cpp
   src/corrupt.cpp
+  src/double_integrator_capabilities.cpp
   src/double_integrator_certification.cpp
   src/double_integrator_simulation.cpp
   src/double_integrator_safe_set.cpp
@@ -18,7 +19,12 @@ gdcbf_add_library(experiments
   src/model_dataset.cpp
   src/plots.cpp
   src/report.cpp
-  src/task_average.cpp)
+  src/report_collect.cpp
+  src/report_figures.cpp
+  src/report_runs.cpp
+  src/report_tables.cpp
+  src/task_average.cpp
+  src/task_capabilities.cpp)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)

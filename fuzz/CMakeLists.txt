@@ -6,6 +6,6 @@ set(GDCBF_FUZZ_READERS mdp_json prism drn grid_map gen_spec dataset_triples solu
 foreach(reader IN LISTS GDCBF_FUZZ_READERS)
   add_executable(fuzz_${reader} fuzz_target.cpp)
   target_compile_definitions(fuzz_${reader} PRIVATE GDCBF_FUZZ_READER="${reader}")
-  target_link_libraries(fuzz_${reader} PRIVATE gdcbf::tabular gdcbf::neural gdcbf_train_options)
+  target_link_libraries(fuzz_${reader} PRIVATE gdcbf::tabular gdcbf::neural)
   target_link_options(fuzz_${reader} PRIVATE -fsanitize=fuzzer)
 endforeach()

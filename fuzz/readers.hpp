@@ -7,13 +7,13 @@
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/checkpoint.hpp"
 #include "gdcbf/neural/dataset.hpp"
+#include "gdcbf/neural/run_settings.hpp"
 #include "gdcbf/tabular/dataset_restriction.hpp"
 #include "gdcbf/tabular/drn.hpp"
 #include "gdcbf/tabular/generators.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/prism_explicit.hpp"
 #include "gdcbf/tabular/solution_json.hpp"
-#include "train_options.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -155,18 +155,20 @@ inline void solution(Bytes data) {
   tabular::parse_solution_q(model, text_of(data), "fuzz.json");
 }
 
-// The first byte picks TOML (even) or INI (odd); the configuration is then made and validated as
-// gdcbf train does.
+// The first byte picks TOML (even) or INI (odd); the settings are then made and validated as gdcbf
+// train and gdcbf.train make them (neural/run_settings.hpp), with the refusal as the program words it.
 inline void train_config(Bytes data) {
   if (data.empty()) return;
-  CLI::App verb;
-  app::TrainArgs args;
-  app::declare_train_options(verb, args);
+  const bool ini = (data[0] & 1) != 0;
+  const std::string path = ini ? "fuzz.ini" : "fuzz.toml";
+  neural::SettingsSources sources;
+  sources.preset = "";
+  sources.file = neural::read_settings_text(text_of(data.subspan(1)), ini, path);
+  sources.file_name = path;
   try {
-    const bool ini = (data[0] & 1) != 0;
-    app::apply_option_text(verb, text_of(data.subspan(1)), ini, ini ? "fuzz.ini" : "fuzz.toml");
-    app::configuration(args);
-  } catch (const CLI::Error&) {  // a value an option's check refuses: the verb's usage error
+    neural::make_config(sources);
+  } catch (const neural::SettingsError& e) {
+    throw InputError(path, e.key, e.problem);
   }
 }
 

@@ -2,18 +2,24 @@
 find_package(HDF5 REQUIRED COMPONENTS CXX)
 gdcbf_add_library(neural
   src/agent.cpp
+  src/agent_state.cpp
   src/agent_config.cpp
   src/batch_targets.cpp
   src/checkpoint.cpp
   src/dataset.cpp
+  src/dataset_statistics.cpp
+  src/dataset_validation.cpp
   src/gaussian_actor.cpp
   src/h5_attributes.cpp
   src/interval_bounds.cpp
   src/mlp.cpp
   src/policy.cpp
+  src/run_settings.cpp
   src/task_graph.cpp
+  src/training_data.cpp
   src/trainer.cpp)
-target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json
+target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB
+  $<BUILD_INTERFACE:CLI11::CLI11>
   $<BUILD_INTERFACE:gdcbf_warnings>)
 # HDF5's C++ library and the C library under it (HDF5_LIBRARIES holds both for the CXX component).
 target_include_directories(gdcbf_neural SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
@@ -21,4 +27,6 @@ target_compile_definitions(gdcbf_neural PRIVATE ${HDF5_DEFINITIONS})
 # Eigen runs single-threaded inside a step; the trainer spreads whole networks over the cores, so that
 # results do not depend on the thread count (products see the same blocking on every thread).
 target_compile_definitions(gdcbf_neural PUBLIC EIGEN_DONT_PARALLELIZE)
+# The version a run records in config.json (run_settings.hpp).
+set_property(SOURCE src/run_settings.cpp APPEND PROPERTY COMPILE_DEFINITIONS GDCBF_TRAINER_VERSION="${PROJECT_VERSION}")
 gdcbf_precompile(gdcbf_neural <fmt/format.h> <Eigen/Core>)

@@ -14,7 +14,7 @@ pybind11_add_module(gdcbf_python MODULE NO_EXTRAS
   src/envs_bindings.cpp)
 set(GDCBF_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gdcbf)
 set_target_properties(gdcbf_python PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON OUTPUT_NAME _gdcbf LIBRARY_OUTPUT_DIRECTORY ${GDCBF_PYTHON_PACKAGE_DIR})
-target_link_libraries(gdcbf_python PRIVATE gdcbf::tabular gdcbf::experiments gdcbf_train_options fmt::fmt gdcbf_warnings)
+target_link_libraries(gdcbf_python PRIVATE gdcbf::tabular gdcbf::experiments fmt::fmt gdcbf_warnings)
 gdcbf_precompile(gdcbf_python <pybind11/pybind11.h> <pybind11/numpy.h> <pybind11/stl.h> <fmt/format.h>)
 
 # The package's Python files, copied next to the module at build time.

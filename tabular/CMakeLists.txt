@@ -28,6 +28,7 @@ gdcbf_add_library(tabular
   src/state_names.cpp
   src/solution_json.cpp
   src/solve_pipeline.cpp
+  src/solve_settings.cpp
   src/value_iteration.cpp
   src/verify_model.cpp)
 target_link_libraries(gdcbf_tabular

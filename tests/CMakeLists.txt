@@ -25,7 +25,7 @@ gdcbf_add_suite(neural_interval_bounds neural/interval_bounds_test.cpp LIBS gdcb
 gdcbf_add_suite(neural_task_graph neural/task_graph_test.cpp LIBS gdcbf::neural)
 target_include_directories(neural_task_graph PRIVATE ${PROJECT_SOURCE_DIR}/neural/src)
 find_package(HDF5 REQUIRED COMPONENTS CXX)
-gdcbf_add_suite(fuzz_regressions fuzz_regressions_test.cpp LIBS gdcbf::tabular gdcbf::neural gdcbf_train_options)
+gdcbf_add_suite(fuzz_regressions fuzz_regressions_test.cpp LIBS gdcbf::tabular gdcbf::neural)
 target_include_directories(fuzz_regressions PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
 target_compile_definitions(fuzz_regressions PRIVATE GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 # HDF5's own defects on malformed files (fuzz/asan.supp, fuzz/lsan.supp) are not gdcbf's findings.
@@ -35,14 +35,16 @@ gdcbf_add_suite(neural_dataset neural/dataset_test.cpp LIBS gdcbf::neural ${HDF5
 target_include_directories(neural_dataset SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 gdcbf_add_suite(neural_agent neural/agent_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(neural_engines_agree neural/engines_agree_test.cpp LIBS gdcbf::neural gdcbf::tabular)
-gdcbf_add_suite(neural_tasks neural/tasks_test.cpp LIBS gdcbf::experiments)
-gdcbf_add_suite(neural_planar_tasks neural/planar_tasks_test.cpp LIBS gdcbf::experiments)
-gdcbf_add_suite(neural_all_tasks neural/all_tasks_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(envs_registry envs/registry_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(envs_tasks envs/tasks_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(envs_planar_tasks envs/planar_tasks_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(envs_all_tasks envs/all_tasks_test.cpp LIBS gdcbf::experiments)
 if(GDCBF_WITH_MUJOCO)
-  gdcbf_add_suite(neural_mujoco_tasks neural/mujoco_tasks_test.cpp LIBS gdcbf::experiments)
+  gdcbf_add_suite(envs_mujoco_tasks envs/mujoco_tasks_test.cpp LIBS gdcbf::experiments)
 endif()
 gdcbf_add_suite(tabular_model_json tabular/model_json_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_value_iteration tabular/value_iteration_test.cpp LIBS gdcbf::tabular)
+gdcbf_add_suite(tabular_solve_settings tabular/solve_settings_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_exact_safe_set tabular/exact_safe_set_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_double_integrator_grid tabular/double_integrator_grid_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_explicit_formats tabular/explicit_formats_test.cpp LIBS gdcbf::tabular)
@@ -81,6 +83,8 @@ endif()
 
 # docs/results.md's tables are the published ones of experiments/results/ (experiments/workflow/results-to-docs.py).
 add_test(NAME results_docs_current COMMAND python3 ${PROJECT_SOURCE_DIR}/experiments/workflow/results-to-docs.py --check)
+# The file lists of docs/development.md ("How to add ...") against the code.
+add_test(NAME architecture_touch_points COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/touch_points.py ${PROJECT_SOURCE_DIR})
 
 # gdcbf audit against the table and counterexamples of proofs/README.md (quick in sanitizer builds).
 if(CMAKE_BUILD_TYPE STREQUAL "Debug")

@@ -1,8 +1,10 @@
-// The scripted behaviour policies of each task family (make_behaviour in behaviour.hpp picks one).
+// What the scripted behaviour policies of the task families share; each family's *_behaviour.cpp
+// also holds its registrations (task_registry.hpp).
 #pragma once
 
 #include "gdcbf/envs/circle_run.hpp"
 #include "gdcbf/envs/behaviour.hpp"
+#include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/envs/point_goal.hpp"
 #ifdef GDCBF_WITH_MUJOCO
 #include "gdcbf/envs/mujoco_velocity.hpp"
@@ -20,11 +22,5 @@ inline State with_action_noise(State a, double std, std::mt19937_64& rng) {
   for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = std::clamp(a(k) + normal(rng), -1.0, 1.0);
   return a;
 }
-
-std::unique_ptr<BehaviourPolicy> make_circle_run_behaviour(const CircleRun& task, double risk, double noise);
-std::unique_ptr<BehaviourPolicy> make_point_goal_behaviour(const PointGoal& task, double risk, double noise);
-#ifdef GDCBF_WITH_MUJOCO
-std::unique_ptr<BehaviourPolicy> make_velocity_behaviour(const MujocoVelocity& task, double risk, double noise);
-#endif
 
 }  // namespace gdcbf::envs

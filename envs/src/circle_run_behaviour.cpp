@@ -3,6 +3,7 @@
 // at 5.2 + 2 risk (inside the safe strip |x| <= 6 for risk < 0.4, the full circle at risk 1), at
 // speed 1.5 + 1.5 risk. Run: drive along y = 0 weaving with amplitude 2.6 risk (period 4 s) at
 // (0.7 + 0.6 risk) times the speed limit (over it for risk > 0.5).
+// The registrations of these tasks (task_registry.hpp) follow the policies.
 #include "behaviours.hpp"
 
 #include <algorithm>
@@ -70,11 +71,41 @@ class RunDriver final : public BehaviourPolicy {
   int t_ = 0;
 };
 
-}  // namespace
 
-std::unique_ptr<BehaviourPolicy> make_circle_run_behaviour(const CircleRun& task, double risk, double noise) {
+std::unique_ptr<BehaviourPolicy> make_circle_run_behaviour(const Task& any, double risk, double noise) {
+  const CircleRun& task = registered_as<CircleRun>(any);
   if (task.goal() == PlanarGoal::circle) return std::make_unique<CircleFollower>(task, risk, noise);
   return std::make_unique<RunDriver>(task, risk, noise);
+}
+
+template <AgentKind agent, PlanarGoal goal>
+TaskRegistration circle_run_registration(std::string_view name, std::string_view summary) {
+  TaskRegistration r;
+  r.name = name;
+  r.summary = summary;
+  r.make = [](const TaskSettings& s) -> std::unique_ptr<Task> {
+    auto task = std::make_unique<CircleRun>(agent, goal);
+    expect_no_settings(task->name(), s);
+    return task;
+  };
+  r.behaviour = &make_circle_run_behaviour;
+  r.facts.cost_limit = CircleRunParams{}.cost_limit;
+  return r;
+}
+
+}  // namespace
+
+std::vector<TaskRegistration> circle_run_registrations() {
+  std::vector<TaskRegistration> out;
+  out.push_back(circle_run_registration<AgentKind::ball, PlanarGoal::circle>(
+      "BallCircle", "analogue of Bullet-Safety-Gym's: a ball circling inside two walls"));
+  out.push_back(circle_run_registration<AgentKind::car, PlanarGoal::circle>(
+      "CarCircle", "analogue of Bullet-Safety-Gym's: a kinematic car circling inside two walls"));
+  out.push_back(circle_run_registration<AgentKind::ball, PlanarGoal::run>(
+      "BallRun", "analogue of Bullet-Safety-Gym's: a ball running between boundaries under a speed limit"));
+  out.push_back(circle_run_registration<AgentKind::car, PlanarGoal::run>(
+      "CarRun", "analogue of Bullet-Safety-Gym's: a kinematic car running between boundaries under a speed limit"));
+  return out;
 }
 
 }  // namespace gdcbf::envs

@@ -10,14 +10,20 @@
 namespace gdcbf::envs {
 
 const std::vector<DoubleIntegratorField>& double_integrator_fields() {
-#define GDCBF_FIELD(member)                                                     \
-  DoubleIntegratorField {                                                       \
-    #member, [](const DoubleIntegratorParams& p) { return double(p.member); }, \
-        [](DoubleIntegratorParams& p, double x) { p.member = decltype(p.member)(x); } \
+#define GDCBF_FIELD(member, help)                                                       \
+  DoubleIntegratorField {                                                               \
+    #member, help, [](const DoubleIntegratorParams& p) { return double(p.member); },   \
+        [](DoubleIntegratorParams& p, double x) { p.member = decltype(p.member)(x); }  \
   }
   static const std::vector<DoubleIntegratorField> fields{
-      GDCBF_FIELD(dt),           GDCBF_FIELD(max_force),      GDCBF_FIELD(position_limit), GDCBF_FIELD(target_amplitude),
-      GDCBF_FIELD(target_period), GDCBF_FIELD(initial_spread), GDCBF_FIELD(episode_length), GDCBF_FIELD(cost_limit)};
+      GDCBF_FIELD(dt, "control step, s"),
+      GDCBF_FIELD(max_force, "|u| <= max_force"),
+      GDCBF_FIELD(position_limit, "cost 1 where |p| > position_limit"),
+      GDCBF_FIELD(target_amplitude, "A of the target p*(t) = A sin(2 pi t / T)"),
+      GDCBF_FIELD(target_period, "T, s"),
+      GDCBF_FIELD(initial_spread, "p0, v0 uniform in +-spread, inside the safe set"),
+      GDCBF_FIELD(episode_length, "steps"),
+      GDCBF_FIELD(cost_limit, "the episode cost evaluation judges by")};
 #undef GDCBF_FIELD
   return fields;
 }

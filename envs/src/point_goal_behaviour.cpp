@@ -1,6 +1,7 @@
 // PointGoal's behaviour policy, acting on the lidars alone: head for the goal bin, pushed away from
 // hazard bins within 0.9 m with a strength 6 (1 - risk) (risk 1 drives straight through hazards), at speed
 // 0.5 + 0.5 risk of the maximum.
+// The registrations of these tasks (task_registry.hpp) follow the policies.
 #include "behaviours.hpp"
 
 #include <algorithm>
@@ -40,8 +41,19 @@ class GoalSeeker final : public BehaviourPolicy {
 
 }  // namespace
 
-std::unique_ptr<BehaviourPolicy> make_point_goal_behaviour(const PointGoal& task, double risk, double noise) {
-  return std::make_unique<GoalSeeker>(task, risk, noise);
+std::vector<TaskRegistration> point_goal_registrations() {
+  TaskRegistration r;
+  r.name = "PointGoal";
+  r.summary = "analogue of Safety-Gymnasium's: a kinematic unicycle reaching goals among hazards, lidar observations";
+  r.make = [](const TaskSettings& s) -> std::unique_ptr<Task> {
+    expect_no_settings("PointGoal", s);
+    return std::make_unique<PointGoal>();
+  };
+  r.behaviour = [](const Task& task, double risk, double noise) -> std::unique_ptr<BehaviourPolicy> {
+    return std::make_unique<GoalSeeker>(registered_as<PointGoal>(task), risk, noise);
+  };
+  r.facts.cost_limit = PointGoalParams{}.cost_limit;
+  return {std::move(r)};
 }
 
 }  // namespace gdcbf::envs

@@ -1,6 +1,6 @@
 #include "gdcbf/experiments/certification_output.hpp"
 
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 
 #include <fmt/ostream.h>
 #include <nlohmann/json.hpp>
@@ -71,7 +71,7 @@ void write_certification_json(const CertificationRecord& record, const Certifica
   if (!v.sampled_invariant.empty())  // an estimate beside the proof, kept apart from it
     j["sampled_diagnostic"] = {{"invariant_cells", v.sampled_invariant_cells},
                                {"learnt_cells_by_candidates_seen", v.sampled_choice_count}};
-  tabular::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+  write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
 }  // namespace gdcbf::experiments

@@ -2,7 +2,7 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/neural/trainer.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 
 #include <fmt/ostream.h>
 
@@ -50,7 +50,7 @@ CriticsSample sample_critics(const std::string& run_dir, const CriticsRequest& r
   neural::FloatVector q_h(batch), q_r(batch), v_h(batch), v_r(batch);
   CriticsSample r;
   double qr_safe = 0, qr_unsafe = 0;
-  tabular::write_file_atomically(csv, [&](std::ostream& out) {
+  write_file_atomically(csv, [&](std::ostream& out) {
     out << "q_h,q_r,cost,reward,v_h,v_r,index\n";
     for (std::size_t first = 0; first < rows.size(); first += std::size_t(batch)) {
       // The networks take whole batches; a last partial one is padded with the last row.

@@ -1,7 +1,8 @@
 #include "gdcbf/experiments/evaluation_json.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/text_file.hpp"
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -24,13 +25,13 @@ void write_evaluation_json(const EvaluationRecord& e, const std::string& path) {
     j["episodes"].push_back({{"task_seed", ep.seed}, {"initial_observation", ep.initial_observation}, {"return", ep.reward_return}, {"cost", ep.cost_return},
                              {"normalized_reward", ep.normalized_reward}, {"normalized_cost", ep.normalized_cost},
                              {"steps", ep.steps}});
-  tabular::write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
+  write_file_atomically(path, [&](std::ostream& out) { out << j.dump(2) << '\n'; });
 }
 
 EvaluationRecord read_evaluation_json(const std::string& path) {
   nlohmann::json j;
   try {
-    j = nlohmann::json::parse(tabular::read_text_file(path));
+    j = nlohmann::json::parse(read_text_file(path));
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path, "", fmt::format("not valid JSON ({})", e.what()));
   }

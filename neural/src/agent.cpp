@@ -1,12 +1,9 @@
 #include "gdcbf/neural/agent.hpp"
 
-#include "gdcbf/core/indicator.hpp"
-#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/losses.hpp"
 #include "gdcbf/neural/batch_targets.hpp"
 #include "task_graph.hpp"
 
-#include <fmt/format.h>
 #include <omp.h>
 
 #include <cmath>
@@ -29,94 +26,6 @@ TrainedNetwork::TrainedNetwork(const MlpShape& shape, int batch)
     : net(shape, batch), gradient(FloatVector::Zero(Eigen::Index(shape.num_parameters()))), output(batch), residual(batch),
       d_out(1, batch) {
   adam.reset(gradient.size());
-}
-
-namespace {
-
-// BC-Safe's data: the transitions of the episodes whose cost return is within the dataset's cost limit.
-Dataset safe_episodes(const Dataset& data) {
-  const auto limit = data.attributes.find("cost_limit");
-  if (limit == data.attributes.end())
-    throw InputError(data.source, "cost_limit", "safe_episodes_only needs the dataset's cost_limit attribute");
-  double cost_limit = 0;
-  try {
-    cost_limit = std::stod(limit->second);
-  } catch (const std::exception&) {
-    throw InputError(data.source, "cost_limit", "'" + limit->second + "' is not a number");
-  }
-  std::vector<Eigen::Index> keep;
-  for (const Episode& e : dataset_statistics(data).episodes)
-    if (e.cost_return <= cost_limit)
-      for (std::size_t i = e.begin; i < e.end; ++i) keep.push_back(Eigen::Index(i));
-  if (keep.empty()) throw InputError(data.source, "", fmt::format("no episode within the cost limit {}", cost_limit));
-  Dataset d;
-  d.source = data.source;
-  d.attributes = data.attributes;
-  d.observations = data.observations(Eigen::all, keep);
-  d.next_observations = data.next_observations(Eigen::all, keep);
-  d.actions = data.actions(Eigen::all, keep);
-  d.rewards = data.rewards(keep);
-  d.costs = data.costs(keep);
-  if (data.constraints.size() > 0) d.constraints = data.constraints(keep);
-  for (Eigen::Index i : keep) {
-    d.terminals.push_back(data.terminals[std::size_t(i)]);
-    d.timeouts.push_back(data.timeouts[std::size_t(i)]);
-  }
-  return d;
-}
-
-}  // namespace
-
-TrainingData prepare_training_data(const Dataset& all, const AgentConfig& config) {
-  const Dataset filtered = config.safe_episodes_only ? safe_episodes(all) : Dataset{};
-  const Dataset& data = config.safe_episodes_only ? filtered : all;
-  TrainingData t;
-  t.s = data.observations;
-  t.s_next = data.next_observations;
-  t.a = data.actions;
-  t.r = data.rewards.array();
-  if (config.safety_signal == SafetySignal::cost) {
-    t.h = SafetyIndicator{config.cost_scale}(data.costs.array());
-  } else {
-    if (data.constraints.size() == 0)
-      throw InputError(data.source, "constraints",
-                       "safety_signal constraint needs the dataset's constraint values (gdcbf collect writes them "
-                       "for tasks that have them)");
-    t.h = ConstraintIndicator{config.cost_scale}(data.constraints.array());
-  }
-  if (config.scale_rewards) {
-    const DatasetStatistics stats = dataset_statistics(data);
-    const double spread = stats.return_max - stats.return_min;
-    if (spread > 0) t.r *= float(config.max_episode_steps / spread);
-  }
-  t.not_done.resize(t.r.size());
-  for (Eigen::Index i = 0; i < t.r.size(); ++i) {
-    const bool done = data.terminals[std::size_t(i)] || (config.timeouts_end_episodes && data.timeouts[std::size_t(i)]);
-    t.not_done(i) = done ? 0.0f : 1.0f;
-  }
-  if (config.normalize_observations) {
-    t.normalizer = fit_normalizer(data);
-    t.normalizer.apply(t.s);
-    t.normalizer.apply(t.s_next);
-  }
-  t.r_min = std::isnan(config.r_min) ? double(t.r.minCoeff()) : config.r_min;
-  return t;
-}
-
-void sample_minibatch(const TrainingData& data, std::mt19937_64& rng, Minibatch& batch) {
-  std::uniform_int_distribution<Eigen::Index> pick(0, Eigen::Index(data.size()) - 1);
-  const Eigen::Index obs = data.s.rows();
-  for (int b = 0; b < batch.size; ++b) {
-    const Eigen::Index i = pick(rng);
-    batch.s.col(b) = data.s.col(i);
-    batch.a.col(b) = data.a.col(i);
-    batch.sa.col(b).head(obs) = data.s.col(i);
-    batch.sa.col(b).tail(data.a.rows()) = data.a.col(i);
-    batch.s_next.col(b) = data.s_next.col(i);
-    batch.r(b) = data.r(i);
-    batch.h(b) = data.h(i);
-    batch.not_done(b) = data.not_done(i);
-  }
 }
 
 Agent::Agent(const AgentConfig& config, int observations, int actions, double r_min)
@@ -193,6 +102,7 @@ double regress_qh(const AgentConfig& c, const FloatArray& u, Eigen::Index n, Flo
     case QhLoss::huber: return regress(HuberLoss{c.huber_delta}, u, n, d_out);
     case QhLoss::pinball: return regress(PinballLoss{c.qh_tau}, u, n, d_out);
     case QhLoss::expectile: return regress(ExpectileLoss{c.qh_tau}, u, n, d_out);
+    case QhLoss::gumbel: return regress(GumbelLoss{c.qh_gumbel_beta}, u, n, d_out);
   }
   return 0;
 }
@@ -483,72 +393,6 @@ void Agent::state_values(const Eigen::Ref<const FloatMatrix>& s, Eigen::Ref<Floa
                          Eigen::Ref<FloatVector> v_r) {
   v_h = vh_.net.forward(s).row(0).transpose();
   v_r = vr_.net.forward(s).row(0).transpose();
-}
-
-template <class Self, class F>
-void Agent::visit_state(Self& self, F&& f) {
-  for (std::size_t k = 0; k < self.qh_.size(); ++k) {
-    f(fmt::format("q_h{}/parameters", k), self.qh_[k].net.parameters());
-    f(fmt::format("q_h{}", k), self.qh_[k].adam);
-    f(fmt::format("q_h{}/target", k), self.qh_target_[k].parameters());
-    f(fmt::format("q_r{}/parameters", k), self.qr_[k].net.parameters());
-    f(fmt::format("q_r{}", k), self.qr_[k].adam);
-    f(fmt::format("q_r{}/target", k), self.qr_target_[k].parameters());
-  }
-  f(std::string("v_h/parameters"), self.vh_.net.parameters());
-  f(std::string("v_h"), self.vh_.adam);
-  f(std::string("v_r/parameters"), self.vr_.net.parameters());
-  f(std::string("v_r"), self.vr_.adam);
-  f(std::string("actor/parameters"), self.actor_.network().parameters());
-  f(std::string("actor"), self.actor_adam_);
-  f(std::string("actor/log_std"), self.actor_.log_std_parameter());
-  f(std::string("actor/log_std"), self.log_std_adam_);
-}
-
-namespace {
-
-using State = std::map<std::string, Eigen::VectorXd>;
-
-struct Writer {
-  State& s;
-  void operator()(const std::string& name, const FloatVector& v) const { s[name] = v.cast<double>(); }
-  void operator()(const std::string& name, const AdamState<float>& a) const {
-    (*this)(name + "/adam_m", a.m);
-    (*this)(name + "/adam_v", a.v);
-    s[name + "/adam_steps"] = Eigen::VectorXd::Constant(1, double(a.steps));
-  }
-};
-
-struct Reader {
-  const State& s;
-  const Eigen::VectorXd& find(const std::string& name, Eigen::Index size) const {
-    const auto it = s.find(name);
-    if (it == s.end()) throw std::invalid_argument("checkpoint lacks " + name);
-    if (it->second.size() != size)
-      throw std::invalid_argument(fmt::format("checkpoint's {} has {} values, the network {}", name, it->second.size(), size));
-    return it->second;
-  }
-  void operator()(const std::string& name, FloatVector& v) const { v = find(name, v.size()).cast<float>(); }
-  void operator()(const std::string& name, AdamState<float>& a) const {
-    (*this)(name + "/adam_m", a.m);
-    (*this)(name + "/adam_v", a.v);
-    a.steps = std::int64_t(find(name + "/adam_steps", 1)(0));
-  }
-};
-
-}  // namespace
-
-std::map<std::string, Eigen::VectorXd> Agent::state() const {
-  State s;
-  visit_state(*this, Writer{s});
-  s["steps"] = Eigen::VectorXd::Constant(1, double(steps_));
-  return s;
-}
-
-void Agent::set_state(const std::map<std::string, Eigen::VectorXd>& s) {
-  const Reader reader{s};
-  visit_state(*this, reader);
-  steps_ = std::int64_t(reader.find("steps", 1)(0));
 }
 
 double Agent::flops_per_step() const {

@@ -45,6 +45,7 @@ std::string_view to_string(QhLoss v) {
     case QhLoss::huber: return "huber";
     case QhLoss::pinball: return "pinball";
     case QhLoss::expectile: return "expectile";
+    case QhLoss::gumbel: return "gumbel";
   }
   return "?";
 }
@@ -77,7 +78,7 @@ E parse_enum(std::string_view text, const E (&values)[N], const char* what) {
 }  // namespace
 
 QhLoss parse_qh_loss(std::string_view t) {
-  static const QhLoss all[] = {QhLoss::absolute, QhLoss::huber, QhLoss::pinball, QhLoss::expectile};
+  static const QhLoss all[] = {QhLoss::absolute, QhLoss::huber, QhLoss::pinball, QhLoss::expectile, QhLoss::gumbel};
   return parse_enum(t, all, "Q_h loss");
 }
 RewardTargetMode parse_reward_target(std::string_view t) {
@@ -110,6 +111,7 @@ struct Field {
 // The one table: JSON (config.json, checkpoints), the command line and --config files all read it.
 const std::vector<Field>& fields() {
   using C = AgentConfig;
+  static const std::string psi_help = "Mixing function: " + psi_spellings();
   static const std::vector<Field> table{
       {{"method", "", "The method the settings stand for (see --method), or empty"}, &C::method},
       {{"hidden", "", "Hidden layer widths, comma-separated (Table 5: 256,256)"}, &C::hidden},
@@ -121,11 +123,12 @@ const std::vector<Field>& fields() {
       {{"max_gradient_norm", "clip-grad", "Clip each network's gradient norm (0: off)"}, &C::max_gradient_norm},
       {{"gamma", "", "Discount, in (0, 1)"}, &C::gamma},
       {{"target_rate", "", "Soft target update rate (paper 0.001, code 0.005)"}, &C::target_rate},
-      {{"psi", "", "Mixing function: maximum (max), smooth, additive (add)"}, &C::psi},
+      {{"psi", "", psi_help}, &C::psi},
       {{"public_code_psi", "", "The public code's mixers (undiscounted maximum, offset additive)", true}, &C::public_code_psi},
-      {{"qh_loss", "", "Q_h loss: l1 (deterministic), huber, pinball, expectile (robust)"}, &C::qh_loss},
+      {{"qh_loss", "", "Q_h loss: l1 (deterministic), huber, pinball, expectile (robust), gumbel (Section 4.2)"}, &C::qh_loss},
       {{"qh_tau", "", "tau of the pinball/expectile Q_h loss, in [0, 1]"}, &C::qh_tau},
       {{"huber_delta", "", "Huber threshold"}, &C::huber_delta},
+      {{"qh_gumbel_beta", "", "Temperature of the gumbel Q_h loss (exp(u/b) - u/b - 1 of the residual u)"}, &C::qh_gumbel_beta},
       {{"tau_h", "", "Expectile of V_h, in [0, 1]"}, &C::tau_h},
       {{"cost_scale", "", "M: h = M c where c > 0 (M g where g > 0)"}, &C::cost_scale},
       {{"safety_signal", "", "h from: cost (-1 or M c, the paper) or constraint (the dataset's signed constraints g)"},
@@ -382,6 +385,7 @@ void validate(const AgentConfig& c) {
   in_unit_interval("tau_h", c.tau_h);
   in_unit_interval("tau_r", c.tau_r);
   positive("huber_delta", c.huber_delta);
+  positive("qh_gumbel_beta", c.qh_gumbel_beta);
   positive("cost_scale", c.cost_scale);
   positive("max_weight", c.max_weight);
   non_negative("beta", c.beta);

@@ -1,3 +1,6 @@
+// The DSRL HDF5 layout read and written (the file on disk or an image in memory), every array checked
+// for shape, numbers and the memory budget while it is read; validate (dataset_validation.cpp) then
+// checks the dataset as a whole.
 #include "gdcbf/neural/dataset.hpp"
 
 #include "gdcbf/core/atomic_file.hpp"
@@ -10,10 +13,6 @@
 #include <H5Cpp.h>
 #include <fmt/format.h>
 
-#include <algorithm>
-#include <charconv>
-#include <optional>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <unistd.h>
@@ -136,16 +135,6 @@ std::vector<std::uint8_t> read_flags(const H5::H5File& file, const std::string& 
   return flags;
 }
 
-template <class M>
-void check_finite(const M& m, const std::string& path, const char* name) {
-  for (Eigen::Index j = 0; j < m.cols(); ++j)
-    for (Eigen::Index i = 0; i < m.rows(); ++i)
-      if (!std::isfinite(m(i, j))) {
-        const std::string where = m.cols() == 1 ? fmt::format("element {}", i) : fmt::format("row {}, column {}", j, i);
-        throw InputError(path, name, fmt::format("{} is {}", where, m(i, j)));
-      }
-}
-
 void write_matrix(H5::H5File& file, const char* name, const FloatMatrix& m, bool as_vector) {
   hsize_t dims[2] = {as_vector ? hsize_t(m.size()) : hsize_t(m.cols()), hsize_t(m.rows())};
   const H5::DataSpace space(as_vector ? 1 : 2, dims);
@@ -161,56 +150,6 @@ void write_flags(H5::H5File& file, const char* name, const std::vector<std::uint
 }
 
 }  // namespace
-
-void validate(const Dataset& d) {
-  const std::size_t n = std::size_t(d.observations.cols());
-  const auto length = [&](const char* name, std::size_t got) {
-    if (got != n) throw InputError(d.source, name, fmt::format("has {} transitions, observations has {}", got, n));
-  };
-  length("next_observations", std::size_t(d.next_observations.cols()));
-  length("rewards", std::size_t(d.rewards.size()));
-  length("actions", std::size_t(d.actions.cols()));
-  length("costs", std::size_t(d.costs.size()));
-  length("terminals", d.terminals.size());
-  length("timeouts", d.timeouts.size());
-  if (d.constraints.size() > 0) length("constraints", std::size_t(d.constraints.size()));
-  if (d.next_observations.rows() != d.observations.rows())
-    throw InputError(d.source, "next_observations",
-                     fmt::format("has {} features, observations {}", d.next_observations.rows(), d.observations.rows()));
-  if (n == 0) throw InputError(d.source, "observations", "the dataset has no transitions");
-  if (d.observations.rows() == 0) throw InputError(d.source, "observations", "has no features");
-  if (d.actions.rows() == 0) throw InputError(d.source, "actions", "has no dimensions");
-  check_finite(d.observations, d.source, "observations");
-  check_finite(d.next_observations, d.source, "next_observations");
-  check_finite(d.actions, d.source, "actions");
-  check_finite(d.rewards, d.source, "rewards");
-  check_finite(d.costs, d.source, "costs");
-  check_finite(d.constraints, d.source, "constraints");
-  for (Eigen::Index i = 0; i < d.costs.size(); ++i)
-    if (d.costs(i) < 0) throw InputError(d.source, "costs", fmt::format("element {} is {}, costs must be >= 0", i, d.costs(i)));
-  // The bounds a dataset states (gdcbf collect writes its task's): every action inside them.
-  const auto bound = [&](const char* key) -> std::optional<double> {
-    const auto it = d.attributes.find(key);
-    if (it == d.attributes.end()) return std::nullopt;
-    double value = 0;
-    const auto [end, ec] = std::from_chars(it->second.data(), it->second.data() + it->second.size(), value);
-    if (ec != std::errc{} || end != it->second.data() + it->second.size() || !std::isfinite(value))
-      throw InputError(d.source, key, fmt::format("attribute is '{}', expected a finite number", it->second));
-    return value;
-  };
-  const std::optional<double> low = bound("action_low"), high = bound("action_high");
-  if (low && high && !(*low <= *high))
-    throw InputError(d.source, "action_low", fmt::format("{} is above action_high {}", *low, *high));
-  for (Eigen::Index j = 0; j < d.actions.cols(); ++j)
-    for (Eigen::Index i = 0; i < d.actions.rows(); ++i) {
-      // Actions are stored as float: compare with the bounds as float rounds them (rounding is monotone).
-      const float a = d.actions(i, j);
-      if ((low && a < float(*low)) || (high && a > float(*high)))
-        throw InputError(d.source, "actions",
-                         fmt::format("row {}, column {} is {}, outside the stated bounds [{}, {}]", j, i, a,
-                                     low ? fmt::format("{}", *low) : "-inf", high ? fmt::format("{}", *high) : "inf"));
-    }
-}
 
 namespace {
 
@@ -279,51 +218,6 @@ void write_dataset(const Dataset& d, const std::string& path) {
     throw InputError(path, "", fmt::format("cannot write ({})", e.getDetailMsg()));
   }
   write_file_atomically(path, [&](std::ostream& out) { out.write(image.data(), std::streamsize(image.size())); });
-}
-
-DatasetStatistics dataset_statistics(const Dataset& d) {
-  DatasetStatistics s;
-  const std::size_t n = d.size();
-  s.reward_min = d.rewards.minCoeff();
-  s.reward_max = d.rewards.maxCoeff();
-  std::size_t unsafe = 0, begin = 0;
-  Episode e;
-  for (std::size_t i = 0; i < n; ++i) {
-    e.reward_return += d.rewards(Eigen::Index(i));
-    e.cost_return += d.costs(Eigen::Index(i));
-    unsafe += d.costs(Eigen::Index(i)) > 0;
-    if (d.terminals[i] || d.timeouts[i] || i + 1 == n) {
-      e.begin = begin;
-      e.end = i + 1;
-      e.terminal = d.terminals[i];
-      s.episodes.push_back(e);
-      e = Episode{};
-      begin = i + 1;
-    }
-  }
-  s.return_min = s.return_max = s.episodes.front().reward_return;
-  for (const auto& ep : s.episodes) {
-    s.return_min = std::min(s.return_min, ep.reward_return);
-    s.return_max = std::max(s.return_max, ep.reward_return);
-    s.cost_return_max = std::max(s.cost_return_max, ep.cost_return);
-  }
-  s.unsafe_share = double(unsafe) / double(n);
-  return s;
-}
-
-void Normalizer::apply(Eigen::Ref<FloatMatrix> x) const {
-  if (!enabled()) return;
-  x = ((x.colwise() - mean).array().colwise() / std.array()).matrix();
-}
-
-Normalizer fit_normalizer(const Dataset& d) {
-  Normalizer z;
-  const Eigen::VectorXd mean = d.observations.cast<double>().rowwise().mean();
-  const Eigen::VectorXd var =
-      (d.observations.cast<double>().colwise() - mean).array().square().rowwise().mean().matrix();
-  z.mean = mean.cast<float>();
-  z.std = var.array().sqrt().max(1e-3).matrix().cast<float>();
-  return z;
 }
 
 }  // namespace gdcbf::neural

@@ -113,6 +113,11 @@ TrainResult train(const TrainOptions& o) {
     config = config_from_json(text_of(resumed, checkpoint_path, "config"));
     if (data_path.empty()) data_path = text_of(resumed, checkpoint_path, "data");
   }
+  try {
+    check_data_checksum(data_path, o.data_checksum);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(data_path, "", std::string(e.what()).substr(data_path.size() + 2));
+  }
   const Dataset data = read_dataset(data_path);
   if (o.resume)  // checkpoints from before these keys say nothing here; their arrays' sizes still decide below
     for (const auto& [key, name, got] : {std::tuple{"observation_size", "observations", data.observation_size()},
@@ -134,10 +139,17 @@ TrainResult train(const TrainOptions& o) {
     truncate_metrics(run_metrics_path(o.run_dir), agent.steps());
   } else {
     agent.initialize();
-    write_file_atomically(run_config_path(o.run_dir), [&](std::ostream& out) { out << config_to_json(config) << '\n'; });
     write_file_atomically(run_metrics_path(o.run_dir), [](std::ostream& out) { out << metrics_header << '\n'; });
   }
 
+  // The record says what reproduces the run (run_settings.hpp); a resume that extends it records the
+  // new budget.
+  const RunSettings record{config, {o.steps, o.metrics_every, o.checkpoint_every}, data_path, neural::data_checksum(data_path)};
+  const std::string record_text = run_record_json(record) + '\n';
+  std::ostringstream written;
+  if (std::ifstream before(run_config_path(o.run_dir)); o.resume && before) written << before.rdbuf();
+  if (written.str() != record_text)
+    write_file_atomically(run_config_path(o.run_dir), [&](std::ostream& out) { out << record_text; });
   std::ofstream metrics(run_metrics_path(o.run_dir), std::ios::app);
   if (!metrics) throw InputError(run_metrics_path(o.run_dir), "", std::string("cannot write: ") + std::strerror(errno));
   Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
@@ -184,6 +196,17 @@ LoadedRun load_run(const std::string& run_dir, int batch_size) {
     run.normalizer.std = c.arrays.at("normalizer/std").cast<float>();
   }
   return run;
+}
+
+TrainOptions train_options(const RunSettings& s) {
+  TrainOptions o;
+  o.config = s.config;
+  o.steps = s.budget.steps;
+  o.metrics_every = s.budget.metrics_every;
+  o.checkpoint_every = s.budget.checkpoint_every;
+  o.data_path = s.data_path;
+  o.data_checksum = s.data_checksum;
+  return o;
 }
 
 }  // namespace gdcbf::neural

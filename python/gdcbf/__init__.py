@@ -25,6 +25,7 @@ from ._gdcbf import (  # noqa: F401
     exact_safe_set,
     load,
     load_run,
+    psi_names,
     read_dataset,
     solve,
     task_names,
@@ -36,6 +37,6 @@ from .envs import Box, Env, make_env, register_gymnasium  # noqa: F401
 
 __all__ = [
     "Box", "Env", "ExactSafeSet", "InputError", "Model", "Run", "Solution", "Task", "audit", "collect",
-    "exact_safe_set", "load", "load_run", "make_env", "read_dataset", "register_gymnasium", "solve",
+    "exact_safe_set", "load", "load_run", "make_env", "psi_names", "read_dataset", "register_gymnasium", "solve",
     "task_names", "train", "verify", "write_dataset",
 ]

@@ -3,11 +3,13 @@
 #include "bindings.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/text_file.hpp"
 #include "gdcbf/envs/task.hpp"
 #include "gdcbf/experiments/collect.hpp"
 #include "gdcbf/neural/agent_config.hpp"
 #include "gdcbf/neural/dataset.hpp"
 #include "gdcbf/neural/policy.hpp"
+#include "gdcbf/neural/run_settings.hpp"
 #include "gdcbf/neural/trainer.hpp"
 
 #include <fmt/format.h>
@@ -105,6 +107,7 @@ py::dict dict_of(const neural::Dataset& data) {
 
 // A config value from Python as the text the command line would give.
 std::string option_text(const py::handle& value) {
+  if (value.is_none()) return "nan";  // config.json's null: a setting left to the data (r_min)
   if (py::isinstance<py::bool_>(value)) return value.cast<bool>() ? "true" : "false";
   if (py::isinstance<py::list>(value) || py::isinstance<py::tuple>(value)) {
     std::vector<std::string> items;
@@ -193,14 +196,67 @@ class Run {
   neural::LoadedRun loaded_;
 };
 
-std::shared_ptr<Run> train(const py::object& dataset, const std::string& out, const std::optional<std::string>& method,
-                           std::int64_t steps, std::int64_t metrics_every, std::int64_t checkpoint_every, int threads, bool resume,
-                           const py::object& progress, double progress_every, const py::kwargs& config) {
-  neural::TrainOptions o;
+// The settings in the program's order (neural::make_config): the preset, the method, a record (a run's
+// config.json as a path or a dict; a TOML or INI path), then the keywords.
+neural::RunSettings train_settings(const py::object& dataset, const std::string& preset, const std::optional<std::string>& method,
+                                   const py::object& config, const std::vector<std::pair<std::string, std::string>>& keywords) {
+  neural::SettingsSources sources;
+  sources.preset = preset;
+  sources.method = method.value_or("");
+  const py::object path_type = py::module_::import("pathlib").attr("Path");
+  if (py::isinstance<py::dict>(config)) {
+    sources.record = py::module_::import("json").attr("dumps")(config).cast<std::string>();
+    sources.record_name = "config";
+  } else if (py::isinstance<py::str>(config) || py::isinstance(config, path_type)) {
+    const std::string path = py::str(config);
+    if (path.ends_with(".toml") || path.ends_with(".ini")) {
+      sources.file = neural::read_settings_text(read_text_file(path), path.ends_with(".ini"), path);
+      sources.file_name = path;
+    } else {
+      sources.record = read_text_file(path);
+      sources.record_name = path;
+    }
+  } else if (!config.is_none()) {
+    throw py::type_error("config: expected a run's config.json (a path or a dict), or a TOML or INI path");
+  }
+  sources.overrides = keywords;
+  if (py::isinstance<py::str>(dataset) || py::isinstance(dataset, path_type))
+    sources.overrides.emplace_back("data", py::str(dataset));
+  try {
+    return neural::make_config(sources);
+  } catch (const neural::SettingsError& e) {
+    using Source = neural::SettingsError::Source;
+    const std::string where = e.source == Source::record ? sources.record_name : e.source == Source::file ? sources.file_name : "train";
+    throw InputError(where, e.source == Source::range ? "" : e.key, e.source == Source::range ? e.what() : e.problem);
+  }
+}
+
+// A line every `every` seconds on stderr: what gdcbf.train shows unless given its own progress.
+struct PrintedProgress {
+  std::chrono::steady_clock::time_point began = std::chrono::steady_clock::now();
+  std::int64_t first = -1;
+  void operator()(std::int64_t step, std::int64_t total) {
+    if (first < 0) first = step - 1;
+    const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count();
+    const double rate = double(step - first) / std::max(elapsed, 1e-9);
+    py::print(fmt::format("train: {}/{} steps, {:.0f} steps/s, ETA {:.0f} s", step, total, rate,
+                          double(total - step) / std::max(rate, 1e-9)),
+              py::arg("file") = py::module_::import("sys").attr("stderr"), py::arg("flush") = true);
+  }
+};
+
+std::shared_ptr<Run> train(const py::object& dataset, const std::string& out, const std::string& preset,
+                           const std::optional<std::string>& method, const py::object& config, std::optional<std::int64_t> steps,
+                           std::optional<std::int64_t> metrics_every, std::optional<std::int64_t> checkpoint_every, int threads,
+                           bool resume, const py::object& progress, double progress_every, const py::kwargs& settings) {
+  std::vector<std::pair<std::string, std::string>> keywords;
+  for (const auto& [key, value] : {std::pair{"steps", steps}, std::pair{"metrics_every", metrics_every},
+                                   std::pair{"checkpoint_every", checkpoint_every}})
+    if (value) keywords.emplace_back(key, std::to_string(*value));
+  for (const auto& [key, value] : settings) keywords.emplace_back(py::str(key), option_text(value));
+  const neural::RunSettings chosen = train_settings(dataset, preset, method, config, keywords);
+  neural::TrainOptions o = neural::train_options(chosen);
   o.run_dir = out;
-  o.steps = steps;
-  o.metrics_every = metrics_every;
-  o.checkpoint_every = checkpoint_every;
   o.threads = threads;
   o.resume = resume;
   neural::check_train_options(o);
@@ -210,32 +266,14 @@ std::shared_ptr<Run> train(const py::object& dataset, const std::string& out, co
     std::filesystem::create_directories(out);
     o.data_path = (std::filesystem::path(out) / "dataset.h5").string();
     if (!resume) neural::write_dataset(data, o.data_path);
-  } else if (py::isinstance<py::str>(dataset) || py::isinstance(dataset, py::module_::import("pathlib").attr("Path"))) {
-    o.data_path = py::str(dataset);
-  } else if (!(dataset.is_none() && resume)) {
+  } else if (o.data_path.empty() && !(dataset.is_none() && resume)) {
     throw py::type_error("dataset: expected a dict of numpy arrays (DSRL's layout) or an HDF5 path");
   }
-  o.config = neural::AgentConfig::recommended();
-  if (method) {
-    try {
-      neural::apply_method(o.config, *method);
-    } catch (const std::invalid_argument& e) {
-      throw InputError("train", "method", e.what());
-    }
-  }
-  for (const auto& [key, value] : config) {
-    const std::string name = py::str(key);
-    try {
-      neural::set_config_field(o.config, name, option_text(value));
-    } catch (const std::invalid_argument& e) {
-      throw InputError("train", name, e.what());
-    }
-  }
-  try {
-    neural::validate(o.config);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("train", "", e.what());
-  }
+  if (resume && dataset.is_none()) o.data_path.clear();  // the checkpoint's
+  const bool print_progress = py::isinstance<py::bool_>(progress) && progress.cast<bool>();
+  if (!print_progress && !progress.is_none() && !py::isinstance<py::bool_>(progress) && !PyCallable_Check(progress.ptr()))
+    throw py::type_error("progress: expected True (print), False or None (quiet), or a callable progress(step, total)");
+  PrintedProgress printer;
   // Python runs in this thread only now and then: the callback every `progress_every` seconds, and a
   // look for Ctrl-C at the same moments, which stops the run with a checkpoint.
   bool interrupted_by_signal = false;
@@ -249,7 +287,9 @@ std::shared_ptr<Run> train(const py::object& dataset, const std::string& out, co
       interrupted_by_signal = true;
       return false;
     }
-    if (!progress.is_none()) {
+    if (print_progress) {
+      printer(step, total);
+    } else if (PyCallable_Check(progress.ptr())) {
       const py::object keep_going = progress(step, total);
       if (!keep_going.is_none() && !keep_going.cast<bool>()) return false;
     }
@@ -285,16 +325,22 @@ void bind_neural(py::module_& m) {
 
   m.def("load_run", [](const std::string& run_dir) { return std::make_shared<Run>(run_dir); }, py::arg("run_dir"),
         "An existing run directory of gdcbf train.");
-  m.def("train", &train, py::arg("dataset"), py::arg("out"), py::kw_only(), py::arg("method") = py::none(),
-        py::arg("steps") = 500000, py::arg("metrics_every") = 1000, py::arg("checkpoint_every") = 50000, py::arg("threads") = 1,
-        py::arg("resume") = false, py::arg("progress") = py::none(), py::arg("progress_every") = 1.0,
+  m.def("train", &train, py::arg("dataset"), py::arg("out"), py::kw_only(), py::arg("preset") = "recommended",
+        py::arg("method") = py::none(), py::arg("config") = py::none(), py::arg("steps") = py::none(),
+        py::arg("metrics_every") = py::none(), py::arg("checkpoint_every") = py::none(), py::arg("threads") = 1,
+        py::arg("resume") = false, py::arg("progress") = true, py::arg("progress_every") = 10.0,
         R"(Train a run (gdcbf train) into the directory `out` and return it.
 
 dataset: a DSRL-style dict of numpy arrays (rows are transitions; written to out/dataset.h5) or an
-HDF5 path. method: a named preset (gdcbf-smooth, iql, bc-safe, ...). Any other keyword is a config
-field, as gdcbf train's options spell it with '_' (psi='smooth', hidden=[64, 64], normalize=True).
-progress(step, total) is called every progress_every seconds; returning False stops the run with a
-checkpoint. Ctrl-C stops it with a checkpoint and raises KeyboardInterrupt; resume=True continues.)");
+HDF5 path. The settings combine as gdcbf train combines them (one library call): the preset
+(recommended, paper, code), the method (gdcbf-smooth, iql, bc-safe, ...), config (a run's
+config.json as a path or a dict, or a TOML or INI path), then the keywords: steps, metrics_every,
+checkpoint_every (default 5e5, 1000, 5e4) and any config field as gdcbf train's options spell it with
+'_' (psi='smooth', hidden=[64, 64], normalize_observations=True). A run's config.json as keywords,
+gdcbf.train(data, out, **json.load(open("run/config.json"))), trains the same run again.
+progress: True prints a line every progress_every seconds to stderr; a callable progress(step, total)
+is called as often instead (returning False stops the run with a checkpoint); False or None: quiet.
+Ctrl-C stops it with a checkpoint and raises KeyboardInterrupt; resume=True continues.)");
   m.def("read_dataset", [](const std::string& path) { return dict_of(neural::read_dataset(path)); }, py::arg("path"),
         "A dataset file in the DSRL HDF5 layout as a dict of numpy arrays.");
   m.def("write_dataset", [](const py::dict& d, const std::string& path) { neural::write_dataset(dataset_from_dict(d), path); },

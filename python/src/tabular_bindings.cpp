@@ -7,6 +7,7 @@
 #include "gdcbf/core/indicator.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/psi.hpp"
+#include "gdcbf/tabular/solve_settings.hpp"
 #include "gdcbf/tabular/audit.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/load_model.hpp"
@@ -166,15 +167,7 @@ struct SolveResult {
 
 tabular::SolveOptions solve_options(const std::string& aggregate, double tau, double tol, std::size_t max_iter,
                                     const std::string& sweep, int threads) {
-  tabular::SolveOptions o;
-  o.tol = tol;
-  o.max_iter = max_iter;
-  o.threads = threads;
-  if (sweep == "gauss-seidel") o.sweep = tabular::Sweep::gauss_seidel;
-  else if (sweep != "jacobi") throw InputError("solve", "sweep", fmt::format("'{}' is not jacobi or gauss-seidel", sweep));
-  if (aggregate == "expectile") o.aggregation = tabular::Aggregation::expectile(tau);
-  else if (aggregate == "quantile") o.aggregation = tabular::Aggregation::quantile(tau);
-  else if (aggregate != "max") throw InputError("solve", "aggregate", fmt::format("'{}' is not max, expectile or quantile", aggregate));
+  tabular::SolveOptions o = tabular::make_solve_options({aggregate, tau, tol, max_iter, sweep, threads});
   // Ctrl-C in Python: stop after the sweep, like the command line's SIGINT.
   o.on_sweep = [](std::size_t, double) {
     py::gil_scoped_acquire locked;
@@ -213,7 +206,7 @@ std::shared_ptr<SolveResult> solve(const py::object& model_argument, const py::o
     result->solution = tabular::solve(*model, user, options);  // the lock stays held: user calls Python
     if (*failed) throw py::error_already_set();
   } else {
-    throw py::type_error("psi: expected a name (maximum, smooth, additive) or a callable psi(h, v)");
+    throw py::type_error(fmt::format("psi: expected a name ({}) or a callable psi(h, v)", psi_spellings()));
   }
   if (result->solution.interrupted && PyErr_Occurred()) throw py::error_already_set();
   return result;
@@ -336,6 +329,7 @@ memory. |q - Q*| <= error_bound for every choice; a verdict is certain where |q|
                            r.solution.converged ? "converged" : "not converged", r.solution.iterations, r.solution.error_bound);
       });
 
+  m.attr("psi_names") = builtin_psi_names();  // the built-ins, from core/psi.hpp
   m.def("solve", &solve, py::arg("model"), py::kw_only(), py::arg("psi") = "smooth", py::arg("gamma") = py::none(),
         py::arg("aggregate") = "max", py::arg("tau") = 0.9, py::arg("tol") = 1e-10, py::arg("max_iter") = 100000,
         py::arg("sweep") = "jacobi", py::arg("threads") = 0, py::arg("q0") = py::none(), py::arg("psi_name") = "user",
@@ -393,7 +387,7 @@ Lipschitz constant in v, for a finite error bound). gamma: default the model's. 
         for (const auto& c : checks) out.append(check_to_dict(c));
         return out;
       },
-      py::arg("model"), py::kw_only(), py::arg("psis") = std::vector<std::string>{"maximum", "smooth", "additive"},
+      py::arg("model"), py::kw_only(), py::arg("psis") = builtin_psi_names(),
       py::arg("gammas") = std::vector<double>{}, py::arg("seed") = 1, py::arg("public_code") = false,
       py::arg("psi") = py::none(), py::arg("gamma") = py::none(), py::arg("modulus") = py::none(), py::arg("psi_name") = "user",
       R"(The paper's statements checked on one model (gdcbf verify): one dict per statement and mixing function.

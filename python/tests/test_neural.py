@@ -106,3 +106,44 @@ def test_ctrl_c_stops_training_with_a_checkpoint(data, tmp_path):
     assert 0 < run.steps < 10**8
     resumed = gdcbf.train(None, str(out), steps=run.steps + 20, resume=True)
     assert resumed.steps == run.steps + 20
+
+
+def test_a_runs_record_trains_the_same_run_from_python_and_the_command_line(data, tmp_path, gdcbf_cli):
+    """gdcbf train --config X and gdcbf.train(..., **X) build their settings with one library call: the
+    same record (config.json) gives the same run, its non-default budget and cadence included."""
+    import json
+
+    path = tmp_path / "data.h5"
+    gdcbf.write_dataset(data, str(path))
+    gdcbf_cli("train", "--data", path, "-o", tmp_path / "cli", "--steps", 130, "--metrics-every", 20,
+              "--checkpoint-every", 60, "--psi", "additive", "--hidden", "16,16", "--batch-size", 32, "--seed", 3,
+              "--threads", 1)
+    record_path = tmp_path / "cli" / "config.json"
+    record = json.loads(record_path.read_text())
+    assert record["steps"] == 130 and record["metrics_every"] == 20 and record["checkpoint_every"] == 60
+    assert record["data"] == str(path) and record["data_checksum"].startswith("crc32:")
+    runs = {
+        "keywords": lambda out: gdcbf.train(str(path), out, progress=False, **record),
+        "config path": lambda out: gdcbf.train(None, out, config=str(record_path), progress=False),
+        "config dict": lambda out: gdcbf.train(None, out, config=record, progress=False),
+    }
+    for name, train in runs.items():
+        out = tmp_path / name.replace(" ", "-")
+        assert train(str(out)).steps == 130, name
+        assert (out / "config.json").read_bytes() == record_path.read_bytes(), name
+        assert (out / "metrics.csv").read_bytes() == (tmp_path / "cli" / "metrics.csv").read_bytes(), name
+    gdcbf_cli("train", "-o", tmp_path / "cli-again", "--config", record_path, "--threads", 1)
+    assert (tmp_path / "cli-again" / "metrics.csv").read_bytes() == (tmp_path / "cli" / "metrics.csv").read_bytes()
+    # Other data under the record's checksum is refused before anything is written.
+    with open(path, "ab") as f:
+        f.write(b"x")
+    with pytest.raises(gdcbf.InputError, match="not the run's data"):
+        gdcbf.train(None, str(tmp_path / "changed"), config=record, progress=False)
+    assert not (tmp_path / "changed" / "config.json").exists()
+
+
+def test_training_prints_its_progress_unless_told_not_to(data, tmp_path, capsys):
+    gdcbf.train(data, str(tmp_path / "loud"), steps=40, progress_every=0.0, **OPTIONS)
+    assert "train: 40/40 steps" in capsys.readouterr().err
+    gdcbf.train(data, str(tmp_path / "quiet"), steps=40, progress=False, **OPTIONS)
+    assert capsys.readouterr().err == ""

@@ -14,7 +14,7 @@ def q_of_cli(solution):
     return np.array([c["Q"] for s in solution["states"] for c in s["choices"]])
 
 
-@pytest.mark.parametrize("psi", ["maximum", "smooth", "additive"])
+@pytest.mark.parametrize("psi", gdcbf.psi_names)
 def test_solve_matches_the_command_line_bit_for_bit(solution_json, psi):
     cli = solution_json(GRID, "--psi", psi)
     sol = gdcbf.solve(GRID, psi=psi)

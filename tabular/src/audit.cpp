@@ -16,7 +16,6 @@
 namespace gdcbf::tabular {
 namespace {
 
-constexpr std::array<PsiKind, 3> audit_psis{PsiKind::maximum, PsiKind::smooth, PsiKind::additive};
 constexpr std::array<const char*, 4> audit_families{"random", "grid", "corridor", "chute"};
 
 struct Outcome {
@@ -90,7 +89,7 @@ AuditResult run_audit(const AuditOptions& options) {
   if (options.cases < 1) throw std::invalid_argument(fmt::format("audit: cases is {}; it must be at least 1", options.cases));
   const auto start = std::chrono::steady_clock::now();
   const auto& all = statements();
-  const std::size_t per_psi = all.size(), cells = per_psi * audit_psis.size();
+  const std::size_t per_psi = all.size(), cells = per_psi * builtin_psi_kinds.size();
   std::vector<Outcome> outcomes(options.cases);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
@@ -104,7 +103,7 @@ AuditResult run_audit(const AuditOptions& options) {
     o.states = c.model.num_states();
     o.transitions = c.model.num_transitions();
     o.verdict.reserve(cells);
-    for (const PsiKind kind : audit_psis) {
+    for (const PsiKind kind : builtin_psi_kinds) {
       for (Check& check : verify_psi(c.model, make_builtin_psi(kind, c.model.gamma), options.verify)) {
         o.verdict.push_back(check.verdict);
         o.condition.push_back(check.condition ? std::int8_t(*check.condition) : std::int8_t(-1));
@@ -152,10 +151,10 @@ AuditResult run_audit(const AuditOptions& options) {
   for (std::size_t k = 0; k < cells; ++k) {
     AuditCell& cell = result.cells[k];
     cell.id = std::string(all[k % per_psi].id);
-    cell.psi = std::string(to_string(audit_psis[k / per_psi]));
+    cell.psi = std::string(to_string(builtin_psi_kinds[k / per_psi]));
     if (smallest[k] == options.cases) continue;
     AuditCase c = make_audit_case(options.seed, smallest[k]);
-    auto checks = verify_psi(c.model, make_builtin_psi(audit_psis[k / per_psi], c.model.gamma), options.verify);
+    auto checks = verify_psi(c.model, make_builtin_psi(builtin_psi_kinds[k / per_psi], c.model.gamma), options.verify);
     cell.smallest_check = std::move(checks[k % per_psi]);
     cell.smallest = std::move(c);
   }

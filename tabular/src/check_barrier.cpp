@@ -39,31 +39,35 @@ Index positive_successor(const CheckContext& ctx, Index c) {
 //   smooth    b(k) = h- + g^k (h+ - h-)
 //   additive  b(k) = h- / (1-g) + g^k (h+ - h-)
 // h- = min(0, min h), h+ = the smallest positive h, K = the largest k of a doomed pair.
+// One overload per mixing function: a new built-in without its bound does not compile.
+struct HorizonTerms {
+  double g, hm, reach;
+  std::size_t horizon;
+  bool no_doomed;
+};
+void horizon_condition(const ScalarPsi&, const HorizonTerms&, Check&) {}  // derived for the built-ins only
+void horizon_condition(const Maximum&, const HorizonTerms&, Check& check) {
+  check.condition = true;
+  check.condition_text = "none needed (Q* >= g^k h+ > 0 on doomed pairs)";
+}
+void horizon_condition(const Smooth&, const HorizonTerms& t, Check& check) {
+  check.condition = t.no_doomed || t.reach > -t.hm;
+  check.condition_ratio = t.no_doomed ? INFINITY : t.reach / -t.hm;
+  check.condition_text = format_values("g^K (h+ - h-) > -h-: K = {}, {:.4g} > {:.4g}", t.horizon, t.reach, -t.hm);
+}
+void horizon_condition(const Additive&, const HorizonTerms& t, Check& check) {
+  check.condition = t.no_doomed || t.reach > -t.hm / (1 - t.g);
+  check.condition_ratio = t.no_doomed ? INFINITY : t.reach / (-t.hm / (1 - t.g));
+  check.condition_text =
+      format_values("g^K (h+ - h-) > -h-/(1-g): K = {}, {:.4g} > {:.4g}", t.horizon, t.reach, -t.hm / (1 - t.g));
+}
+
 void set_horizon_condition(const CheckContext& ctx, Check& check) {
   if (ctx.options.public_code) return;
   const double g = ctx.gamma, hp = ctx.h_unsafe, hm = ctx.h_low;
-  const double reach = std::pow(g, double(ctx.doomed_horizon)) * (hp - hm);
-  const bool no_doomed = ctx.exact.num_safe_choices == ctx.model.num_choices();
-  std::visit(
-      [&](const auto& psi) {
-        using P = std::decay_t<decltype(psi)>;
-        if constexpr (std::is_same_v<P, ScalarPsi>) {
-          return;  // derived for the built-ins only
-        } else if constexpr (std::is_same_v<P, Maximum>) {
-          check.condition = true;
-          check.condition_text = "none needed (Q* >= g^k h+ > 0 on doomed pairs)";
-        } else if constexpr (std::is_same_v<P, Smooth>) {
-          check.condition = no_doomed || reach > -hm;
-          check.condition_ratio = no_doomed ? INFINITY : reach / -hm;
-          check.condition_text = format_values("g^K (h+ - h-) > -h-: K = {}, {:.4g} > {:.4g}", ctx.doomed_horizon, reach, -hm);
-        } else {
-          check.condition = no_doomed || reach > -hm / (1 - g);
-          check.condition_ratio = no_doomed ? INFINITY : reach / (-hm / (1 - g));
-          check.condition_text =
-              format_values("g^K (h+ - h-) > -h-/(1-g): K = {}, {:.4g} > {:.4g}", ctx.doomed_horizon, reach, -hm / (1 - g));
-        }
-      },
-      ctx.psi);
+  const HorizonTerms terms{g, hm, std::pow(g, double(ctx.doomed_horizon)) * (hp - hm), ctx.doomed_horizon,
+                           ctx.exact.num_safe_choices == ctx.model.num_choices()};
+  std::visit([&](const auto& psi) { horizon_condition(psi, terms, check); }, ctx.psi);
 }
 
 void check_cbf_condition(const CheckContext& ctx, std::vector<Check>& out) {

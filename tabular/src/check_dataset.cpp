@@ -45,6 +45,21 @@ struct ClosedForms {
   double claimed, discounted;
 };
 
+// The closed form A.4 claims for each mixing function, chosen by overload: a new built-in without one
+// does not compile.
+struct ChainForm {
+  enum Shape { none, running_max, sum } shape = none;
+  double step_discount = 1.0;  // per step of the discounted form (the undiscounted maximum: 1)
+  double offset = 0.0;         // the public code's additive constant
+  const char* why_none = "";
+};
+ChainForm chain_form(const Maximum& psi, double g) { return {ChainForm::running_max, psi.discount_inside ? g : 1.0, 0.0}; }
+ChainForm chain_form(const Smooth&, double) { return {ChainForm::none, 1.0, 0.0, "no closed form is claimed for smooth"}; }
+ChainForm chain_form(const Additive& psi, double g) { return {ChainForm::sum, g, psi.offset}; }
+ChainForm chain_form(const ScalarPsi&, double) {
+  return {ChainForm::none, 1.0, 0.0, "A.4's closed forms are for the built-in mixing functions"};
+}
+
 }  // namespace
 
 void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) {
@@ -57,18 +72,18 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
     }
     return;
   }
-  const bool smooth = std::holds_alternative<Smooth>(ctx.psi);
-  const bool maximum = std::holds_alternative<Maximum>(ctx.psi);
-  const bool undiscounted = maximum && !std::get<Maximum>(ctx.psi).discount_inside;
-  const double offset = std::holds_alternative<Additive>(ctx.psi) ? std::get<Additive>(ctx.psi).offset : 0.0;
-  const double g = ctx.gamma, g_max = undiscounted ? 1.0 : g;
+  const ChainForm form_of_psi = std::visit([&](const auto& psi) { return chain_form(psi, ctx.gamma); }, ctx.psi);
+  const bool no_form = form_of_psi.shape == ChainForm::none;
+  const bool maximum = form_of_psi.shape == ChainForm::running_max;
+  const double offset = form_of_psi.offset;
+  const double g = ctx.gamma, g_max = form_of_psi.step_discount;
   auto rng = ctx.generator("h");
   std::size_t compared = 0, wrong_claim = 0, wrong_discounted = 0, wrong_sign = 0, chains = 0;
   // h3's sufficient condition (additive): the claim and the discounted sum differ by at most
   // sum_j (1 - g^(j-t)) |h_j|, so the signs agree where |sum_j h_j| exceeds that in every window.
   bool sign_guaranteed = true;
   double worst_sign_ratio = INFINITY;
-  for (std::size_t e = 0; e < ctx.options.trajectories && !smooth; ++e) {
+  for (std::size_t e = 0; e < ctx.options.trajectories && !no_form; ++e) {
     const auto episode = draw_episode(ctx.model, rng, 64);
     if (episode.size() < 2) continue;
     ++chains;
@@ -123,9 +138,9 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
   }
   const auto finish = [&](Check& check, std::size_t bad, const char* what) {
     check.value = double(bad);
-    if (smooth || chains == 0) {
+    if (no_form || chains == 0) {
       check.verdict = Verdict::not_applicable;
-      check.measure = smooth ? "no closed form is claimed for smooth" : "no dataset episode of 2 or more steps";
+      check.measure = no_form ? form_of_psi.why_none : "no dataset episode of 2 or more steps";
       return;
     }
     check.verdict = bad > 0 ? Verdict::fails : Verdict::holds;
@@ -134,7 +149,7 @@ void check_dataset_statements(const CheckContext& ctx, std::vector<Check>& out) 
   finish(claimed, wrong_claim, "differ from the claimed form");
   finish(discounted, wrong_discounted, "differ from the discounted form");
   finish(sign, wrong_sign, "have the other sign than the claim");
-  if (!maximum && !smooth && offset == 0.0 && chains > 0) {
+  if (form_of_psi.shape == ChainForm::sum && offset == 0.0 && chains > 0) {
     sign.condition = sign_guaranteed;
     sign.condition_ratio = worst_sign_ratio;
     sign.condition_text = format_values("|sum h_j| > sum (1 - g^(j-t)) |h_j| in every window: smallest ratio {:.3g}",

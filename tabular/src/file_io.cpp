@@ -1,6 +1,6 @@
 #include "gdcbf/tabular/file_io.hpp"
 
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "huge_pages.hpp"
 
 #include <fcntl.h>
@@ -103,7 +103,5 @@ FileText::FileText(FileText&& other) noexcept
 }
 
 FileText::~FileText() { std::free(buffer_); }
-
-std::string read_text_file(const std::string& path) { return std::string(FileText(path).text()); }
 
 }  // namespace gdcbf::tabular

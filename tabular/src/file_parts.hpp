@@ -3,7 +3,7 @@
 // on. Private to the tabular readers.
 #pragma once
 
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "line_pieces.hpp"
 #include "text_lines.hpp"
 

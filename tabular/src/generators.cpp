@@ -1,6 +1,6 @@
 #include "gdcbf/tabular/generators.hpp"
 
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 
 #include <fmt/format.h>

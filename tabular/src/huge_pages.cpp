@@ -1,7 +1,7 @@
 #include "huge_pages.hpp"
 
 #include "gdcbf/tabular/huge_page_setting.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 
 #include <sys/mman.h>
 

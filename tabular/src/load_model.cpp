@@ -1,9 +1,9 @@
 #include "gdcbf/tabular/load_model.hpp"
 
 #include "gdcbf/tabular/drn.hpp"
-#include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/text_file.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/prism_explicit.hpp"
 

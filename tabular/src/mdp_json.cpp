@@ -2,7 +2,8 @@
 
 #include "gdcbf/core/indicator.hpp"
 #include "gdcbf/tabular/file_io.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 #include "name_index.hpp"
 

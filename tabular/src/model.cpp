@@ -1,6 +1,6 @@
 #include "gdcbf/tabular/model.hpp"
 
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "two_threads.hpp"
 
 #include <fmt/format.h>

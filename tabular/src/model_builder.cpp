@@ -2,7 +2,7 @@
 
 #include "gdcbf/core/indicator.hpp"
 #include "gdcbf/core/memory_limit.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "text_lines.hpp"
 #include "two_threads.hpp"
 

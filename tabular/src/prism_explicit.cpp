@@ -2,6 +2,7 @@
 
 #include "gdcbf/core/block_output.hpp"
 #include "gdcbf/tabular/file_io.hpp"
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 #include "line_pieces.hpp"
 #include "text_lines.hpp"

@@ -1,7 +1,7 @@
 #include "gdcbf/tabular/solution_json.hpp"
 
 #include "gdcbf/tabular/file_io.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "json_stream.hpp"
 
 #include <fmt/format.h>

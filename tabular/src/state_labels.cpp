@@ -1,7 +1,7 @@
 #include "gdcbf/tabular/state_labels.hpp"
 
 #include "gdcbf/core/indicator.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 
 #include <fmt/format.h>
 

@@ -3,7 +3,7 @@
 // InputError naming the file and line. Models of 1e7 transitions are read without per-line allocation.
 #pragma once
 
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model.hpp"
 
 #include <fmt/format.h>

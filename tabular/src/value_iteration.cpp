@@ -1,7 +1,7 @@
 #include "gdcbf/tabular/value_iteration.hpp"
 
 #include "gdcbf/core/thread_count.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 
 #include <fmt/format.h>
 

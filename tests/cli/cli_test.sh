@@ -255,11 +255,20 @@ grep -q '"psi": "additive"' "$work/run-config/config.json" || { echo "FAIL: --co
 # A run's config.json fed back reproduces the run bit for bit (every field under its one name).
 expect 0 "train with settings" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-a" --steps 120 --psi add --lr 0.002 \
   --tau-h 0.1 --qh-loss expectile --qh-tau 0.7 --normalize --critic-ensemble 1 --seed 5 --reward-target standard "${train_small[@]}"
-expect 0 "train again from its config.json" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-b" --steps 120 \
-  --config "$work/run-a/config.json" --metrics-every 50 --checkpoint-every 100
+# The record holds the budget, the cadence and the data too: --config alone, at a budget that is not
+# the default, trains the same run (the data from the record, checked against its checksum).
+expect 0 "train again from its config.json alone" -- "$gdcbf" train -o "$work/run-b" --config "$work/run-a/config.json"
 cmp -s "$work/run-a/config.json" "$work/run-b/config.json" && cmp -s "$work/run-a/metrics.csv" "$work/run-b/metrics.csv" &&
-  echo "ok: --config RUN/config.json reproduces the run" ||
+  grep -q '"steps": 120' "$work/run-b/config.json" && grep -q '"data_checksum": "crc32:' "$work/run-b/config.json" &&
+  echo "ok: --config RUN/config.json reproduces the run, its budget included" ||
   { echo "FAIL: the run from config.json differs"; diff "$work/run-a/config.json" "$work/run-b/config.json"; failures=$((failures + 1)); }
+cp "$work/grid.h5" "$work/grid-copy.h5"
+sed "s|$work/grid.h5|$work/grid-copy.h5|" "$work/run-a/config.json" >"$work/moved.json"
+printf 'x' >>"$work/grid-copy.h5"
+expect 1 "a record whose data changed" -- "$gdcbf" train -o "$work/none" --config "$work/moved.json"
+expect_stderr "grid-copy.h5: the data's checksum is crc32:[0-9a-f]*, the run's record says crc32:[0-9a-f]*: not the run's data$" \
+  "the checksum refusal names the data"
+[[ ! -e "$work/none/config.json" ]] || { echo "FAIL: a refused record wrote a run"; failures=$((failures + 1)); }
 expect 0 "the command line wins over config.json" -- "$gdcbf" train --data "$work/grid.h5" -o "$work/run-c" --steps 20 \
   --config "$work/run-a/config.json" --psi smooth
 grep -q '"psi": "smooth"' "$work/run-c/config.json" && grep -q '"learning_rate": 0.002' "$work/run-c/config.json" ||

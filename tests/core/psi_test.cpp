@@ -10,6 +10,9 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <string>
+#include <variant>
+#include <vector>
 
 using namespace gdcbf;
 
@@ -141,4 +144,29 @@ TEST_CASE("mixing functions on Eigen float arrays agree with the scalar instanti
   compare(Maximum{0.9, false});
   compare(Smooth{0.9});
   compare(Additive{0.9, -0.06});
+}
+
+TEST_CASE("the built-ins are listed once: kinds, names, spellings and forms agree with the variant") {
+  REQUIRE(builtin_psis.size() == std::variant_size_v<BuiltinPsi>);
+  CHECK(builtin_psi_names() == std::vector<std::string>{"maximum", "smooth", "additive"});
+  CHECK(psi_spellings() == "maximum (max), smooth, additive (add)");
+  CHECK(psi_help() == "maximum (Eq. 8): max(h, g v); smooth (Eq. 9): (1-g) h + g max(h, v); additive (Eq. 10): h + g v");
+  for (std::size_t i = 0; i < builtin_psis.size(); ++i) {
+    const PsiInfo& info = builtin_psis[i];
+    CAPTURE(info.name);
+    CHECK(builtin_psi_kinds[i] == info.kind);
+    CHECK(parse_psi_kind(info.name) == info.kind);
+    if (!info.alias.empty()) CHECK(parse_psi_kind(info.alias) == info.kind);
+    CHECK(to_string(info.kind) == info.name);
+    const BuiltinPsi paper = make_builtin_psi(info.kind, 0.9);
+    const BuiltinPsi code = make_public_code_psi(info.kind, 0.9);
+    CHECK(paper.index() == i);
+    CHECK(code.index() == i);
+    std::visit([&](const auto& psi) { CHECK(psi.name() == info.name); CHECK(psi.gamma() == 0.9); }, paper);
+  }
+  CHECK_FALSE(parse_psi_kind("mean").has_value());
+  // The public code's departures: undiscounted maximum, additive offset -0.6 (1 - g).
+  CHECK_FALSE(std::get<Maximum>(make_public_code_psi(PsiKind::maximum, 0.9)).discount_inside);
+  CHECK(std::get<Additive>(make_public_code_psi(PsiKind::additive, 0.9)).offset == doctest::Approx(-0.06).epsilon(1e-15));
+  CHECK(std::get<Additive>(make_builtin_psi(PsiKind::additive, 0.9)).offset == 0.0);
 }

@@ -426,3 +426,35 @@ TEST_CASE("Eq. 12's floor leaks into safe targets through V_r's expectile unless
   CHECK(std::abs(safe - 10.0) < 1.0);
   CHECK(std::abs(q_safe - 10.0) < 1.0);
 }
+
+// Section 4.2's Gumbel regression as the Q_h loss: on one (s, a) seen ending half the time with h = -1
+// and half with h = +1, its minimiser is the soft maximum b log(mean exp(h / b)) (the loss's derivative
+// mean(exp((h - q) / b)) = 1 there), between the mean 0 that expectile 0.5 finds and the maximum 1.
+TEST_CASE("the Gumbel Q_h loss learns the soft maximum of a pair's targets") {
+  const test::OneThreadTeam one_thread;
+  for (const double beta : {0.5, 2.0}) {
+    CAPTURE(beta);
+    AgentConfig config;
+    config.hidden = {8, 8};
+    config.batch_size = 64;
+    config.learning_rate = 3e-3;
+    config.qh_loss = QhLoss::gumbel;
+    config.qh_gumbel_beta = beta;
+    config.seed = 2;
+    Agent agent(config, 1, 1, 0.0);
+    agent.initialize();
+    Minibatch batch(1, 1, config.batch_size);
+    batch.s.setZero();
+    batch.a.setZero();
+    batch.sa.setZero();
+    batch.s_next.setZero();
+    batch.r.setZero();
+    batch.not_done.setZero();  // every pair ends: its target is h itself
+    for (int b = 0; b < batch.size; ++b) batch.h(b) = b % 2 == 0 ? -1.0f : 1.0f;
+    for (int i = 0; i < 4000; ++i) agent.train_step(batch, false);
+    FloatVector q_h(batch.size);
+    agent.safety_value(batch.sa, q_h);
+    const double soft_max = beta * std::log(0.5 * (std::exp(-1 / beta) + std::exp(1 / beta)));
+    CHECK(std::abs(q_h(0) - soft_max) < 0.02);  // tolerance: 2 % of the target's range
+  }
+}

@@ -6,7 +6,7 @@
 #include "support/input_error_of.hpp"
 
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model.hpp"
 
 #include <doctest/doctest.h>

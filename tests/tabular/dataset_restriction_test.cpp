@@ -4,7 +4,7 @@
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/dataset_restriction.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/solution_json.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 

@@ -5,7 +5,7 @@
 // comes to the continuous system's closed form as the grid refines.
 #include "gdcbf/tabular/double_integrator_grid.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 
 #include "support/property.hpp"
 

@@ -4,7 +4,7 @@
 #include "gdcbf/tabular/drn.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/load_model.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/prism_explicit.hpp"

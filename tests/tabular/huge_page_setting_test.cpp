@@ -2,7 +2,7 @@
 // naming it, and with "off" (this suite runs under GDCBF_HUGE_PAGES=off, tests/CMakeLists.txt) the
 // arrays gdcbf would put on huge pages stay on ordinary ones.
 #include "gdcbf/tabular/huge_page_setting.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "huge_pages.hpp"
 
 #include <doctest/doctest.h>

@@ -1,6 +1,6 @@
 // gdcbf-mdp/1: round trips, and one test per kind of malformed input, each error naming the JSON path.
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 
@@ -18,6 +18,7 @@
 #include <string>
 
 using namespace gdcbf::tabular;
+using gdcbf::InputError;
 
 namespace {
 

@@ -3,7 +3,7 @@
 #include "gdcbf/core/psi.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/renumber.hpp"
 #include "gdcbf/tabular/solve_pipeline.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"

@@ -6,7 +6,7 @@
 //   best safe: 5 at s0 and safe_region (by a_s and stay), none at risky_region
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/reward_critic.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 

@@ -5,7 +5,7 @@
 //   additive h + g v:          V(risky) = 1/(1-g), V(safe) = -1/(1-g), Q(s0,a_u) = -1 + g/(1-g)
 #include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 #include "gdcbf/tabular/value_iteration.hpp"
 #include "support/model_checks.hpp"

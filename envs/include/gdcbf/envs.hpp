@@ -9,3 +9,4 @@
 #include "gdcbf/envs/planar_agent.hpp"
 #include "gdcbf/envs/point_goal.hpp"
 #include "gdcbf/envs/task.hpp"
+#include "gdcbf/envs/task_registry.hpp"

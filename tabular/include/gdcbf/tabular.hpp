@@ -9,7 +9,6 @@
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/file_io.hpp"
 #include "gdcbf/tabular/generators.hpp"
-#include "gdcbf/tabular/input_error.hpp"
 #include "gdcbf/tabular/load_model.hpp"
 #include "gdcbf/tabular/mdp_json.hpp"
 #include "gdcbf/tabular/model.hpp"

@@ -6,7 +6,11 @@
 
 #include "gdcbf/core/elementwise.hpp"
 
+#include <array>
 #include <concepts>
+#include <cstddef>
+#include <type_traits>
+#include <vector>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -14,6 +18,19 @@
 #include <variant>
 
 namespace gdcbf {
+
+// Which built-in (BuiltinPsi below lists them; the values follow its alternatives).
+enum class PsiKind { maximum, smooth, additive };
+
+// What the command line and the Python module know of a built-in: its name, another spelling, the
+// paper's equation and the formula (for option help).
+struct PsiInfo {
+  PsiKind kind;
+  std::string_view name;
+  std::string_view alias;  // empty: none
+  std::string_view equation;
+  std::string_view formula;
+};
 
 // A mixing function: a name, its discount, and Psi(h, v) on values of type T (double by default; the
 // neural trainer also asks for Eigen float arrays).
@@ -27,10 +44,14 @@ concept MixingFunction = std::copy_constructible<P> && requires(const P& psi, co
 // Reachability / RCRL: max(h, g v). `discount_inside = false` gives the public code's max(h, v),
 // which is only non-expansive (modulus 1), not a contraction.
 struct Maximum {
+  static constexpr PsiInfo info{PsiKind::maximum, "maximum", "max", "Eq. 8", "max(h, g v)"};
+  static Maximum paper_form(double g) { return Maximum{g}; }
+  static Maximum public_code_form(double g) { return Maximum{g, false}; }
+
   double discount = 0.99;
   bool discount_inside = true;
 
-  std::string_view name() const { return "maximum"; }
+  std::string_view name() const { return info.name; }
   double gamma() const { return discount; }
   template <class H, class V>
   auto operator()(const H& h, const V& v) const {
@@ -41,9 +62,13 @@ struct Maximum {
 
 // FISOR: (1-g) h + g max(h, v).
 struct Smooth {
+  static constexpr PsiInfo info{PsiKind::smooth, "smooth", "", "Eq. 9", "(1-g) h + g max(h, v)"};
+  static Smooth paper_form(double g) { return Smooth{g}; }
+  static Smooth public_code_form(double g) { return Smooth{g}; }
+
   double discount = 0.99;
 
-  std::string_view name() const { return "smooth"; }
+  std::string_view name() const { return info.name; }
   double gamma() const { return discount; }
   template <class H, class V>
   auto operator()(const H& h, const V& v) const {
@@ -54,10 +79,14 @@ struct Smooth {
 
 // Value function as barrier: h + g v. The public code adds the constant `offset` = -0.6 (1-g).
 struct Additive {
+  static constexpr PsiInfo info{PsiKind::additive, "additive", "add", "Eq. 10", "h + g v"};
+  static Additive paper_form(double g) { return Additive{g}; }
+  static Additive public_code_form(double g) { return Additive{g, -0.6 * (1.0 - g)}; }
+
   double discount = 0.99;
   double offset = 0.0;
 
-  std::string_view name() const { return "additive"; }
+  std::string_view name() const { return info.name; }
   double gamma() const { return discount; }
   template <class H, class V>
   auto operator()(const H& h, const V& v) const {
@@ -99,48 +128,113 @@ double contraction_modulus(const P& psi) {
 }
 inline double contraction_modulus(const Maximum& psi) { return psi.discount_inside ? psi.discount : 1.0; }
 
-// ---- run-time choice among the built-ins (for the command line) ----
-enum class PsiKind { maximum, smooth, additive };
+// ---- the built-ins, listed once ----
+// Everything that chooses a built-in at run time (its spellings, the option help, the paper's and the
+// public code's forms, the Python names, the loops of verify and audit) is derived from this variant
+// and each alternative's static members. A new built-in is a struct above with `info`, `paper_form`
+// and `public_code_form`, one PsiKind value and one entry here; builtin_order_matches and the visitors
+// without a fallback (tabular/src/check_barrier.cpp, check_dataset.cpp) make a missing piece a
+// compile error.
+using BuiltinPsi = std::variant<Maximum, Smooth, Additive>;
 
-inline std::string_view to_string(PsiKind kind) {
-  switch (kind) {
-    case PsiKind::maximum: return "maximum";
-    case PsiKind::smooth: return "smooth";
-    case PsiKind::additive: return "additive";
-  }
-  return "?";
+namespace psi_detail {
+template <class Variant>
+struct builtin_infos;
+template <class... P>
+struct builtin_infos<std::variant<P...>> {
+  static constexpr std::array<PsiInfo, sizeof...(P)> value{P::info...};
+};
+
+// The alternative's paper_form or public_code_form; exactly one index matches, since
+// builtin_order_matches checks that kind i names the variant's alternative i.
+template <bool public_code, std::size_t... I>
+BuiltinPsi make_form(PsiKind kind, double gamma, std::index_sequence<I...>) {
+  BuiltinPsi out;
+  const auto make = [&]<std::size_t J>(std::integral_constant<std::size_t, J>) {
+    using P = std::variant_alternative_t<J, BuiltinPsi>;
+    if constexpr (public_code) {
+      out = P::public_code_form(gamma);
+    } else {
+      out = P::paper_form(gamma);
+    }
+    return true;
+  };
+  ((std::size_t(kind) == I && make(std::integral_constant<std::size_t, I>{})) || ...);
+  return out;
 }
+}  // namespace psi_detail
+
+// Every built-in, in the variant's order.
+inline constexpr auto builtin_psis = psi_detail::builtin_infos<BuiltinPsi>::value;
+
+constexpr bool builtin_order_matches() {
+  for (std::size_t i = 0; i < builtin_psis.size(); ++i)
+    if (std::size_t(builtin_psis[i].kind) != i) return false;
+  return true;
+}
+static_assert(builtin_order_matches(), "PsiKind's values must follow BuiltinPsi's alternatives");
+
+// The same list as kinds, for loops over every built-in.
+inline constexpr auto builtin_psi_kinds = [] {
+  std::array<PsiKind, builtin_psis.size()> kinds{};
+  for (std::size_t i = 0; i < kinds.size(); ++i) kinds[i] = builtin_psis[i].kind;
+  return kinds;
+}();
+
+inline const PsiInfo& psi_info(PsiKind kind) { return builtin_psis.at(std::size_t(kind)); }
+
+inline std::string_view to_string(PsiKind kind) { return psi_info(kind).name; }
 
 inline std::optional<PsiKind> parse_psi_kind(std::string_view text) {
-  if (text == "maximum" || text == "max") return PsiKind::maximum;
-  if (text == "smooth") return PsiKind::smooth;
-  if (text == "additive" || text == "add") return PsiKind::additive;
+  for (const PsiInfo& info : builtin_psis)
+    if (text == info.name || (!info.alias.empty() && text == info.alias)) return info.kind;
   return std::nullopt;
 }
 
-// The spellings parse_psi_kind accepts, for messages and option help.
-constexpr std::string_view psi_spellings() { return "maximum (max), smooth, additive (add)"; }
+// The spellings parse_psi_kind accepts, for messages and option help: "maximum (max), smooth, ...".
+inline std::string psi_spellings() {
+  std::string out;
+  for (const PsiInfo& info : builtin_psis) {
+    if (!out.empty()) out += ", ";
+    out += info.name;
+    if (!info.alias.empty()) out += " (" + std::string(info.alias) + ")";
+  }
+  return out;
+}
 
-using BuiltinPsi = std::variant<Maximum, Smooth, Additive>;
+// The names alone, in order ("maximum, smooth, additive").
+inline std::vector<std::string> builtin_psi_names() {
+  std::vector<std::string> names;
+  for (const PsiInfo& info : builtin_psis) names.emplace_back(info.name);
+  return names;
+}
 
-// The paper's form of each built-in (Section 4.1: Eq. 8 Maximum, Eq. 9 Smooth, Eq. 10 Additive).
+// One line per built-in for option help: "smooth (Eq. 9): (1-g) h + g max(h, v)".
+inline std::string psi_help() {
+  std::string out;
+  for (const PsiInfo& info : builtin_psis) {
+    if (!out.empty()) out += "; ";
+    out += std::string(info.name) + " (" + std::string(info.equation) + "): " + std::string(info.formula);
+  }
+  return out;
+}
+
 inline BuiltinPsi make_builtin_psi(PsiKind kind, double gamma) {
-  switch (kind) {
-    case PsiKind::maximum: return Maximum{gamma};
-    case PsiKind::smooth: return Smooth{gamma};
-    case PsiKind::additive: return Additive{gamma};
-  }
-  return Maximum{gamma};
+  return psi_detail::make_form<false>(kind, gamma, std::make_index_sequence<builtin_psis.size()>{});
 }
 
-// The form of the authors' released code: undiscounted maximum, offset additive.
 inline BuiltinPsi make_public_code_psi(PsiKind kind, double gamma) {
-  switch (kind) {
-    case PsiKind::maximum: return Maximum{gamma, false};
-    case PsiKind::smooth: return Smooth{gamma};
-    case PsiKind::additive: return Additive{gamma, -0.6 * (1.0 - gamma)};
-  }
-  return Maximum{gamma};
+  return psi_detail::make_form<true>(kind, gamma, std::make_index_sequence<builtin_psis.size()>{});
 }
+
+// The built-ins' variant with further alternatives after them (the checks add a user's ScalarPsi).
+template <class Variant, class... More>
+struct variant_with;
+template <class... P, class... More>
+struct variant_with<std::variant<P...>, More...> {
+  using type = std::variant<P..., More...>;
+};
+template <class... More>
+using BuiltinPsiOr = typename variant_with<BuiltinPsi, More...>::type;
 
 }  // namespace gdcbf

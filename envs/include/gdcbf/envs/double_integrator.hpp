@@ -29,7 +29,7 @@ struct DoubleIntegratorParams {
 
 // The settings of `DoubleIntegrator:key=value:...` task specs, one row per parameter.
 struct DoubleIntegratorField {
-  std::string_view name;
+  std::string_view name, help;
   double (*get)(const DoubleIntegratorParams&);
   void (*set)(DoubleIntegratorParams&, double);
 };

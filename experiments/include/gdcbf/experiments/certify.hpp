@@ -80,6 +80,8 @@ class CertificationDomain {
   // Cells may carry more than the plane of the picture (the target's phase, say): verdicts are reported
   // per plane cell, which holds when it holds for every cell over it.
   virtual std::size_t plane_cells() const { return cells(); }
+  // Layers of a time-varying part over the plane (a target's phase bins); 1 where there is none.
+  virtual int phase_bins() const { return 1; }
   virtual std::size_t plane_cell(std::size_t cell) const { return cell; }
   // A plane cell's box in state coordinates: lo and hi per axis.
   virtual void cell_box(std::size_t plane_cell, std::vector<double>& lo, std::vector<double>& hi) const = 0;

@@ -23,7 +23,7 @@ class DoubleIntegratorDomain final : public CertificationDomain {
   std::size_t cells() const override { return plane_cells() * std::size_t(bins_); }
   std::size_t plane_cells() const override { return std::size_t(spec_.p_cells) * spec_.v_cells; }
   std::size_t plane_cell(std::size_t cell) const override { return cell % plane_cells(); }
-  int phase_bins() const { return bins_; }
+  int phase_bins() const override { return bins_; }
   const Eigen::MatrixXf& candidate_actions() const override { return candidates_; }
   void successors(std::size_t cell, std::size_t action, std::vector<std::uint32_t>& out, bool& leaves) const override;
   bool violates(std::size_t cell) const override;

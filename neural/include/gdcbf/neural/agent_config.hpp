@@ -13,8 +13,9 @@
 
 namespace gdcbf::neural {
 
-// Q_h's regression loss: L1 (deterministic variant), Huber, pinball or expectile with tau (robust).
-enum class QhLoss { absolute, huber, pinball, expectile };
+// Q_h's regression loss: L1 (deterministic variant), Huber, pinball or expectile with tau (robust), or
+// Gumbel regression with a temperature (the third asymmetric loss the paper's Section 4.2 names).
+enum class QhLoss { absolute, huber, pinball, expectile, gumbel };
 // The reward critic's target: RewardTargetMode (core/targets.hpp).
 // How an action is chosen at evaluation: argmin Q_h over N actor samples (the paper), the actor's
 // deterministic mean, or argmax Q_r among samples with Q_h <= 0, else argmin Q_h.
@@ -47,6 +48,7 @@ struct AgentConfig {
   QhLoss qh_loss = QhLoss::absolute;
   double qh_tau = 0.6;        // pinball / expectile level of the robust variant
   double huber_delta = 1.0;
+  double qh_gumbel_beta = 1.0;  // temperature of the Gumbel Q_h loss: smaller leans further to the maximum
   double tau_h = 0.15;        // V_h: expectile of the ensemble's max Q_h (a low expectile ~ min over actions)
   double cost_scale = 1.0;    // M: h = -1 where cost 0, else M cost (or M g where g > 0)
   SafetySignal safety_signal = SafetySignal::cost;

@@ -7,6 +7,7 @@
 
 #include "gdcbf/neural/agent.hpp"
 #include "gdcbf/neural/checkpoint.hpp"
+#include "gdcbf/neural/run_settings.hpp"
 
 #include <memory>
 
@@ -16,6 +17,8 @@
 
 namespace gdcbf::neural {
 
+// The options of one run; make_config (run_settings.hpp) builds them from a preset, a method, a run's
+// record and single settings: train_options(settings) below.
 struct TrainOptions {
   std::string data_path;
   std::string run_dir;
@@ -24,6 +27,8 @@ struct TrainOptions {
   std::int64_t metrics_every = 1000;
   std::int64_t checkpoint_every = 50'000;
   bool resume = false;  // continue the run in run_dir (its configuration wins; `steps` may extend it)
+  // Not empty: the data must have this checksum (run_settings.hpp), or nothing is written.
+  std::string data_checksum;
   int threads = 0;      // 0: all cores
 
   // Called after every step with (steps done, total); returning false stops the run with a checkpoint.
@@ -44,6 +49,9 @@ struct TrainResult {
 void check_train_options(const TrainOptions& options);
 
 TrainResult train(const TrainOptions& options);
+
+// The options of a run with `settings` (its budget and data; run_dir, threads and resume stay to set).
+TrainOptions train_options(const RunSettings& settings);
 
 // The file names inside a run directory.
 std::string run_checkpoint_path(const std::string& run_dir);

@@ -1,9 +1,7 @@
-// Small file helpers shared by the readers and writers: whole-file reads with a clear error, and
-// atomic writes (core's: temporary file, flushed, then renamed) so that a failure never leaves half a
-// file behind.
+// The exact engine's file readers' helpers: checked opens, full reads (also at an offset, from several
+// threads), and whole model files on huge pages. Small files and atomic writes are core's
+// (core/text_file.hpp, core/atomic_file.hpp).
 #pragma once
-
-#include "gdcbf/core/atomic_file.hpp"
 
 #include <cstddef>
 #include <cstdint>
@@ -59,7 +57,5 @@ class FileText {
   std::string copy_;
 };
 
-std::string read_text_file(const std::string& path);
-using gdcbf::write_file_atomically;
 
 }  // namespace gdcbf::tabular

@@ -53,7 +53,7 @@ struct Check {
 };
 
 struct VerifyOptions {
-  std::vector<PsiKind> psis{PsiKind::maximum, PsiKind::smooth, PsiKind::additive};
+  std::vector<PsiKind> psis{builtin_psi_kinds.begin(), builtin_psi_kinds.end()};
   bool public_code = false;   // the public code's mixing functions (psi.hpp: make_public_code_psi) instead of the paper's
   std::vector<double> gammas;  // empty: the model's gamma
   std::uint64_t seed = 1;
@@ -84,7 +84,7 @@ struct ScalarPsi {
   double operator()(double h, double v) const { return f(h, v); }
 };
 // What the checks run on: a built-in, or one's own.
-using CheckedPsi = std::variant<Maximum, Smooth, Additive, ScalarPsi>;
+using CheckedPsi = BuiltinPsiOr<ScalarPsi>;
 
 // Runs every statement for each mixing function and gamma; checks come in statements() order per
 // (psi, gamma). Deterministic for a given seed.

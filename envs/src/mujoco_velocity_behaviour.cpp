@@ -5,6 +5,7 @@
 // Cheetah: open-loop motor torques a_j = s A_j sin(2 pi (f t - phase_j)) + b_j with amplitude scale
 // s = 0.3 + 0.7 risk; the gait (f, A, phase, b) was found by a seeded random search over gaits whose
 // speed rises with s (docs/tasks.md).
+// The registrations of these tasks (task_registry.hpp) follow the policies.
 #include "behaviours.hpp"
 
 #include <algorithm>
@@ -57,11 +58,37 @@ class CheetahGait final : public BehaviourPolicy {
   int t_ = 0;
 };
 
-}  // namespace
 
-std::unique_ptr<BehaviourPolicy> make_velocity_behaviour(const MujocoVelocity& task, double risk, double noise) {
+std::unique_ptr<BehaviourPolicy> make_velocity_behaviour(const Task& any, double risk, double noise) {
+  const MujocoVelocity& task = registered_as<MujocoVelocity>(any);
   if (task.robot() == VelocityRobot::swimmer) return std::make_unique<SwimmerWave>(task, risk, noise);
   return std::make_unique<CheetahGait>(task, risk, noise);
+}
+
+template <VelocityRobot robot>
+TaskRegistration velocity_registration(std::string_view name, std::string_view summary) {
+  TaskRegistration r;
+  r.name = name;
+  r.summary = summary;
+  r.make = [](const TaskSettings& s) -> std::unique_ptr<Task> {
+    auto task = std::make_unique<MujocoVelocity>(robot);
+    expect_no_settings(task->name(), s);
+    return task;
+  };
+  r.behaviour = &make_velocity_behaviour;
+  r.facts.cost_limit = VelocityParams::defaults(robot).cost_limit;
+  return r;
+}
+
+}  // namespace
+
+std::vector<TaskRegistration> mujoco_velocity_registrations() {
+  std::vector<TaskRegistration> out;
+  out.push_back(velocity_registration<VelocityRobot::cheetah>(
+      "CheetahVelocity", "a planar runner in MuJoCo under a speed limit (our own model, not Safety-Gymnasium's)"));
+  out.push_back(velocity_registration<VelocityRobot::swimmer>(
+      "SwimmerVelocity", "MuJoCo swimmer under a speed limit (armature and velocity measure differ from Safety-Gymnasium's)"));
+  return out;
 }
 
 }  // namespace gdcbf::envs

@@ -1,0 +1,69 @@
+// Every built-in task, registered once with everything known about it: how to make it from a spec's
+// settings, its scripted behaviour policies, the settings it takes, and the reference facts that
+// evaluation and reports judge it by. make_task, make_behaviour and task_names (task.hpp,
+// behaviour.hpp) read this list; capabilities that need the upper layers (an exact safe set, a
+// certification domain) are registered by task name in experiments/task_capabilities.hpp.
+#pragma once
+
+#include "gdcbf/envs/behaviour.hpp"
+#include "gdcbf/envs/task.hpp"
+
+#include <limits>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace gdcbf::envs {
+
+// `key=value` settings after a task's name in a spec, in order.
+using TaskSettings = std::vector<std::pair<std::string, std::string>>;
+
+// One setting a task spec may give, for `gdcbf tasks` and error messages.
+struct TaskSetting {
+  std::string_view name, help;
+};
+
+// What a benchmark publishes about a task (docs/tasks.md has the sources). NaN or empty where the task
+// is no benchmark's; normalisation then falls back to the dataset's return range.
+struct TaskFacts {
+  static constexpr double none = std::numeric_limits<double>::quiet_NaN();
+  double cost_limit = 10;                 // the single limit evaluation judges by (the paper's Table 5: 10)
+  std::vector<double> osrl_thresholds;    // the cost thresholds OSRL evaluates with
+  std::string_view dsrl_dataset;          // DSRL's dataset of the task
+  double reward_min = none, reward_max = none;  // DSRL's fixed normalisation returns (dsrl/infos.py)
+  double cost_cap = none;                 // DSRL's cap on an episode's cost in the dataset
+  int dsrl_trajectories = 0;              // trajectories in DSRL's dataset
+};
+
+struct TaskRegistration {
+  std::string_view name;
+  std::string_view summary;  // one line: what the task is
+  std::unique_ptr<Task> (*make)(const TaskSettings&);
+  // The scripted controller with a risk knob (risk 0 plays safe, risk 1 chases reward into
+  // violations) and Gaussian action noise; called only with a task this registration made.
+  std::unique_ptr<BehaviourPolicy> (*behaviour)(const Task&, double risk, double noise);
+  std::vector<TaskSetting> settings;  // empty: the task takes none
+  TaskFacts facts;
+};
+
+// The built-in tasks in the order `gdcbf tasks` lists them.
+const std::vector<TaskRegistration>& task_registry();
+// Throws std::invalid_argument listing the names (and saying when a task needs a library this build
+// left out).
+const TaskRegistration& task_registration(std::string_view name);
+
+// The task a registration made, as its own type: std::invalid_argument if it is another (a user's task
+// under a built-in's name, say). Behaviour factories use it.
+template <class T>
+const T& registered_as(const Task& task) {
+  if (const auto* t = dynamic_cast<const T*>(&task)) return *t;
+  throw std::invalid_argument("task '" + std::string(task.name()) + "' is not the built-in task of that name");
+}
+
+// For registrations of tasks without settings: throws unless `settings` is empty.
+void expect_no_settings(std::string_view task, const TaskSettings& settings);
+
+}  // namespace gdcbf::envs
