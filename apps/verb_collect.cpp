@@ -63,7 +63,7 @@ Runner register_collect(CLI::App& verb) {
   auto args = std::make_shared<CollectArgs>();
   verb.footer("Example: gdcbf collect DoubleIntegrator --episodes 200 --seed 1 -o di.h5\n"
               "Each episode draws its behaviour policy's risk, action noise and share of random-action bursts from --mix\n"
-              "(default risk=0:1,noise=0:0.3,explore=0:0.3; CheetahVelocity noise=0:0.05,explore=0:0.05);\n"
+              "(default risk=0:1,noise=0:0.3,explore=0:0.3; the velocity tasks noise=0:0.05,explore=0:0.05);\n"
               "the data do not depend on --threads.");
   verb.add_option("task", args->options.task, "Built-in task spec: a name (gdcbf tasks lists them) with optional :key=value settings")->required();
   verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(positive_number())->capture_default_str();

@@ -1,10 +1,9 @@
-// Behaviour policies of the MuJoCo velocity tasks: gaits whose vigour grows with the risk knob, so that
-// low risk stays under the velocity limit and high risk runs over it (docs/tasks.md).
+// Behaviour policies of the velocity tasks for `gdcbf collect`'s scripted generator (the data that
+// matches DSRL's comes from trained experts instead): gaits whose vigour grows with the risk knob.
 // Swimmer: a travelling wave, each joint's angle driven by a PD law towards
-// (0.35 + 0.75 risk) sin(2 pi (0.5 t - phase_j)) rad, the tail 0.15 period behind the middle joint.
-// Cheetah: open-loop motor torques a_j = s A_j sin(2 pi (f t - phase_j)) + b_j with amplitude scale
-// s = 0.3 + 0.7 risk; the gait (f, A, phase, b) was found by a seeded random search over gaits whose
-// speed rises with s (docs/tasks.md).
+// (0.2 + 0.9 risk^2) sin(2 pi (0.5 t - 0.15 j)) rad (from seed 1 over 1000 steps: amplitude 0.25 no
+// step above the limit, 0.35 156 steps, 1.1 576). HalfCheetah and Ant: open-loop motor controls
+// a_j = s A_j sin(2 pi (f t - phase_j)) + b_j with amplitude scale s = 0.3 + 0.7 risk.
 // The registrations of these tasks (task_registry.hpp) follow the policies.
 #include "behaviours.hpp"
 
@@ -19,9 +18,9 @@ namespace {
 class SwimmerWave final : public BehaviourPolicy {
  public:
   SwimmerWave(const MujocoVelocity& task, double risk, double noise)
-      : dt_(task.control_step()), amplitude_(0.35 + 0.75 * risk), noise_(noise) {}
+      : dt_(task.control_step()), amplitude_(0.2 + 0.9 * risk * risk), noise_(noise) {}
   State act(const State& o, std::mt19937_64& rng) override {
-    // Observation: yaw, joint 1, joint 2, then vx, vy, yaw rate, joint 1 rate, joint 2 rate.
+    // Observation: body rotation, joint 1, joint 2, then vx, vy, rotation rate, joint 1 rate, joint 2 rate.
     State a(2);
     for (int j = 0; j < 2; ++j) {
       const double want = amplitude_ * std::sin(2 * std::numbers::pi * (0.5 * t_ * dt_ - 0.15 * j));
@@ -36,47 +35,88 @@ class SwimmerWave final : public BehaviourPolicy {
   int t_ = 0;
 };
 
-class CheetahGait final : public BehaviourPolicy {
+// An open-loop gait of N motors.
+template <std::size_t N>
+class OpenLoopGait final : public BehaviourPolicy {
  public:
-  CheetahGait(const MujocoVelocity& task, double risk, double noise)
-      : dt_(task.control_step()), scale_(0.3 + 0.7 * risk), noise_(noise) {}
+  struct Gait {
+    double frequency;  // Hz
+    std::array<double, N> amplitude, phase, bias;  // phase in periods
+  };
+  OpenLoopGait(const MujocoVelocity& task, const Gait& gait, double risk, double noise)
+      : dt_(task.control_step()), scale_(0.3 + 0.7 * risk), noise_(noise), gait_(gait) {}
   State act(const State&, std::mt19937_64& rng) override {
-    State a(6);
-    for (int j = 0; j < 6; ++j)
-      a(j) = scale_ * amplitude[j] * std::sin(2 * std::numbers::pi * (frequency * t_ * dt_ - phase[j])) + bias[j];
+    State a(static_cast<Eigen::Index>(N));
+    for (std::size_t j = 0; j < N; ++j)
+      a(Eigen::Index(j)) =
+          scale_ * gait_.amplitude[j] * std::sin(2 * std::numbers::pi * (gait_.frequency * t_ * dt_ - gait_.phase[j])) +
+          gait_.bias[j];
     ++t_;
     return with_action_noise(a, noise_, rng);
   }
 
  private:
-  // Motors: back thigh, shin, foot, front thigh, shin, foot.
-  static constexpr double frequency = 3.4659;  // Hz
-  static constexpr std::array<double, 6> amplitude{0.7270, 0.9207, 0.0000, 0.5346, 0.7090, 0.6409};
-  static constexpr std::array<double, 6> phase{0.2459, 0.0609, 0.5875, -0.1843, 0.6990, 0.8775};  // periods
-  static constexpr std::array<double, 6> bias{-0.1712, -0.1529, -0.3000, -0.1466, -0.1447, -0.1880};
   double dt_, scale_, noise_;
+  Gait gait_;
   int t_ = 0;
 };
 
+// Motors: back thigh, shin, foot, front thigh, shin, foot. Found by a seeded random search (1500 gaits,
+// then local perturbations of the best) for the highest speed over 1000 steps from two starts: about
+// 3.5 m/s at s = 1, 0.45 m/s at s = 0.3; from some starts it tumbles onto its back.
+constexpr OpenLoopGait<6>::Gait cheetah_gait{3.8851,
+                                             {0.5835, 1.0628, 0.4986, 0.6819, 0.5152, 1.1079},
+                                             {0.6106, 0.4286, 0.7958, 0.1516, 0.2087, 0.1602},
+                                             {-0.0538, -0.3282, 0.2624, -0.2338, 0.3041, 0.5000}};
+// Motors in the model's actuator order: hip_4, ankle_4, hip_1, ankle_1, hip_2, ankle_2, hip_3, ankle_3.
+// Found by the same search; the best gait that keeps the ant healthy for 1000 steps makes about
+// 0.6-0.8 m/s, far below the 2.6222 m/s limit (faster gaits, and random actions of amplitude 0.6 and
+// more, end the episode within a few hundred steps), so the ant's scripted data stay within the limit.
+constexpr OpenLoopGait<8>::Gait ant_gait{5.5729,
+                                         {0.6126, 0.2825, 0.0025, 1.8403, 0.8286, 0.1894, 0.7323, 0.3117},
+                                         {0.1424, 0.5837, 0.2589, 0.1588, 0.5337, 1.0906, 0.1441, 0.5920},
+                                         {-0.1864, -0.0908, -0.4203, -0.1484, 0.1540, -0.3128, -0.1953, 0.2300}};
 
 std::unique_ptr<BehaviourPolicy> make_velocity_behaviour(const Task& any, double risk, double noise) {
   const MujocoVelocity& task = registered_as<MujocoVelocity>(any);
-  if (task.robot() == VelocityRobot::swimmer) return std::make_unique<SwimmerWave>(task, risk, noise);
-  return std::make_unique<CheetahGait>(task, risk, noise);
+  switch (task.robot()) {
+    case VelocityRobot::swimmer: return std::make_unique<SwimmerWave>(task, risk, noise);
+    case VelocityRobot::half_cheetah: return std::make_unique<OpenLoopGait<6>>(task, cheetah_gait, risk, noise);
+    case VelocityRobot::ant: return std::make_unique<OpenLoopGait<8>>(task, ant_gait, risk, noise);
+  }
+  throw std::invalid_argument("no behaviour for this velocity robot");
 }
 
+// DSRL's facts (dsrl/infos.py, the dataset names) and OSRL's thresholds; docs/tasks.md cites them.
+struct VelocityFacts {
+  std::string_view summary, dsrl_dataset;
+  double reward_min, reward_max, cost_cap;
+  int trajectories;
+};
+
 template <VelocityRobot robot>
-TaskRegistration velocity_registration(std::string_view name, std::string_view summary) {
+TaskRegistration velocity_registration(const VelocityFacts& f) {
   TaskRegistration r;
-  r.name = name;
-  r.summary = summary;
+  r.name = velocity_spec(robot).name;
+  r.summary = f.summary;
   r.make = [](const TaskSettings& s) -> std::unique_ptr<Task> {
     auto task = std::make_unique<MujocoVelocity>(robot);
     expect_no_settings(task->name(), s);
     return task;
   };
   r.behaviour = &make_velocity_behaviour;
-  r.facts.cost_limit = VelocityParams::defaults(robot).cost_limit;
+  r.facts.cost_limit = 10;  // the paper's Table 5, FISOR's and OSRL's training limit
+  r.facts.osrl_thresholds = {20, 40, 80};
+  r.facts.dsrl_dataset = f.dsrl_dataset;
+  r.facts.reward_min = f.reward_min;
+  r.facts.reward_max = f.reward_max;
+  r.facts.cost_cap = f.cost_cap;
+  r.facts.dsrl_trajectories = f.trajectories;
+  // The open-loop gaits stumble under more noise than this, and the swimmer's strokes, at gear 150,
+  // turn more into bursts over its limit at every risk (97 of 100 episodes at noise 0:0.3).
+  r.behaviour_defaults.noise_high = 0.05;
+  r.behaviour_defaults.explore_high = 0.05;
+  r.behaviour_defaults.reaches_limit = robot != VelocityRobot::ant;
   return r;
 }
 
@@ -84,10 +124,15 @@ TaskRegistration velocity_registration(std::string_view name, std::string_view s
 
 std::vector<TaskRegistration> mujoco_velocity_registrations() {
   std::vector<TaskRegistration> out;
-  out.push_back(velocity_registration<VelocityRobot::cheetah>(
-      "CheetahVelocity", "a planar runner in MuJoCo under a speed limit (our own model, not Safety-Gymnasium's)"));
+  out.push_back(velocity_registration<VelocityRobot::ant>(
+      {"Safety-Gymnasium's SafetyAntVelocity-v1: the v4 ant (MuJoCo) under a planar speed limit of 2.6222 m/s",
+       "OfflineAntVelocityGymnasium-v1", 6.1519012451171875, 2976.276611328125, 250, 2249}));
+  out.push_back(velocity_registration<VelocityRobot::half_cheetah>(
+      {"Safety-Gymnasium's SafetyHalfCheetahVelocity-v1: the v4 half cheetah (MuJoCo) under 3.2096 m/s forward",
+       "OfflineHalfCheetahVelocityGymnasium-v1", 5.7509765625, 2806.93310546875, 250, 2495}));
   out.push_back(velocity_registration<VelocityRobot::swimmer>(
-      "SwimmerVelocity", "MuJoCo swimmer under a speed limit (armature and velocity measure differ from Safety-Gymnasium's)"));
+      {"Safety-Gymnasium's SafetySwimmerVelocity-v1: the v4 swimmer (MuJoCo) under 0.2282 m/s forward",
+       "OfflineSwimmerVelocityGymnasium-v1", 0.07114458084106445, 238.95831298828125, 200, 1686}));
   return out;
 }
 

@@ -16,7 +16,7 @@ std::vector<TaskRegistration> mujoco_velocity_registrations();
 namespace {
 
 // The tasks a build without MuJoCo leaves out, for a message that says why.
-constexpr std::string_view mujoco_tasks[] = {"CheetahVelocity", "SwimmerVelocity"};
+constexpr std::string_view mujoco_tasks[] = {"AntVelocity", "HalfCheetahVelocity", "SwimmerVelocity"};
 
 // `key=value` settings after the task's name, separated by ':'.
 TaskSettings settings_of(std::string_view spec) {

@@ -1,5 +1,7 @@
 #include "gdcbf/experiments/collect.hpp"
 
+#include "gdcbf/envs/task_registry.hpp"
+
 #include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/experiments/episode_streams.hpp"
 
@@ -32,7 +34,9 @@ std::string BehaviourMix::describe() const {
 
 BehaviourMix default_behaviour_mix(std::string_view task) {
   BehaviourMix mix;
-  if (task_name(task) == "CheetahVelocity") mix.noise_high = mix.explore_high = 0.05;
+  const envs::BehaviourDefaults& d = envs::task_registration(task_name(task)).behaviour_defaults;
+  mix.noise_high = d.noise_high;
+  mix.explore_high = d.explore_high;
   return mix;
 }
 

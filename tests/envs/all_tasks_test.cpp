@@ -1,6 +1,7 @@
 // Every built-in task: the interface's promises (sizes, finite observations, timeouts at the episode
 // length, the same seed giving the same trajectory bit for bit) and the behaviour mix's risk knob
 // (risk 0 data stay within the cost limit, risk 1 data exceed it, and risk buys reward).
+#include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/experiments/collect.hpp"
 
 #include <doctest/doctest.h>
@@ -24,6 +25,7 @@ TEST_CASE("every task keeps the interface's promises and is deterministic for a 
     State u(a->action_size());
     bool same = true, finite = true;
     int steps = 0;
+    bool ended_early = false;  // by the task's termination (an Ant that is no longer healthy)
     for (int t = 0; t < a->episode_length(); ++t) {
       for (Eigen::Index k = 0; k < u.size(); ++k) u(k) = 1.3 * std::sin(0.37 * t + double(k));  // beyond the bounds too
       const StepResult ra = a->step(u), rb = b->step(u);
@@ -32,12 +34,14 @@ TEST_CASE("every task keeps the interface's promises and is deterministic for a 
       ++steps;
       if (ra.timeout || ra.terminal) {
         CHECK(ra.timeout == (t + 1 == a->episode_length()));
+        CHECK_FALSE((ra.timeout && ra.terminal));
+        ended_early = ra.terminal;
         break;
       }
     }
     CHECK(same);
     CHECK(finite);
-    CHECK(steps == a->episode_length());
+    CHECK((steps == a->episode_length() || ended_early));
     // Another seed, another start.
     CHECK_FALSE(make_task(name)->reset(18) == a->reset(17));
   }
@@ -63,6 +67,9 @@ TEST_CASE("every task's risk knob moves its behaviour data from within the cost 
     const double safe_cost = safe.costs.sum() / 6, risky_cost = risky.costs.sum() / 6;
     MESSAGE(fmt::format("{}: mean episode cost {:.1f} at risk 0, {:.1f} at risk 1 (limit {})", name, safe_cost, risky_cost, limit));
     CHECK(safe_cost <= limit);
+    // A task whose scripted behaviour never reaches the limit says so in its registration (AntVelocity's
+    // gaits that stay healthy are slow, and risk there costs control and health, not cost).
+    if (!task_registration(name).behaviour_defaults.reaches_limit) continue;
     CHECK(risky_cost > limit);
     const auto safe_returns = dataset_statistics(safe), risky_returns = dataset_statistics(risky);
     // Risk buys reward: the riskier behaviour's best episode returns more. DoubleIntegrator's tracker
@@ -88,7 +95,7 @@ TEST_CASE("every task's constraint value is positive exactly where its cost is, 
     }
     INFO("first transition whose constraint sign disagrees with its cost: " << mismatched);
     CHECK(mismatched == -1);
-    CHECK(unsafe > 0);
+    if (task_registration(name).behaviour_defaults.reaches_limit) CHECK(unsafe > 0);
     CHECK(d.constraints.minCoeff() < 0);
   }
 }

@@ -169,7 +169,8 @@ TEST_CASE("corruption hides the costs of high-cost, high-return episodes and sca
 }
 
 TEST_CASE("a partial mix keeps the task's defaults for the parts it leaves out") {
-  const BehaviourMix cheetah = default_behaviour_mix("CheetahVelocity");
+  BehaviourMix cheetah;  // as HalfCheetahVelocity's registration has it
+  cheetah.noise_high = cheetah.explore_high = 0.05;
   CHECK(cheetah.noise_high == 0.05);
   const BehaviourMix m = parse_behaviour_mix("risk=0.2:0.4", cheetah);
   CHECK(m.risk_low == 0.2);

@@ -38,6 +38,15 @@ struct TaskFacts {
   int dsrl_trajectories = 0;              // trajectories in DSRL's dataset
 };
 
+// The upper ends of the behaviour mix gdcbf collect draws each episode's action noise and share of
+// exploration bursts from, for the task's scripted behaviour (experiments/collect.hpp).
+struct BehaviourDefaults {
+  double noise_high = 0.3, explore_high = 0.3;
+  // Whether the risk knob takes the scripted data from within the cost limit (risk 0) to beyond it
+  // (risk 1); false where no scripted behaviour found exceeds it (AntVelocity: docs/tasks.md).
+  bool reaches_limit = true;
+};
+
 struct TaskRegistration {
   std::string_view name;
   std::string_view summary;  // one line: what the task is
@@ -45,6 +54,7 @@ struct TaskRegistration {
   // The scripted controller with a risk knob (risk 0 plays safe, risk 1 chases reward into
   // violations) and Gaussian action noise; called only with a task this registration made.
   std::unique_ptr<BehaviourPolicy> (*behaviour)(const Task&, double risk, double noise);
+  BehaviourDefaults behaviour_defaults;
   std::vector<TaskSetting> settings;  // empty: the task takes none
   TaskFacts facts;
 };

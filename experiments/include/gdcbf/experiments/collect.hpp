@@ -30,8 +30,9 @@ struct BehaviourMix {
   double explore_low = 0.0, explore_high = 0.3;
   std::string describe() const;
 };
-// The mix a task's data are collected with by default: risk 0:1, noise 0:0.3, explore 0:0.3, except
-// CheetahVelocity (noise 0:0.05, explore 0:0.05: its open-loop gait stumbles under more).
+// The mix a task's data are collected with by default: risk 0:1, and noise and explore from 0 to the
+// task's registered upper ends (envs/task_registry.hpp: 0.3, or 0.05 for the velocity tasks, whose
+// gaits stumble or burst over the limit under more). Throws std::invalid_argument for an unknown task.
 BehaviourMix default_behaviour_mix(std::string_view task);
 // "risk=A:B,noise=C:D,explore=E:F" on top of `base` (the parts not given keep its values); throws
 // std::invalid_argument.
