@@ -84,10 +84,10 @@ Runner register_tasks(CLI::App& verb) {
   verb.footer("Example: gdcbf tasks\nA task spec may set parameters, recorded in the collected data and used by eval: "
               "DoubleIntegrator:dt=0.05:max_force=2" + settings);
   return [] {
-    fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
+    fmt::print("{:<20} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
     for (const envs::TaskRegistration& r : envs::task_registry()) {
       const auto t = r.make({});
-      fmt::print("{:<18} {:>4} {:>4} {:>8} {:>6}  [{}, {}]  {}\n", r.name, t->observation_size(), t->action_size(),
+      fmt::print("{:<20} {:>4} {:>4} {:>8} {:>6}  [{}, {}]  {}\n", r.name, t->observation_size(), t->action_size(),
                  t->episode_length(), t->cost_limit(), t->action_low(), t->action_high(), r.summary);
     }
     return 0;

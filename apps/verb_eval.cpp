@@ -1,11 +1,13 @@
 // gdcbf eval: a trained run on a built-in task with the evaluation protocol (neural/tasks/evaluate.hpp):
-// return, cost, normalised reward with the training data's episode-return range, normalised cost;
+// return, cost, normalised reward with the task's reference returns (else the training data's
+// episode-return range), normalised cost;
 // a one-line summary and optionally JSON.
 #include "number_checks.hpp"
 #include "verbs.hpp"
 #include "run_task.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/evaluation_json.hpp"
 #include "gdcbf/experiments/task_capabilities.hpp"
@@ -36,19 +38,26 @@ int run_eval(const EvalArgs& args) {
   envs::Task* task = run_task.task.get();
   const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
+  // The task's reference returns where it has them, so that normalisation never depends on the data
+  // at hand (a corrupted copy of a dataset has another return range); else the data's.
+  const envs::TaskFacts& facts = envs::task_registration(task->name()).facts;
+  const bool reference = std::isfinite(facts.reward_min) && std::isfinite(facts.reward_max);
+  const double return_low = reference ? facts.reward_min : stats.return_min;
+  const double return_high = reference ? facts.reward_max : stats.return_max;
   experiments::EvaluationReport r;
   try {
-    r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, stats.return_min, stats.return_max);
+    r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, return_low, return_high);
   } catch (const std::invalid_argument& e) {
     throw InputError(data_path, "", e.what());
   }
   double reward = 0, cost = 0;
   for (const auto& e : r.episodes) reward += e.reward_return, cost += e.cost_return;
-  fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f}, "
-             "normalised cost {:.3f} +- {:.3f}: {}\n",
+  fmt::print("{} on {} ({}, {} episodes x {} seeds): return {:.4g}, cost {:.4g}; normalised reward {:.3f} +- {:.3f} "
+             "({} returns {:.4g} .. {:.4g}), normalised cost {:.3f} +- {:.3f} (limit {:g}): {}\n",
              args.run_dir, task_spec, neural::to_string(rule), args.episodes, args.seeds.size(),
-             reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std, r.cost_mean,
-             r.cost_std, r.safe() ? "safe" : "UNSAFE");
+             reward / double(r.episodes.size()), cost / double(r.episodes.size()), r.reward_mean, r.reward_std,
+             reference ? "reference" : "the data's", return_low, return_high, r.cost_mean, r.cost_std, r.cost_limit,
+             r.safe() ? "safe" : "UNSAFE");
   double iou = NAN;
   if (const auto* exact = experiments::task_capabilities(task->name()).exact_safe_set) {
     const auto set = exact->compare(policy, *task);
@@ -66,7 +75,8 @@ int run_eval(const EvalArgs& args) {
     throw InputError(args.safe_set, "", fmt::format("--safe-set needs a task whose exact safe set is known; {} has none", task->name()));
   }
   if (!args.json.empty())
-    experiments::write_evaluation_json({args.run_dir, task_spec, data_path, std::string(neural::to_string(rule)), args.seeds, r, iou},
+    experiments::write_evaluation_json({args.run_dir, task_spec, data_path, std::string(neural::to_string(rule)),
+                                        reference ? "reference" : "data", args.seeds, r, iou},
                                        args.json);
   return 0;
 }
@@ -76,7 +86,8 @@ int run_eval(const EvalArgs& args) {
 Runner register_eval(CLI::App& verb) {
   auto args = std::make_shared<EvalArgs>();
   verb.footer("Example: gdcbf eval runs/di --episodes 20 --seeds 1,2,3 --json eval.json\n"
-              "Normalised reward uses the training data's episode-return range; safe = normalised cost <= 1.");
+              "Normalised reward uses the task's reference returns (DSRL's) where it has them, else the training\n"
+              "data's episode-return range; safe = normalised cost <= 1.");
   verb.add_option("run", args->run_dir, "Run directory of gdcbf train")->required()->check(CLI::ExistingDirectory);
   verb.add_option("--task", args->task, "Built-in task spec (default: the one the run's dataset came from, settings included)");
   verb.add_option("--episodes", args->episodes, "Episodes per seed")->check(positive_number())->capture_default_str();

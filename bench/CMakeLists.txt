@@ -10,6 +10,10 @@ add_executable(bench_neural neural_bench.cpp)
 target_link_libraries(bench_neural PRIVATE gdcbf::neural benchmark::benchmark OpenMP::OpenMP_CXX)
 add_executable(bench_tasks tasks_bench.cpp)
 target_link_libraries(bench_tasks PRIVATE gdcbf::experiments benchmark::benchmark OpenMP::OpenMP_CXX)
+if(GDCBF_WITH_MUJOCO)
+  find_package(mujoco REQUIRED)  # imported targets are the directory's own
+  target_link_libraries(bench_tasks PRIVATE mujoco::mujoco)  # MuJoCo's own step cost beside the tasks'
+endif()
 add_executable(bench_io io_bench.cpp)
 target_link_libraries(bench_io PRIVATE gdcbf::tabular benchmark::benchmark)
 if(GDCBF_HUGE_PAGE_NEW)

@@ -1,11 +1,20 @@
 // Environment steps per second of every built-in task on one core (a fixed sinusoidal action sequence,
-// resets at the episode ends), and the wall time of collecting 1e6 transitions with the behaviour mix
-// on all cores. Tables in docs/performance.md.
+// resets at the episode ends); for the MuJoCo tasks beside it MuJoCo's own cost of the same control step
+// (frame_skip mj_step calls on the same model, nothing else), so that the difference is what the task
+// adds; and the wall time of collecting 1e6 transitions with the behaviour mix on all cores. Tables in
+// docs/performance.md.
 #include "gdcbf/experiments/collect.hpp"
+#ifdef GDCBF_WITH_MUJOCO
+#include "gdcbf/envs/mujoco_velocity.hpp"
+
+#include <mujoco/mujoco.h>
+#endif
 
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
+#include <memory>
 
 using namespace gdcbf::neural;
 using namespace gdcbf::envs;
@@ -44,7 +53,42 @@ void collect_million(benchmark::State& state, const std::string& name) {
   }
 }
 
+#ifdef GDCBF_WITH_MUJOCO
+// The task's model compiled from its embedded MJCF, stepped bare: ctrl set, frame_skip mj_step calls.
+void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
+  const VelocitySpec& spec = velocity_spec(robot);
+  const std::string_view xml = MujocoVelocity::model_xml(robot);
+  const std::string file(spec.model_file);
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  mj_makeEmptyFileVFS(vfs.get(), file.c_str(), int(xml.size()));
+  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), file.c_str())]));
+  char error[1000] = "";
+  mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!m) {
+    state.SkipWithError(error);
+    return;
+  }
+  mjData* d = mj_makeData(m);
+  std::uint64_t t = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < m->nu; ++k) d->ctrl[k] = std::clamp(std::sin(0.1 * double(t) + double(k)), -1.0, 1.0);
+    for (int k = 0; k < spec.frame_skip; ++k) mj_step(m, d);
+    // The Ant falls over and the others drift: start again as often as the task's episodes do.
+    if (++t % std::uint64_t(spec.episode_length) == 0) mj_resetData(m, d);
+  }
+  state.counters["steps/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+#endif
+
 const bool registered = [] {
+#ifdef GDCBF_WITH_MUJOCO
+  for (const VelocityRobot robot : {VelocityRobot::ant, VelocityRobot::half_cheetah, VelocityRobot::swimmer})
+    benchmark::RegisterBenchmark(("mujoco_physics/" + std::string(velocity_spec(robot).name)).c_str(), mujoco_physics, robot);
+#endif
   for (const std::string& name : task_names()) {
     benchmark::RegisterBenchmark(("task_steps/" + name).c_str(), task_steps, name);
     benchmark::RegisterBenchmark(("collect_1e6/" + name).c_str(), collect_million, name)

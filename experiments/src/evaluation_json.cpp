@@ -15,6 +15,7 @@ void write_evaluation_json(const EvaluationRecord& e, const std::string& path) {
   const EvaluationReport& r = e.report;
   nlohmann::json j{{"format", "gdcbf-eval/1"}, {"run", e.run}, {"task", e.task}, {"data", e.data},
                    {"action_rule", e.action_rule}, {"return_range", {r.return_low, r.return_high}},
+                   {"return_range_source", e.return_range_source},
                    {"cost_limit", r.cost_limit}, {"normalized_reward", {{"mean", r.reward_mean}, {"std", r.reward_std}}},
                    {"normalized_cost", {{"mean", r.cost_mean}, {"std", r.cost_std}}}, {"safe", r.safe()},
                    {"seeds", e.seeds},

@@ -331,6 +331,19 @@ expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegra
 expect_stdout "normalised reward" "eval summary"
 expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"
 grep -q '"format": "gdcbf-eval/1"' "$work/eval.json" || { echo "FAIL: eval --json"; failures=$((failures + 1)); }
+grep -q '"return_range_source": "data"' "$work/eval.json" ||
+  { echo "FAIL: DoubleIntegrator has no reference returns: the data's range"; failures=$((failures + 1)); }
+# A task with reference returns normalises with them, whatever the data's range (DSRL's infos.py).
+if "$gdcbf" tasks | grep -q '^SwimmerVelocity'; then
+  expect 0 "collect a little swimmer data" -- "$gdcbf" collect SwimmerVelocity --episodes 2 --seed 3 -o "$work/swim.h5"
+  expect 0 "train on it briefly" -- "$gdcbf" train --data "$work/swim.h5" -o "$work/run-swim" --steps 20 "${train_small[@]}"
+  expect 0 "evaluate the swimmer" -- "$gdcbf" eval "$work/run-swim" --episodes 1 --json "$work/run-swim/eval.json"
+  expect_stdout "(reference returns 0.07114 .. 239)" "eval names the reference returns"
+  grep -q '"return_range_source": "reference"' "$work/run-swim/eval.json" &&
+    /usr/bin/python3 -c "import json, sys; r = json.load(open(sys.argv[1]))['return_range']; sys.exit(r != [0.07114458084106445, 238.95831298828125])" "$work/run-swim/eval.json" &&
+    echo "ok: SwimmerVelocity is normalised by DSRL's reference returns" ||
+    { echo "FAIL: SwimmerVelocity's return range"; failures=$((failures + 1)); }
+fi
 expect 1 "evaluate on a task of other dimensions" -- "$gdcbf" eval "$work/run" --task DoubleIntegrator
 [[ -s "$work/eval.safe-set.csv" ]] && echo "ok: eval writes the safe-set grid beside its JSON" ||
   { echo "FAIL: no eval.safe-set.csv"; failures=$((failures + 1)); }
