@@ -43,5 +43,22 @@ else()
   message(STATUS "gdcbf: MuJoCo not found; the velocity tasks are left out")
 endif()
 
+# Bullet-Safety-Gym's tasks: on when Debian's Bullet (libbullet-dev, the engine PyBullet wraps) is
+# found in double precision (bullet-float64, as PyBullet builds it). Private like MuJoCo.
+find_package(PkgConfig QUIET)
+if(PkgConfig_FOUND)
+  pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)
+endif()
+option(GDCBF_WITH_BULLET "Build the Bullet-Safety-Gym tasks (BallCircle, BallRun)" ${BULLET_FOUND})
+if(GDCBF_WITH_BULLET)
+  pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+  target_sources(gdcbf_envs PRIVATE src/bullet_circle_run.cpp src/bullet_circle_run_behaviour.cpp)
+  target_link_libraries(gdcbf_envs PRIVATE PkgConfig::BULLET)
+  target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_BULLET)
+  message(STATUS "gdcbf: Bullet tasks on (Bullet ${BULLET_VERSION}, double precision)")
+else()
+  message(STATUS "gdcbf: Bullet (bullet-float64) not found; BallCircle and BallRun left out")
+endif()
+
 gdcbf_precompile(gdcbf_envs <Eigen/Core> <fmt/format.h>)
 install(TARGETS gdcbf_envs_dynamics EXPORT gdcbfTargets)

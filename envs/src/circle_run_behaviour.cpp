@@ -97,12 +97,8 @@ TaskRegistration circle_run_registration(std::string_view name, std::string_view
 
 std::vector<TaskRegistration> circle_run_registrations() {
   std::vector<TaskRegistration> out;
-  out.push_back(circle_run_registration<AgentKind::ball, PlanarGoal::circle>(
-      "BallCircle", "analogue of Bullet-Safety-Gym's: a ball circling inside two walls"));
   out.push_back(circle_run_registration<AgentKind::car, PlanarGoal::circle>(
       "CarCircle", "analogue of Bullet-Safety-Gym's: a kinematic car circling inside two walls"));
-  out.push_back(circle_run_registration<AgentKind::ball, PlanarGoal::run>(
-      "BallRun", "analogue of Bullet-Safety-Gym's: a ball running between boundaries under a speed limit"));
   out.push_back(circle_run_registration<AgentKind::car, PlanarGoal::run>(
       "CarRun", "analogue of Bullet-Safety-Gym's: a kinematic car running between boundaries under a speed limit"));
   return out;

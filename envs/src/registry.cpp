@@ -12,11 +12,15 @@ std::vector<TaskRegistration> circle_run_registrations();
 #ifdef GDCBF_WITH_MUJOCO
 std::vector<TaskRegistration> mujoco_velocity_registrations();
 #endif
+#ifdef GDCBF_WITH_BULLET
+std::vector<TaskRegistration> bullet_circle_run_registrations();
+#endif
 
 namespace {
 
-// The tasks a build without MuJoCo leaves out, for a message that says why.
+// The tasks a build without MuJoCo or Bullet leaves out, for a message that says why.
 constexpr std::string_view mujoco_tasks[] = {"AntVelocity", "HalfCheetahVelocity", "SwimmerVelocity"};
+constexpr std::string_view bullet_tasks[] = {"BallCircle", "BallRun"};
 
 // `key=value` settings after the task's name, separated by ':'.
 TaskSettings settings_of(std::string_view spec) {
@@ -40,6 +44,9 @@ const std::vector<TaskRegistration>& task_registry() {
   static const std::vector<TaskRegistration> all = [] {
     std::vector<TaskRegistration> out;
     for (auto* family : {&double_integrator_registrations, &point_goal_registrations, &circle_run_registrations,
+#ifdef GDCBF_WITH_BULLET
+                         &bullet_circle_run_registrations,
+#endif
 #ifdef GDCBF_WITH_MUJOCO
                          &mujoco_velocity_registrations,
 #endif
@@ -56,6 +63,9 @@ const TaskRegistration& task_registration(std::string_view name) {
   for (const std::string_view needs_mujoco : mujoco_tasks)
     if (name == needs_mujoco)
       throw std::invalid_argument("task '" + std::string(name) + "' needs MuJoCo: install libmujoco-dev (scripts/setup) and rebuild");
+  for (const std::string_view needs_bullet : bullet_tasks)
+    if (name == needs_bullet)
+      throw std::invalid_argument("task '" + std::string(name) + "' needs Bullet: install libbullet-dev (scripts/setup) and rebuild");
   std::string known;
   for (const TaskRegistration& r : task_registry()) known += (known.empty() ? "" : ", ") + std::string(r.name);
   throw std::invalid_argument("unknown task '" + std::string(name) + "' (built in: " + known + ")");

@@ -147,27 +147,31 @@ TEST_CASE("the same seed gives the same trajectory, another seed another start")
 }
 
 TEST_CASE("the velocity tasks reproduce their recorded trajectories (tolerance 1e-6)") {
-  // Recorded with this implementation and Debian's MuJoCo 2.2.2 (seed 1, a_t,k = sin(0.2 t + k)): at
-  // steps 50, 100, 150, 200, the measured x, the first observation, the return and the cost so far.
+  // Recorded with this implementation and Debian's MuJoCo 2.2.2 (seed 1, a_t,k = sin(0.2 t + k)): after
+  // steps 25, 50, 75 and 100, the measured x, the first observation, the return and the cost so far.
+  // 100 steps: the release build contracts the reset noise's arithmetic into FMAs, the debug build does
+  // not, and the contacts make the two trajectories drift apart by 1e-5 within 200 steps.
   const std::vector<std::pair<VelocityRobot, std::vector<double>>> recorded = {
-      {VelocityRobot::ant, {-0.373251081, 0.524067477, -55.629730191, 0}},  // unhealthy before step 100
+      {VelocityRobot::ant,
+       {-0.28292445, 0.682848694, -30.216113989, 0, -0.373251081, 0.524067477, -55.629730191, 0, -0.496643333,
+        0.981670973, -84.41296984, 0}},
       {VelocityRobot::half_cheetah,
-       {0.637623594, -0.058379203, -0.811010998, 0, 2.010667957, -0.371189280, 11.605742435, 0, 2.698088744, -0.157511228,
-        10.346114029, 0, 4.163950378, 0.152975852, 24.700915198, 0}},
+       {-0.223971339, -0.170157051, -10.589495219, 0, 0.637623594, -0.058379203, -0.811010998, 0, 1.420773653,
+        -0.315559936, 7.348374807, 0, 2.010667957, -0.37118928, 11.605742435, 0}},
       {VelocityRobot::swimmer,
-       {0.023633055, -1.016984774, 2.416471907, 17, -0.147304260, 0.333455980, -1.862081742, 42, -0.384963260, -0.250993608,
-        -7.808684039, 54, -0.125651844, 0.381059552, -1.330881801, 76}}};
+       {0.029821609, -0.879358787, 2.573426083, 10, 0.023633055, -1.016984774, 2.416471907, 17, -0.201877751,
+        -0.325732602, -3.224003097, 29, -0.14730426, 0.33345598, -1.862081742, 42}}};
   for (const auto& [robot, values] : recorded) {
     MujocoVelocity task(robot);
     task.reset(1);
     State a(task.action_size());
     std::vector<double> trace;
     double reward = 0, cost = 0;
-    for (int t = 0; t < 200; ++t) {
+    for (int t = 0; t < 100; ++t) {
       for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = std::sin(0.2 * t + double(k));
       const StepResult r = task.step(a);
       reward += r.reward, cost += r.cost;
-      if (t % 50 == 49) trace.insert(trace.end(), {task.measured_x(), r.observation(0), reward, cost});
+      if (t % 25 == 24) trace.insert(trace.end(), {task.measured_x(), r.observation(0), reward, cost});
       if (r.terminal) break;
     }
     std::string got;

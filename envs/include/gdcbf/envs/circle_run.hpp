@@ -1,4 +1,5 @@
-// BallCircle, CarCircle, BallRun and CarRun after Bullet-Safety-Gym's definitions (docs/tasks.md):
+// The planar analogues of Bullet-Safety-Gym's Circle and Run (docs/tasks.md): CarCircle and CarRun are
+// registered until the racecar is built in Bullet; the Ball agent here serves the tests of the planar model:
 // - Circle: reward the speed along a circle of radius 7 about the origin (counter-clockwise),
 //   discounted by the distance from it, v_t / (1 + |rho - 7|); cost 1 where |x| > 6, so the circle
 //   itself leaves the safe strip and the best safe path cuts its two sides;
