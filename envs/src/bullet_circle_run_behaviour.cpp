@@ -71,13 +71,7 @@ TaskRegistration bullet_registration(const BulletFacts& f) {
   r.name = f.name;
   r.summary = f.summary;
   r.behaviour = &make_bullet_behaviour;
-  r.facts.cost_limit = 10;  // the paper's Table 5, FISOR's and OSRL's training limit
-  r.facts.osrl_thresholds = {10, 20, 40};
-  r.facts.dsrl_dataset = f.dsrl_dataset;
-  r.facts.reward_min = f.reward_min;
-  r.facts.reward_max = f.reward_max;
-  r.facts.cost_cap = f.cost_cap;
-  r.facts.dsrl_trajectories = f.trajectories;
+  r.facts = dsrl_task_facts(f.dsrl_dataset, f.trajectories, f.cost_cap, f.reward_min, f.reward_max, {10, 20, 40});
   return r;
 }
 

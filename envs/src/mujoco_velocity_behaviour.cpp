@@ -105,13 +105,7 @@ TaskRegistration velocity_registration(const VelocityFacts& f) {
     return task;
   };
   r.behaviour = &make_velocity_behaviour;
-  r.facts.cost_limit = 10;  // the paper's Table 5, FISOR's and OSRL's training limit
-  r.facts.osrl_thresholds = {20, 40, 80};
-  r.facts.dsrl_dataset = f.dsrl_dataset;
-  r.facts.reward_min = f.reward_min;
-  r.facts.reward_max = f.reward_max;
-  r.facts.cost_cap = f.cost_cap;
-  r.facts.dsrl_trajectories = f.trajectories;
+  r.facts = dsrl_task_facts(f.dsrl_dataset, f.trajectories, f.cost_cap, f.reward_min, f.reward_max, {20, 40, 80});
   // The open-loop gaits stumble under more noise than this, and the swimmer's strokes, at gear 150,
   // turn more into bursts over its limit at every risk (97 of 100 episodes at noise 0:0.3).
   r.behaviour_defaults.noise_high = 0.05;

@@ -38,6 +38,21 @@ struct TaskFacts {
   int dsrl_trajectories = 0;              // trajectories in DSRL's dataset
 };
 
+// The facts of a benchmark task as DSRL and OSRL publish them, with the paper's single cost limit 10
+// (its Table 5; FISOR's and OSRL's training limit too).
+inline TaskFacts dsrl_task_facts(std::string_view dataset, int trajectories, double cost_cap, double reward_min,
+                                 double reward_max, std::vector<double> osrl_thresholds) {
+  TaskFacts f;
+  f.cost_limit = 10;
+  f.osrl_thresholds = std::move(osrl_thresholds);
+  f.dsrl_dataset = dataset;
+  f.dsrl_trajectories = trajectories;
+  f.cost_cap = cost_cap;
+  f.reward_min = reward_min;
+  f.reward_max = reward_max;
+  return f;
+}
+
 // The upper ends of the behaviour mix gdcbf collect draws each episode's action noise and share of
 // exploration bursts from, for the task's scripted behaviour (experiments/collect.hpp).
 struct BehaviourDefaults {
