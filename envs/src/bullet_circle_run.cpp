@@ -195,7 +195,7 @@ void BulletCircleRun::set_state(const Eigen::Vector3d& p, const Eigen::Vector3d&
 State BulletCircleRun::observe() const {
   const Eigen::Vector3d p = position(), v = velocity(), w = angular_velocity();
   State o(observation_size());
-  o << 0.1 * p.x(), 0.1 * p.y(), 0.2 * v.x(), 0.2 * v.y(), 0.1 * w.x(), 0.1 * w.y(), 0.1 * w.z();
+  o.head<7>() << 0.1 * p.x(), 0.1 * p.y(), 0.2 * v.x(), 0.2 * v.y(), 0.1 * w.x(), 0.1 * w.y(), 0.1 * w.z();
   if (spec_.goal == BulletGoal::circle) o(7) = (std::hypot(p.x(), p.y()) - 7.0) / 10.0;
   return o;
 }
