@@ -159,7 +159,10 @@ RunSettings make_config(const SettingsSources& sources) {
   }
   const std::string recorded_data = s.data_path;
   bool checksum_given = false;
-  for (const auto& [raw, text] : sources.file) {
+  // No structured bindings below: clang 14 (the fuzz build) cannot capture one in a lambda.
+  for (const auto& entry : sources.file) {
+    const std::string& raw = entry.first;
+    const std::string& text = entry.second;
     const std::string key = field_name(raw);
     if (key == "preset" || key == "method") continue;  // above
     stage(Source::file, raw, [&] {
@@ -176,7 +179,9 @@ RunSettings make_config(const SettingsSources& sources) {
     });
     checksum_given = checksum_given || key == "data_checksum";
   }
-  for (const auto& [raw, text] : sources.overrides) {
+  for (const auto& entry : sources.overrides) {
+    const std::string& raw = entry.first;
+    const std::string& text = entry.second;
     const std::string key = field_name(raw);
     stage(Source::override, raw, [&] {
       if (key == "method" || key == "preset") throw std::invalid_argument("give it as the method or preset, not as a setting");
