@@ -220,12 +220,12 @@ std::string data_checksum(const std::string& path) {
   return fmt::format("crc32:{:08x}", crc);
 }
 
-void check_data_checksum(const std::string& path, const std::string& expected) {
-  if (expected.empty()) return;
+std::string check_data_checksum(const std::string& path, const std::string& expected) {
   const std::string got = data_checksum(path);
-  if (got != expected)
+  if (!expected.empty() && got != expected)
     throw std::invalid_argument(fmt::format("{}: the data's checksum is {}, the run's record says {}: not the run's data",
                                             path, got, expected));
+  return got;
 }
 
 std::string_view trainer_version() { return GDCBF_TRAINER_VERSION; }

@@ -113,8 +113,9 @@ TrainResult train(const TrainOptions& o) {
     config = config_from_json(text_of(resumed, checkpoint_path, "config"));
     if (data_path.empty()) data_path = text_of(resumed, checkpoint_path, "data");
   }
+  std::string checksum;
   try {
-    check_data_checksum(data_path, o.data_checksum);
+    checksum = check_data_checksum(data_path, o.data_checksum);
   } catch (const std::invalid_argument& e) {
     throw InputError(data_path, "", std::string(e.what()).substr(data_path.size() + 2));
   }
@@ -144,7 +145,7 @@ TrainResult train(const TrainOptions& o) {
 
   // The record says what reproduces the run (run_settings.hpp); a resume that extends it records the
   // new budget.
-  const RunSettings record{config, {o.steps, o.metrics_every, o.checkpoint_every}, data_path, neural::data_checksum(data_path)};
+  const RunSettings record{config, {o.steps, o.metrics_every, o.checkpoint_every}, data_path, checksum};
   const std::string record_text = run_record_json(record) + '\n';
   std::ostringstream written;
   if (std::ifstream before(run_config_path(o.run_dir)); o.resume && before) written << before.rdbuf();

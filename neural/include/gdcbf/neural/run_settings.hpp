@@ -77,8 +77,9 @@ AgentConfig agent_config_of_record(const std::string& record_text);
 
 // "crc32:XXXXXXXX" of the file's bytes; std::invalid_argument naming the file if it cannot be read.
 std::string data_checksum(const std::string& path);
-// Throws std::invalid_argument when `expected` is not empty and the file's checksum differs.
-void check_data_checksum(const std::string& path, const std::string& expected);
+// The file's checksum, after checking it against `expected` (empty: anything): throws
+// std::invalid_argument when they differ. One read of the file serves the check and the record.
+std::string check_data_checksum(const std::string& path, const std::string& expected);
 
 // The version of the trainer a run was made with (the project's version).
 std::string_view trainer_version();
