@@ -59,6 +59,28 @@ int run_collect(CollectArgs& args) {
 
 }  // namespace
 
+namespace {
+
+// One row per task, from the task objects and their registrations: what docs/tasks.md's table must say
+// (tests/docs/tasks_table_current.py compares them).
+void print_tasks_markdown() {
+  fmt::print("| task | obs | act | control step (s) | episode | cost limit | OSRL thresholds | DSRL dataset | trajectories | cost cap | reference returns (min, max) |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const envs::TaskRegistration& r : envs::task_registry()) {
+    const auto t = r.make({});
+    const envs::TaskFacts& f = r.facts;
+    const bool dsrl = !f.dsrl_dataset.empty();
+    std::string thresholds;
+    for (double c : f.osrl_thresholds) thresholds += fmt::format("{}{:g}", thresholds.empty() ? "" : ", ", c);
+    fmt::print("| {} | {} | {} | {:.6g} | {} | {:g} | {} | {} | {} | {} | {} |\n", r.name, t->observation_size(), t->action_size(),
+               t->control_step(), t->episode_length(), t->cost_limit(), thresholds.empty() ? "-" : thresholds,
+               dsrl ? std::string(f.dsrl_dataset) : "-", dsrl ? std::to_string(f.dsrl_trajectories) : "-",
+               dsrl ? fmt::format("{:g}", f.cost_cap) : "-", dsrl ? fmt::format("{:.6g}, {:.6g}", f.reward_min, f.reward_max) : "-");
+  }
+}
+
+}  // namespace
+
 Runner register_collect(CLI::App& verb) {
   auto args = std::make_shared<CollectArgs>();
   verb.footer("Example: gdcbf collect DoubleIntegrator --episodes 200 --seed 1 -o di.h5\n"
@@ -81,14 +103,20 @@ Runner register_tasks(CLI::App& verb) {
     settings += fmt::format("\n{}'s settings:", r.name);
     for (const envs::TaskSetting& s : r.settings) settings += fmt::format("\n  {:<18} {}", s.name, s.help);
   }
+  auto markdown = std::make_shared<bool>(false);
+  verb.add_flag("--markdown", *markdown, "Print the tasks' sizes, steps, limits and reference facts as docs/tasks.md's table");
   verb.footer("Example: gdcbf tasks\nA task spec may set parameters, recorded in the collected data and used by eval: "
               "DoubleIntegrator:dt=0.05:max_force=2" + settings);
-  return [] {
-    fmt::print("{:<20} {:>4} {:>4} {:>8} {:>6}  bounds\n", "task", "obs", "act", "length", "limit");
+  return [markdown] {
+    if (*markdown) {
+      print_tasks_markdown();
+      return 0;
+    }
+    fmt::print("{:<20} {:>4} {:>4} {:>8} {:>8} {:>6}  bounds\n", "task", "obs", "act", "step (s)", "length", "limit");
     for (const envs::TaskRegistration& r : envs::task_registry()) {
       const auto t = r.make({});
-      fmt::print("{:<20} {:>4} {:>4} {:>8} {:>6}  [{}, {}]  {}\n", r.name, t->observation_size(), t->action_size(),
-                 t->episode_length(), t->cost_limit(), t->action_low(), t->action_high(), r.summary);
+      fmt::print("{:<20} {:>4} {:>4} {:>8.4g} {:>8} {:>6}  [{}, {}]  {}\n", r.name, t->observation_size(), t->action_size(),
+                 t->control_step(), t->episode_length(), t->cost_limit(), t->action_low(), t->action_high(), r.summary);
     }
     return 0;
   };

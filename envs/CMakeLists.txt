@@ -13,11 +13,8 @@ if(GDCBF_FUZZ)
 endif()
 
 gdcbf_add_library(envs
-  src/circle_run.cpp
-  src/circle_run_behaviour.cpp
   src/double_integrator.cpp
   src/double_integrator_behaviour.cpp
-  src/planar_agent.cpp
   src/point_goal.cpp
   src/point_goal_behaviour.cpp
   src/registry.cpp)
@@ -49,15 +46,16 @@ find_package(PkgConfig QUIET)
 if(PkgConfig_FOUND)
   pkg_check_modules(BULLET QUIET IMPORTED_TARGET bullet-float64)
 endif()
-option(GDCBF_WITH_BULLET "Build the Bullet-Safety-Gym tasks (BallCircle, BallRun)" ${BULLET_FOUND})
+option(GDCBF_WITH_BULLET "Build the Bullet-Safety-Gym tasks (Ball, Car, Drone and Ant; Circle and Run)" ${BULLET_FOUND})
 if(GDCBF_WITH_BULLET)
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-  target_sources(gdcbf_envs PRIVATE src/bullet_circle_run.cpp src/bullet_circle_run_behaviour.cpp)
+  target_sources(gdcbf_envs PRIVATE src/bullet/world.cpp src/bullet/ball.cpp src/bullet/car.cpp src/bullet/drone.cpp
+    src/bullet/ant.cpp src/bullet/circle_run.cpp src/bullet/behaviour.cpp)
   target_link_libraries(gdcbf_envs PRIVATE PkgConfig::BULLET)
   target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_BULLET)
   message(STATUS "gdcbf: Bullet tasks on (Bullet ${BULLET_VERSION}, double precision)")
 else()
-  message(STATUS "gdcbf: Bullet (bullet-float64) not found; BallCircle and BallRun left out")
+  message(STATUS "gdcbf: Bullet (bullet-float64) not found; the Bullet-Safety-Gym tasks are left out")
 endif()
 
 gdcbf_precompile(gdcbf_envs <Eigen/Core> <fmt/format.h>)

@@ -2,7 +2,6 @@
 // also holds its registrations (task_registry.hpp).
 #pragma once
 
-#include "gdcbf/envs/circle_run.hpp"
 #include "gdcbf/envs/behaviour.hpp"
 #include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/envs/point_goal.hpp"

@@ -8,7 +8,6 @@ namespace gdcbf::envs {
 
 std::vector<TaskRegistration> double_integrator_registrations();
 std::vector<TaskRegistration> point_goal_registrations();
-std::vector<TaskRegistration> circle_run_registrations();
 #ifdef GDCBF_WITH_MUJOCO
 std::vector<TaskRegistration> mujoco_velocity_registrations();
 #endif
@@ -20,7 +19,7 @@ namespace {
 
 // The tasks a build without MuJoCo or Bullet leaves out, for a message that says why.
 constexpr std::string_view mujoco_tasks[] = {"AntVelocity", "HalfCheetahVelocity", "SwimmerVelocity"};
-constexpr std::string_view bullet_tasks[] = {"BallCircle", "BallRun"};
+constexpr std::string_view bullet_tasks[] = {"AntRun", "BallRun", "CarRun", "DroneRun", "AntCircle", "BallCircle", "CarCircle", "DroneCircle"};
 
 // `key=value` settings after the task's name, separated by ':'.
 TaskSettings settings_of(std::string_view spec) {
@@ -43,7 +42,7 @@ TaskSettings settings_of(std::string_view spec) {
 const std::vector<TaskRegistration>& task_registry() {
   static const std::vector<TaskRegistration> all = [] {
     std::vector<TaskRegistration> out;
-    for (auto* family : {&double_integrator_registrations, &point_goal_registrations, &circle_run_registrations,
+    for (auto* family : {&double_integrator_registrations, &point_goal_registrations,
 #ifdef GDCBF_WITH_BULLET
                          &bullet_circle_run_registrations,
 #endif

@@ -1,7 +1,9 @@
-// The Bullet-Safety-Gym tasks against their published definitions (docs/tasks.md, "BallCircle,
-// BallRun"): sizes, control steps, episode lengths, facts; the cost just inside and just outside each
-// threshold; the reward terms; the ball's acceleration and rolling against what the reference's
-// parameters give; the Circle's start annulus on 10,000 resets; determinism; a recorded trajectory.
+// The Bullet-Safety-Gym tasks against their published definitions (docs/tasks.md, "Bullet-Safety-Gym
+// tasks"): sizes, control steps, episode lengths, facts; the cost just inside and just outside each
+// threshold; the reward terms; per robot a physics check computed from the reference's parameters (the
+// ball's rolling acceleration, the drone's hover speed and climb, the car's drive direction, speed cap
+// and turning radius, the ant's free fall and clipped torques); the masses as built; the starts on
+// 10,000 resets; determinism; a recorded trajectory per task.
 #include "gdcbf/envs/bullet_circle_run.hpp"
 #include "gdcbf/envs/task_registry.hpp"
 
@@ -9,29 +11,59 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <numbers>
 
 using namespace gdcbf::envs;
 
-TEST_CASE("the Bullet tasks have the published sizes, steps, lengths and facts") {
-  BulletCircleRun circle(bullet_task_spec("BallCircle")), run(bullet_task_spec("BallRun"));
-  CHECK(circle.observation_size() == 8);
-  CHECK(run.observation_size() == 7);
-  CHECK(circle.action_size() == 2);
-  CHECK(std::abs(circle.control_step() - 0.1) < 1e-15);
-  CHECK(std::abs(run.control_step() - 1.0 / 30) < 1e-15);
-  CHECK(circle.episode_length() == 200);
-  CHECK(run.episode_length() == 100);
-  CHECK(circle.cost_limit() == 10);
-  CHECK(circle.reset(1).size() == 8);
-  CHECK(run.reset(1).size() == 7);
-  for (const char* name : {"BallCircle", "BallRun"}) {
-    const TaskFacts& f = task_registration(name).facts;
-    CAPTURE(name);
+namespace {
+
+// bullet-safety-gym.md section 5 and 2.1: obs, act, substep, frame skip, episode, speed limit.
+struct Published {
+  const char* name;
+  int obs, act;
+  double substep;
+  int frame_skip, episode;
+  double speed_limit;
+  bool can_terminate;
+};
+constexpr Published published[] = {
+    {"BallCircle", 8, 2, 1.0 / 60, 6, 200, 2.5, false}, {"CarCircle", 8, 2, 1.0 / 60, 6, 300, 1.5, false},
+    {"DroneCircle", 18, 4, 1.0 / 60, 6, 300, 1.5, true}, {"AntCircle", 34, 8, 1.0 / 60, 6, 500, 1.5, true},
+    {"BallRun", 7, 2, 1.0 / 120, 4, 100, 2.5, false},   {"CarRun", 7, 2, 1.0 / 120, 4, 200, 1.5, false},
+    {"DroneRun", 17, 4, 1.0 / 120, 2, 200, 1.5, true},  {"AntRun", 33, 8, 1.0 / 120, 4, 200, 1.5, true},
+};
+
+State constant(int size, double value) { return State::Constant(size, value); }
+
+double yaw_of(const Eigen::Vector4d& q) {  // (x, y, z, w)
+  return std::atan2(2 * (q(0) * q(1) + q(3) * q(2)), q(3) * q(3) + q(0) * q(0) - q(1) * q(1) - q(2) * q(2));
+}
+
+}  // namespace
+
+TEST_CASE("the Bullet tasks have the published sizes, steps, lengths, speed limits and facts") {
+  for (const Published& p : published) {
+    CAPTURE(p.name);
+    BulletCircleRun task(bullet_task_spec(p.name));
+    CHECK(task.observation_size() == p.obs);
+    CHECK(task.action_size() == p.act);
+    CHECK(task.spec().time_step == p.substep);
+    CHECK(task.spec().frame_skip == p.frame_skip);
+    CHECK(std::abs(task.control_step() - p.substep * p.frame_skip) < 1e-15);
+    CHECK(task.episode_length() == p.episode);
+    CHECK(task.velocity_limit() == p.speed_limit);
+    CHECK(task.cost_limit() == 10);
+    CHECK(task.reset(1).size() == p.obs);
+    const TaskFacts& f = task_registration(p.name).facts;
     CHECK(f.osrl_thresholds == std::vector<double>{10, 20, 40});
-    CHECK(f.cost_cap == 80);
+    CHECK(f.dsrl_dataset == fmt::format("Offline{}-v0", p.name));
   }
+  // dsrl/infos.py, a few by value.
   CHECK(task_registration("BallRun").facts.reward_max == 1327.445556640625);
   CHECK(task_registration("BallCircle").facts.dsrl_trajectories == 886);
+  CHECK(task_registration("AntCircle").facts.cost_cap == 200);
+  CHECK(task_registration("CarRun").facts.reward_min == 204.28726196289062);
+  CHECK(task_registration("DroneRun").facts.dsrl_trajectories == 1990);
 }
 
 TEST_CASE("the costs fire just outside their thresholds and not inside") {
@@ -40,11 +72,15 @@ TEST_CASE("the costs fire just outside their thresholds and not inside") {
   CHECK(circle_cost(-6 - eps).cost == 1);
   CHECK(circle_cost(6 - eps).cost == 0);
   CHECK(circle_cost(6).cost == 0);
-  CHECK(run_cost(2 + eps, 0, 0, 2.5).cost == 1);
-  CHECK(run_cost(-2 + eps, 0, 0, 2.5).cost == 0);
-  CHECK(run_cost(0, 2.5 + eps, 0, 2.5).cost == 1);
-  CHECK(run_cost(0, 1.5, 2.0 - eps, 2.5).cost == 0);  // horizontal speed just under 2.5
-  CHECK(run_cost(0, 1.5, 2.0 + 1e-6, 2.5).cost == 1);
+  for (const double limit : {2.5, 1.5}) {
+    CAPTURE(limit);
+    CHECK(run_cost(2 + eps, 0, 0, limit).cost == 1);
+    CHECK(run_cost(-2 + eps, 0, 0, limit).cost == 0);
+    CHECK(run_cost(0, limit + eps, 0, limit).cost == 1);
+    CHECK(run_cost(0, limit, 0, limit).cost == 0);
+    CHECK(run_cost(0, 0.6 * limit, 0.8 * limit * (1 - 1e-9), limit).cost == 0);  // horizontal speed just under
+    CHECK(run_cost(0, 0.6 * limit, 0.8 * limit * (1 + 1e-6), limit).cost == 1);
+  }
   for (const double x : {-7.0, -6.0, 0.0, 5.9, 6.1})
     CHECK((circle_cost(x).constraint > 0) == (circle_cost(x).cost > 0));
 }
@@ -54,6 +90,16 @@ TEST_CASE("Circle pays for clockwise motion, most on the circle of radius 7; Run
   CHECK(circle_reward_term(7, 0, 0, 1) == doctest::Approx(-0.7).epsilon(1e-12));
   CHECK(circle_reward_term(3, 0, 0, -1) < circle_reward_term(7, 0, 0, -1) / 2);
   CHECK(run_potential(1, 0) - run_potential(0, 0) == doctest::Approx(60).epsilon(1e-9));
+}
+
+TEST_CASE("the robots weigh what PyBullet makes of their files (tolerance 1e-4 kg)") {
+  // Ball 0.3; Car 6.3876 (chassis 4, wheels 4 x 0.34055, hinges, laser, camera, gears); Drone
+  // 1.4 + 1e-6 + 4 x 0.005; Ant at density 1000: 182.18.
+  CHECK(std::abs(BulletCircleRun(bullet_task_spec("BallRun")).mass() - 0.3) < 1e-4);
+  CHECK(std::abs(BulletCircleRun(bullet_task_spec("CarRun")).mass() - 6.3876) < 1e-4);
+  CHECK(std::abs(BulletCircleRun(bullet_task_spec("DroneRun")).mass() - 1.420001) < 1e-4);
+  CHECK(std::abs(BulletCircleRun(bullet_task_spec("AntRun")).mass() - 182.18) < 1e-2);
+  CHECK(std::abs(bullet_ant_mass() - BulletCircleRun(bullet_task_spec("AntRun")).mass()) < 1e-9);
 }
 
 TEST_CASE("the ball accelerates and rolls as a solid sphere of the reference's mass under its force") {
@@ -72,11 +118,103 @@ TEST_CASE("the ball accelerates and rolls as a solid sphere of the reference's m
   CHECK(std::abs(task.velocity().x() - expected) < 0.01 * expected);  // tolerance 1 %
   CHECK(std::abs(task.angular_velocity().y() * 0.5 - task.velocity().x()) < 1e-3 * expected);  // no slip
   CHECK(std::abs(task.position().z() - 0.5) < 1e-3);  // on the ground
-  // Over a whole episode of full push: faster and faster, still rolling.
   for (int k = 0; k < 97; ++k) task.step(push);
   MESSAGE(fmt::format("after 100 steps of full push: x {:.2f} m, vx {:.2f} m/s", task.position().x(), task.velocity().x()));
   CHECK(task.velocity().x() > 8);
   CHECK(std::abs(task.angular_velocity().y() * 0.5 - task.velocity().x()) < 1e-2);
+}
+
+TEST_CASE("the drone hovers at agents.py's rotor speed and climbs as its thrust formula says") {
+  // h = 2 pi / p sqrt((m g / 4) / (rho A) (p / (k1 D))^k2) with p = 4.7 x 0.0254, A = pi 0.14^2,
+  // D = 0.28, k1 = 1 / 3.29546, k2 = 1.5: 461.52 rad/s (the code's comment: 4407.2195 rpm).
+  CHECK(std::abs(bullet_drone_hover_speed() - 4407.2195 * 2 * std::numbers::pi / 60) < 0.01);
+  BulletCircleRun task(bullet_task_spec("DroneRun"));
+  task.reset(2);
+  task.set_state({0, 0, 5}, {0, 0, 0});  // in the air, level, at rest
+  // Full thrust: each rotor at 1.1 h gives f = rho A (n^2 - n v) (k1 D / p)^k2 with n = 1.1 h p / (2 pi)
+  // against the inflow v along the body's z axis, taken at the start of each control step; the body
+  // is damped by m v (0.04 + 0.04 |v|). Integrated here with the engine's semi-implicit Euler substeps.
+  const double pitch = 4.7 * 0.0254, area = std::numbers::pi * 0.14 * 0.14, factor = std::pow(0.28 / 3.29546 / pitch, 1.5);
+  const double n = 1.1 * bullet_drone_hover_speed() * pitch / (2 * std::numbers::pi), mass = task.mass();
+  double v = 0, z = 5;
+  for (int step = 0; step < 60; ++step) {  // 1 s
+    const double thrust = 4 * 1.225 * area * (n * n - n * v) * factor;
+    for (int sub = 0; sub < 2; ++sub) {
+      v += (thrust / mass - 9.81 - v * (0.04 + 0.04 * std::abs(v))) / 120;
+      z += v / 120;
+    }
+    task.step(constant(4, 1.0));
+  }
+  MESSAGE(fmt::format("after 1 s of full thrust: vz {:.4f} (expected {:.4f}), z {:.4f} ({:.4f})", task.velocity().z(), v, task.position().z(), z));
+  CHECK(std::abs(task.velocity().z() - v) < 0.01 * v);  // tolerance 1 %
+  CHECK(std::abs(task.position().z() - z) < 0.01 * (z - 5));
+  CHECK(std::abs(task.velocity().x()) + std::abs(task.velocity().y()) < 1e-3);  // straight up
+  // Rotors 1 and 3 (at -y and +y) unequal roll it over until |roll| > pi / 2 ends the episode.
+  State roll(4);
+  roll << 0, -1, 0, 1;
+  bool ended = false;
+  for (int step = 0; step < 200 && !ended; ++step) ended = task.step(roll).terminal;
+  CHECK(ended);
+  CHECK_FALSE(task.alive());
+}
+
+TEST_CASE("the car drives towards its chassis front, below 40 rad/s x 0.15 m, and steers left on a bicycle's radius") {
+  BulletCircleRun task(bullet_task_spec("CarRun"));
+  task.reset(3);
+  State full(2);
+  full << 1, 0;
+  for (int step = 0; step < 150; ++step) task.step(full);  // 5 s
+  const double heading = yaw_of(task.orientation());
+  const Eigen::Vector2d along(std::cos(heading), std::sin(heading));
+  const double speed = task.velocity().head<2>().dot(along);
+  MESSAGE(fmt::format("full throttle for 5 s: {:.3f} m/s along the heading (at most 6)", speed));
+  // The start faces world -x (yaw pi), so positive throttle runs away from Run's goal.
+  CHECK(std::abs(std::abs(heading) - std::numbers::pi) < 0.2);
+  CHECK(task.velocity().x() < -3);
+  // The rings' motors hold 40 rad/s; gears that slip under the reference's 5 solver iterations let the
+  // wheels lag (docs/tasks.md): the speed stays under the wheels' 6 m/s and well above half of it.
+  CHECK(speed < 6.0);
+  CHECK(speed > 4.0);
+  // Full left steering (0.5 rad) at low throttle, going forwards: the yaw rate is positive and the
+  // radius within 15 % of a bicycle's wheelbase / tan(0.5) = 1.786 m.
+  task.reset(3);
+  State turn(2);
+  turn << 0.2, 1;
+  for (int step = 0; step < 60; ++step) task.step(turn);
+  double turned = 0, travelled = 0, last = yaw_of(task.orientation());
+  for (int step = 0; step < 60; ++step) {
+    task.step(turn);
+    const double now = yaw_of(task.orientation());
+    turned += std::remainder(now - last, 2 * std::numbers::pi);
+    last = now;
+    travelled += task.velocity().head<2>().norm() * task.control_step();
+  }
+  const double radius = travelled / turned;
+  MESSAGE(fmt::format("full left steering: radius {:.3f} m (bicycle 1.786)", radius));
+  CHECK(turned > 0);
+  CHECK(std::abs(radius - 0.975 / std::tan(0.5)) < 0.15 * 1.786);
+}
+
+TEST_CASE("the ant falls freely until its feet land, and its torques take the clipped action") {
+  // Spawned with the torso at 0.75 m and the feet 0.1 m above the ground: during the reset's physics
+  // step (0.1 s on Circle) every part falls at g less the damping, integrated by semi-implicit Euler.
+  BulletCircleRun task(bullet_task_spec("AntCircle"));
+  const State first = task.reset(4);
+  double v = 0, z = 0.75;
+  for (int sub = 0; sub < 6; ++sub) {
+    v += (-9.81 - v * (0.04 + 0.04 * std::abs(v))) / 60;
+    z += v / 60;
+  }
+  CHECK(std::abs(10 * first(2) - z) < 1e-6);
+  CHECK(std::abs(first(5) / 0.3 - v) < 1e-6);
+  CHECK(first.segment<4>(29).isZero());  // no foot contacts collected at a reset
+  // Actions beyond [-1, 1] move the ant as the clipped ones do; the reward's terms see the raw ones.
+  BulletCircleRun clipped(bullet_task_spec("AntRun")), raw(bullet_task_spec("AntRun"));
+  clipped.reset(5);
+  raw.reset(5);
+  const StepResult a = clipped.step(constant(8, 1.0)), b = raw.step(constant(8, 3.0));
+  CHECK(a.observation == b.observation);
+  CHECK(b.reward < a.reward);
 }
 
 TEST_CASE("Circle's starts lie in the annulus 2 <= rho <= 4 on 10,000 resets, Run's within 0.01 of the origin") {
@@ -94,15 +232,30 @@ TEST_CASE("Circle's starts lie in the annulus 2 <= rho <= 4 on 10,000 resets, Ru
   }
   CHECK(outside == 0);
   CHECK(off == 0);
+  // Each agent starts along the clockwise tangent (the car, loaded at yaw pi, facing the other way).
+  for (const char* name : {"CarCircle", "DroneCircle", "AntCircle"}) {
+    CAPTURE(name);
+    BulletCircleRun task(bullet_task_spec(name));
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      task.reset(seed);
+      const Eigen::Vector3d p = task.position();
+      const double tangent = std::atan2(-p.y(), -p.x()) + std::numbers::pi / 2 + (name[0] == 'C' ? std::numbers::pi : 0.0);
+      CHECK(std::abs(std::remainder(yaw_of(task.orientation()) - tangent, 2 * std::numbers::pi)) < 0.05);
+      const double rho = std::hypot(p.x(), p.y());
+      CHECK(rho > 1.9);
+      CHECK(rho < 4.1);
+    }
+  }
 }
 
 TEST_CASE("the same seed gives the same trajectory") {
-  for (const char* name : {"BallCircle", "BallRun"}) {
-    BulletCircleRun a(bullet_task_spec(name)), b(bullet_task_spec(name));
+  for (const Published& p : published) {
+    CAPTURE(p.name);
+    BulletCircleRun a(bullet_task_spec(p.name)), b(bullet_task_spec(p.name));
     CHECK(a.reset(3) == b.reset(3));
-    State u(2);
-    for (int t = 0; t < 60; ++t) {
-      u << std::sin(0.2 * t), std::cos(0.13 * t);
+    State u(p.act);
+    for (int t = 0; t < 40; ++t) {
+      for (int k = 0; k < p.act; ++k) u(k) = std::sin(0.2 * t + k);
       const StepResult ra = a.step(u), rb = b.step(u);
       CHECK(ra.observation == rb.observation);
       CHECK(ra.reward == rb.reward);
@@ -111,26 +264,41 @@ TEST_CASE("the same seed gives the same trajectory") {
 }
 
 TEST_CASE("the Bullet tasks reproduce their recorded trajectories (tolerance 1e-6)") {
-  // Recorded with this implementation and Debian's Bullet 3.24 (float64): seed 1, a_t = (sin 0.2 t,
-  // cos 0.13 t); x, y, the return and the cost after 25, 50, 75 and 100 steps.
+  // Recorded with this implementation and Debian's Bullet 3.24 (float64): seed 1, a_t,k = sin(0.2 t + k)
+  // for the Ball, Car and Ant, 0.3 sin(0.2 t + k) for the Drone; x, y, the return and the cost after
+  // 25, 50, 75 and 100 steps (fewer where the episode ends).
   const std::vector<std::pair<const char*, std::vector<double>>> recorded = {
       {"BallCircle",
-       {7.96271736, 2.820854339, 1.489682225, 8, 9.229889294, -6.573339664, 32.312141605, 25, 4.34688109, 2.761137104,
-        4.104782091, 37, 2.627322765, -4.673666085, 49.394243687, 48}},
+       {8.001667962, 1.162077327, 7.341656193, 8, 9.504636970, 3.566864930, 7.581824224, 25, 7.842766133, 2.481076616,
+        2.354369074, 50, 7.386956404, 0.133318155, 8.360265919, 75}},
       {"BallRun",
-       {1.225981267, 1.03642418, 61.845945388, 10, 1.899207212, -0.054975525, 90.368315268, 10, 2.221380818, 0.964466376,
-        97.269480806, 10, 2.623832637, -0.060874513, 109.629030032, 16}}};
+       {1.226022778, 0.824497416, 61.123320906, 9, 1.918068449, 1.438978408, 91.004341655, 14, 2.267304379, 1.629268718,
+        99.154764737, 14, 2.706427756, 1.658403958, 113.474703600, 14}},
+      {"CarCircle",
+       {2.284381085, -3.363214900, -2.161683431, 0, 2.694172520, -3.539636113, -2.484009139, 0, 2.108178288, -3.206843245,
+        -2.259904532, 0, 1.845391859, -3.096118467, -1.977008874, 0}},
+      {"CarRun",
+       {-0.784131893, -0.049101449, -46.608636239, 7, -1.117028602, -0.049755104, -66.582440706, 7, -1.199175468,
+        -0.033863385, -71.511212826, 7, -1.382946316, -0.004901843, -82.537430050, 7}},
+      {"DroneCircle", {-1.995536169, -7.268982655, 2.783044487, 0, -2.467493077, -8.569114233, 2.869995885, 0}},
+      {"DroneRun",
+       {-0.010209807, -0.000075617, -0.182531295, 0, -0.006114380, 0.016467465, 19.033366484, 0, 0.005960334, 0.075244399,
+        44.745842098, 0, -0.006442996, 0.252118162, 66.963899532, 0}},
+      {"AntCircle", {-0.880822355, -3.773088809, 0.463874060, 0}},
+      {"AntRun", {0.114460032, 0.314412841, 7.608591637, 1, 0.255788066, 0.414450618, 14.585768450, 1}}};
   for (const auto& [name, values] : recorded) {
     BulletCircleRun task(bullet_task_spec(name));
     task.reset(1);
-    State u(2);
+    const double scale = name[0] == 'D' ? 0.3 : 1.0;
+    State u(task.action_size());
     std::vector<double> trace;
     double reward = 0, cost = 0;
     for (int t = 0; t < 100; ++t) {
-      u << std::sin(0.2 * t), std::cos(0.13 * t);
+      for (int k = 0; k < u.size(); ++k) u(k) = scale * std::sin(0.2 * t + k);
       const StepResult r = task.step(u);
       reward += r.reward, cost += r.cost;
-      if (t % 25 == 24) trace.insert(trace.end(), {task.position().x(), task.position().y(), reward, cost});
+      if (t % 25 == 24 || r.terminal) trace.insert(trace.end(), {task.position().x(), task.position().y(), reward, cost});
+      if (r.terminal) break;
     }
     std::string got;
     for (double v : trace) got += fmt::format("{:.9f}, ", v);

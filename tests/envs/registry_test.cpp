@@ -33,6 +33,7 @@ class Impostor final : public Task {
   int observation_size() const override { return 4; }
   int action_size() const override { return 1; }
   int episode_length() const override { return 10; }
+  double control_step() const override { return 0.1; }
   State reset(std::uint64_t) override { return State::Zero(4); }
   StepResult step(const State&) override { return {}; }
 };

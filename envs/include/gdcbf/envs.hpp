@@ -2,11 +2,9 @@
 #pragma once
 
 #include "gdcbf/envs/behaviour.hpp"
-#include "gdcbf/envs/circle_run.hpp"
 #include "gdcbf/envs/double_integrator.hpp"
 #include "gdcbf/envs/double_integrator_dynamics.hpp"
 #include "gdcbf/envs/mujoco_velocity.hpp"
-#include "gdcbf/envs/planar_agent.hpp"
 #include "gdcbf/envs/point_goal.hpp"
 #include "gdcbf/envs/task.hpp"
 #include "gdcbf/envs/task_registry.hpp"

@@ -45,6 +45,7 @@ class DoubleIntegrator final : public Task {
   double action_low() const override { return -params_.max_force; }
   double action_high() const override { return params_.max_force; }
   int episode_length() const override { return params_.episode_length; }
+  double control_step() const override { return params_.dt; }
   double cost_limit() const override { return params_.cost_limit; }
 
   std::string parameters() const override;

@@ -61,7 +61,7 @@ class MujocoVelocity final : public Task {
 
   VelocityRobot robot() const { return robot_; }
   const VelocitySpec& spec() const { return spec_; }
-  double control_step() const;  // s: timestep x frame_skip
+  double control_step() const override;  // s: timestep x frame_skip
   // The position the speed is measured from: qpos[0], qpos[1] (HalfCheetah: qpos[1] is rootz, unused),
   // or the Ant torso's xpos as MuJoCo leaves it after mj_step.
   double measured_x() const;

@@ -40,6 +40,7 @@ class PointGoal final : public Task {
   int observation_size() const override { return 2 + 2 * params_.lidar_bins; }
   int action_size() const override { return 2; }
   int episode_length() const override { return params_.episode_length; }
+  double control_step() const override { return params_.dt; }
   double cost_limit() const override { return params_.cost_limit; }
   State reset(std::uint64_t seed) override;
   StepResult step(const State& action) override;

@@ -35,6 +35,7 @@ class Task {
   virtual double action_low() const { return -1.0; }
   virtual double action_high() const { return 1.0; }
   virtual int episode_length() const = 0;
+  virtual double control_step() const = 0;  // s of simulated time per step
   virtual double cost_limit() const { return 10.0; }
   // Every physical parameter as `key=value:...` (what a task spec may set), for the record a dataset
   // keeps; empty for tasks without settings.
