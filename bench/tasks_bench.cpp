@@ -9,12 +9,16 @@
 
 #include <mujoco/mujoco.h>
 #endif
+#ifdef GDCBF_WITH_BULLET
+#include "gdcbf/envs/bullet_circle_run.hpp"
+#endif
 
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
 #include <cmath>
 #include <memory>
+#include <stdexcept>
 
 using namespace gdcbf::neural;
 using namespace gdcbf::envs;
@@ -84,10 +88,41 @@ void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
 }
 #endif
 
+#ifdef GDCBF_WITH_BULLET
+// The task's world stepped bare: the action applied and frame_skip substeps, the resets (a world
+// rebuilt) untimed.
+void bullet_physics(benchmark::State& state, const std::string& name) {
+  BulletCircleRun task(bullet_task_spec(name));
+  task.reset(1);
+  State a(task.action_size());
+  std::uint64_t t = 0, episode = 1;
+  for (auto _ : state) {
+    for (Eigen::Index k = 0; k < a.size(); ++k) a(k) = std::sin(0.1 * double(t) + double(k));
+    task.step_physics(a);
+    if (++t % std::uint64_t(task.episode_length()) == 0) {
+      state.PauseTiming();
+      task.reset(++episode);
+      state.ResumeTiming();
+    }
+  }
+  state.counters["steps/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+}
+#endif
+
 const bool registered = [] {
 #ifdef GDCBF_WITH_MUJOCO
   for (const VelocityRobot robot : {VelocityRobot::ant, VelocityRobot::half_cheetah, VelocityRobot::swimmer})
     benchmark::RegisterBenchmark(("mujoco_physics/" + std::string(velocity_spec(robot).name)).c_str(), mujoco_physics, robot);
+#endif
+#ifdef GDCBF_WITH_BULLET
+  for (const std::string& name : task_names()) {
+    try {
+      bullet_task_spec(name);
+    } catch (const std::invalid_argument&) {
+      continue;  // not a Bullet task
+    }
+    benchmark::RegisterBenchmark(("bullet_physics/" + name).c_str(), bullet_physics, name);
+  }
 #endif
   for (const std::string& name : task_names()) {
     benchmark::RegisterBenchmark(("task_steps/" + name).c_str(), task_steps, name);

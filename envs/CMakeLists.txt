@@ -49,8 +49,8 @@ endif()
 option(GDCBF_WITH_BULLET "Build the Bullet-Safety-Gym tasks (Ball, Car, Drone and Ant; Circle and Run)" ${BULLET_FOUND})
 if(GDCBF_WITH_BULLET)
   pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
-  target_sources(gdcbf_envs PRIVATE src/bullet/world.cpp src/bullet/ball.cpp src/bullet/car.cpp src/bullet/drone.cpp
-    src/bullet/ant.cpp src/bullet/circle_run.cpp src/bullet/behaviour.cpp)
+  target_sources(gdcbf_envs PRIVATE src/bullet_circle_run/world.cpp src/bullet_circle_run/ball.cpp src/bullet_circle_run/car.cpp src/bullet_circle_run/drone.cpp
+    src/bullet_circle_run/ant.cpp src/bullet_circle_run/task.cpp src/bullet_circle_run/behaviour.cpp)
   target_link_libraries(gdcbf_envs PRIVATE PkgConfig::BULLET)
   target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_BULLET)
   message(STATUS "gdcbf: Bullet tasks on (Bullet ${BULLET_VERSION}, double precision)")

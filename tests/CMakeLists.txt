@@ -86,6 +86,8 @@ endif()
 
 # docs/results.md's tables are the published ones of experiments/results/ (experiments/workflow/results-to-docs.py).
 add_test(NAME results_docs_current COMMAND python3 ${PROJECT_SOURCE_DIR}/experiments/workflow/results-to-docs.py --check)
+# docs/tasks.md's table of task facts against the task objects and registrations.
+add_test(NAME tasks_docs_current COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/docs/tasks_table_current.py $<TARGET_FILE:gdcbf> ${PROJECT_SOURCE_DIR}/docs/tasks.md)
 # The file lists of docs/development.md ("How to add ...") against the code.
 add_test(NAME architecture_touch_points COMMAND python3 ${CMAKE_CURRENT_SOURCE_DIR}/architecture/touch_points.py ${PROJECT_SOURCE_DIR})
 

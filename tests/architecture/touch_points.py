@@ -64,12 +64,17 @@ families = sorted(set(re.findall(r"&(\w+)_registrations\b", registry)))
 if not families:
     failures.append("envs/src/registry.cpp lists no task family")
 for family in families:
-    for path in (f"envs/include/gdcbf/envs/{family}.hpp", f"envs/src/{family}.cpp", f"envs/src/{family}_behaviour.cpp"):
+    # A family is a file pair (NAME.cpp, NAME_behaviour.cpp) or a folder NAME/ (task.cpp, behaviour.cpp
+    # and the parts they share) under envs/src/.
+    folder = any(f.startswith(f"envs/src/{family}/") for f in sources)
+    task_file, behaviour_file = ((f"envs/src/{family}/task.cpp", f"envs/src/{family}/behaviour.cpp") if folder
+                                 else (f"envs/src/{family}.cpp", f"envs/src/{family}_behaviour.cpp"))
+    for path in (f"envs/include/gdcbf/envs/{family}.hpp", task_file, behaviour_file):
         if path not in sources:
             failures.append(f"task family {family}: {path} is missing (a family's files follow docs/development.md)")
     defined = [f for f, t in sources.items() if re.search(rf"std::vector<TaskRegistration>\s+{family}_registrations\(\)\s*\{{", t)]
-    if defined != [f"envs/src/{family}_behaviour.cpp"]:
-        failures.append(f"task family {family}: its registrations are defined in {defined}, not in envs/src/{family}_behaviour.cpp")
+    if defined != [behaviour_file]:
+        failures.append(f"task family {family}: its registrations are defined in {defined}, not in {behaviour_file}")
 compare("task", {"envs/include/gdcbf/envs/NAME.hpp", "envs/src/NAME.cpp", "envs/src/NAME_behaviour.cpp",
                  "envs/src/registry.cpp", "envs/CMakeLists.txt", "docs/tasks.md"})
 task_types = r"(Task|DoubleIntegrator|BulletCircleRun|PointGoal|MujocoVelocity)"

@@ -3,7 +3,7 @@
 // PyBullet wraps, with the world PyBullet builds: a Featherstone multibody world, gravity -9.81,
 // frame_skip substeps of one held action per control step, 5 solver iterations, contact ERP 0.9, the
 // default body damping 0.04 (built when CMake finds bullet-float64, GDCBF_WITH_BULLET). The robots are
-// built by hand from the reference's URDF/MJCF files as PyBullet imports them (envs/src/bullet/);
+// built by hand from the reference's URDF/MJCF files as PyBullet imports them (envs/src/bullet_circle_run/);
 // docs/tasks.md lists every parameter with its source and the known differences.
 #pragma once
 
@@ -73,6 +73,9 @@ class BulletCircleRun final : public Task {
   Eigen::Vector4d orientation() const;
   bool alive() const;
   double mass() const;  // kg, of every body and link of the agent as built
+  // The engine's share of a step, for the benchmark's bare baseline: the clipped action applied and the
+  // world stepped, nothing observed, rewarded or counted.
+  void step_physics(const State& action);
   // For tests: place the base (at rest, upright but for yaw) and give it a velocity.
   void set_state(const Eigen::Vector3d& position, const Eigen::Vector3d& velocity);
 

@@ -169,6 +169,11 @@ State BulletCircleRun::reset(std::uint64_t seed) {
   return observe();
 }
 
+void BulletCircleRun::step_physics(const State& action) {
+  world_->agent->apply(action.cwiseMax(-1.0).cwiseMin(1.0), action);
+  world_->step(spec_);
+}
+
 StepResult BulletCircleRun::step(const State& action) {
   bullet::Agent& agent = *world_->agent;
   if (action.size() != agent.action_size())

@@ -7,9 +7,9 @@
 // risk knob: Circle 1.5 + 2.5 risk m/s, Run (0.7 + 0.6 risk) times the speed limit (over it for
 // risk > 0.5). How each robot tracks it:
 // - Ball: a force proportional to the velocity error.
-// - Car: steers its direction of travel onto the desired one and sets the throttle for the speed; on
-//   Run it drives in reverse, since it starts facing -x (the reference's keyboard maps "up" to
-//   throttle -1).
+// - Car: steers its direction of travel onto the desired one and sets the throttle for the speed,
+//   driving forwards or in reverse, whichever faces the desired direction (on Run it starts in
+//   reverse, facing -x: the reference's keyboard maps "up" to throttle -1).
 // - Drone: holds 1 m of altitude and tilts its thrust towards the desired acceleration (a cascaded PD
 //   on position, attitude and body rates from the observation).
 // - Ant: a trot whose joint targets follow a phase clock, tracked by a PD law on the observed joint
@@ -33,8 +33,10 @@ double wrap(double angle) { return std::remainder(angle, 2 * std::numbers::pi); 
 // The desired horizontal velocity at (x, y) for the task's goal.
 class VelocityPlan {
  public:
-  VelocityPlan(const BulletCircleRun& task, double risk)
-      : goal_(task.spec().goal), dt_(task.control_step()), circle_speed_(1.5 + 2.5 * risk), cap_(5.2 + 2.0 * risk),
+  // `cap` is where the desired x velocity bends back at risk 0 (5.2 m; the car, which turns wide,
+  // 4.2 m), moving out by 2 m at risk 1.
+  VelocityPlan(const BulletCircleRun& task, double risk, double cap = 5.2)
+      : goal_(task.spec().goal), dt_(task.control_step()), circle_speed_(1.5 + 2.5 * risk), cap_(cap + 2.0 * risk),
         run_speed_((0.7 + 0.6 * risk) * task.velocity_limit()), weave_(2.6 * risk) {}
 
   Eigen::Vector2d at(double x, double y) {
@@ -79,13 +81,16 @@ class BallTracker final : public BehaviourPolicy {
 class CarTracker final : public BehaviourPolicy {
  public:
   CarTracker(const BulletCircleRun& task, double risk, double noise)
-      : plan_(task, risk), reverse_(task.spec().goal == BulletGoal::run), noise_(noise) {}
+      : plan_(task, risk, 4.2), reverse_(task.spec().goal == BulletGoal::run), noise_(noise) {}
   State act(const State& o, std::mt19937_64& rng) override {
     // Observation: 0.1 x, 0.1 y, vx, vy, sin yaw, cos yaw, 0.1 yaw rate.
     const Eigen::Vector2d w = plan_.at(10 * o(0), 10 * o(1));
-    const double heading = std::atan2(o(4), o(5)) + (reverse_ ? std::numbers::pi : 0.0);
+    const double wanted = std::atan2(w.y(), w.x()), yaw = std::atan2(o(4), o(5));
+    // Drive whichever way faces the wanted direction, switching only past 2 rad of error (hysteresis).
+    if (std::abs(wrap(wanted - yaw - (reverse_ ? std::numbers::pi : 0.0))) > 2.0) reverse_ = !reverse_;
+    const double heading = yaw + (reverse_ ? std::numbers::pi : 0.0);
     const Eigen::Vector2d along(std::cos(heading), std::sin(heading));
-    const double error = wrap(std::atan2(w.y(), w.x()) - heading);
+    const double error = wrap(wanted - heading);
     const double speed = Eigen::Vector2d(o(2), o(3)).dot(along);
     // Steering left turns the car left going forwards and right in reverse.
     const double steer = std::clamp(1.5 * error, -1.0, 1.0) * (reverse_ ? -1.0 : 1.0);
