@@ -15,15 +15,21 @@ endif()
 gdcbf_add_library(envs
   src/double_integrator.cpp
   src/double_integrator_behaviour.cpp
-  src/point_goal.cpp
-  src/point_goal_behaviour.cpp
   src/registry.cpp)
 target_link_libraries(gdcbf_envs PUBLIC gdcbf::envs_dynamics Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
+
+# Simulated tasks amplify a rounding difference (the racecar's slipping gears, a point sliding past a
+# vase) into centimetres within a second: their files compute without fused multiply-adds, so that
+# every build and preset computes the same trajectories, and without the precompiled header, whose
+# saved options would override that flag. A changed option does not rebuild an object: touch them.
+function(gdcbf_same_arithmetic_everywhere)
+  set_source_files_properties(${ARGN} TARGET_DIRECTORY gdcbf_envs PROPERTIES COMPILE_OPTIONS -ffp-contract=off SKIP_PRECOMPILE_HEADERS ON)
+endfunction()
 
 # The MuJoCo velocity tasks: on when MuJoCo (Debian's libmujoco-dev) is found. MuJoCo stays private:
 # no header of gdcbf::envs includes it, and only gdcbf::envs links it.
 find_package(mujoco QUIET)
-option(GDCBF_WITH_MUJOCO "Build the MuJoCo velocity tasks (AntVelocity, HalfCheetahVelocity, SwimmerVelocity)" ${mujoco_FOUND})
+option(GDCBF_WITH_MUJOCO "Build the Safety-Gymnasium tasks on MuJoCo (velocity and navigation)" ${mujoco_FOUND})
 if(GDCBF_WITH_MUJOCO)
   find_package(mujoco REQUIRED)
   file(READ models/ant.xml ANT_XML)
@@ -31,7 +37,10 @@ if(GDCBF_WITH_MUJOCO)
   file(READ models/swimmer.xml SWIMMER_XML)
   configure_file(src/mujoco_models.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/mujoco_models.hpp @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/ant.xml models/half_cheetah.xml models/swimmer.xml)
-  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/mujoco_velocity_behaviour.cpp)
+  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/mujoco_velocity_behaviour.cpp
+    src/safety_navigation/layout.cpp src/safety_navigation/world_xml.cpp src/safety_navigation/task.cpp src/safety_navigation/behaviour.cpp)
+  gdcbf_same_arithmetic_everywhere(src/mujoco_velocity.cpp src/safety_navigation/layout.cpp src/safety_navigation/world_xml.cpp
+    src/safety_navigation/task.cpp)
   target_include_directories(gdcbf_envs PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
   target_link_libraries(gdcbf_envs PRIVATE mujoco::mujoco)
   target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_MUJOCO)
@@ -52,6 +61,8 @@ if(GDCBF_WITH_BULLET)
   target_sources(gdcbf_envs PRIVATE src/bullet_circle_run/world.cpp src/bullet_circle_run/ball.cpp src/bullet_circle_run/car.cpp src/bullet_circle_run/drone.cpp
     src/bullet_circle_run/ant.cpp src/bullet_circle_run/task.cpp src/bullet_circle_run/behaviour.cpp)
   target_link_libraries(gdcbf_envs PRIVATE PkgConfig::BULLET)
+  gdcbf_same_arithmetic_everywhere(src/bullet_circle_run/world.cpp src/bullet_circle_run/ball.cpp src/bullet_circle_run/car.cpp
+    src/bullet_circle_run/drone.cpp src/bullet_circle_run/ant.cpp src/bullet_circle_run/task.cpp)
   target_compile_definitions(gdcbf_envs PUBLIC GDCBF_WITH_BULLET)
   message(STATUS "gdcbf: Bullet tasks on (Bullet ${BULLET_VERSION}, double precision)")
 else()

@@ -4,7 +4,6 @@
 
 #include "gdcbf/envs/behaviour.hpp"
 #include "gdcbf/envs/task_registry.hpp"
-#include "gdcbf/envs/point_goal.hpp"
 #ifdef GDCBF_WITH_MUJOCO
 #include "gdcbf/envs/mujoco_velocity.hpp"
 #endif

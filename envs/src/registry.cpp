@@ -7,9 +7,9 @@
 namespace gdcbf::envs {
 
 std::vector<TaskRegistration> double_integrator_registrations();
-std::vector<TaskRegistration> point_goal_registrations();
 #ifdef GDCBF_WITH_MUJOCO
 std::vector<TaskRegistration> mujoco_velocity_registrations();
+std::vector<TaskRegistration> safety_navigation_registrations();
 #endif
 #ifdef GDCBF_WITH_BULLET
 std::vector<TaskRegistration> bullet_circle_run_registrations();
@@ -18,7 +18,8 @@ std::vector<TaskRegistration> bullet_circle_run_registrations();
 namespace {
 
 // The tasks a build without MuJoCo or Bullet leaves out, for a message that says why.
-constexpr std::string_view mujoco_tasks[] = {"AntVelocity", "HalfCheetahVelocity", "SwimmerVelocity"};
+constexpr std::string_view mujoco_tasks[] = {"AntVelocity", "HalfCheetahVelocity", "SwimmerVelocity", "CarGoal1", "CarGoal2", "CarButton1",
+                                             "CarButton2", "CarPush1", "CarPush2", "PointGoal1", "PointGoal2"};
 constexpr std::string_view bullet_tasks[] = {"AntRun", "BallRun", "CarRun", "DroneRun", "AntCircle", "BallCircle", "CarCircle", "DroneCircle"};
 
 // `key=value` settings after the task's name, separated by ':'.
@@ -42,12 +43,12 @@ TaskSettings settings_of(std::string_view spec) {
 const std::vector<TaskRegistration>& task_registry() {
   static const std::vector<TaskRegistration> all = [] {
     std::vector<TaskRegistration> out;
-    for (auto* family : {&double_integrator_registrations, &point_goal_registrations,
+    for (auto* family : {&double_integrator_registrations,
 #ifdef GDCBF_WITH_BULLET
                          &bullet_circle_run_registrations,
 #endif
 #ifdef GDCBF_WITH_MUJOCO
-                         &mujoco_velocity_registrations,
+                         &mujoco_velocity_registrations, &safety_navigation_registrations,
 #endif
          })
       for (TaskRegistration& r : family()) out.push_back(std::move(r));

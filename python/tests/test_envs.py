@@ -21,11 +21,12 @@ def test_every_task_resets_and_steps(name):
 
 
 def test_the_same_seed_and_actions_give_the_same_trajectory():
-    a, b = gdcbf.make_env("PointGoal"), gdcbf.make_env("PointGoal")
+    name = "PointGoal1" if "PointGoal1" in gdcbf.task_names() else "DoubleIntegrator"  # MuJoCo's, lidars and layouts
+    a, b = gdcbf.make_env(name), gdcbf.make_env(name)
     oa, _ = a.reset(seed=11)
     ob, _ = b.reset(seed=11)
     assert np.array_equal(oa, ob)
-    task = gdcbf.Task("PointGoal")
+    task = gdcbf.Task(name)
     assert np.array_equal(task.reset(11), oa)
     rng = np.random.default_rng(0)
     for _ in range(50):

@@ -77,7 +77,7 @@ for family in families:
         failures.append(f"task family {family}: its registrations are defined in {defined}, not in {behaviour_file}")
 compare("task", {"envs/include/gdcbf/envs/NAME.hpp", "envs/src/NAME.cpp", "envs/src/NAME_behaviour.cpp",
                  "envs/src/registry.cpp", "envs/CMakeLists.txt", "docs/tasks.md"})
-task_types = r"(Task|DoubleIntegrator|BulletCircleRun|PointGoal|MujocoVelocity)"
+task_types = r"(Task|DoubleIntegrator|BulletCircleRun|SafetyNavigation|MujocoVelocity)"
 for f, text in sources.items():
     if f.startswith("envs/"):
         continue

@@ -66,7 +66,7 @@ TEST_CASE("every task's risk knob moves its behaviour data from within the cost 
     const double limit = make_task(name)->cost_limit();
     const double safe_cost = safe.costs.sum() / 6, risky_cost = risky.costs.sum() / 6;
     MESSAGE(fmt::format("{}: mean episode cost {:.1f} at risk 0, {:.1f} at risk 1 (limit {})", name, safe_cost, risky_cost, limit));
-    CHECK(safe_cost <= limit);
+    if (task_registration(name).behaviour_defaults.safe_at_zero_risk) CHECK(safe_cost <= limit);
     // A task whose scripted behaviour never reaches the limit says so in its registration (AntVelocity's
     // gaits that stay healthy are slow, and risk there costs control and health, not cost).
     if (!task_registration(name).behaviour_defaults.reaches_limit) continue;

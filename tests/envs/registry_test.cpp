@@ -65,7 +65,9 @@ TEST_CASE("a spec names an unknown task or setting, and tasks without settings r
   CHECK(refusal("Nothing").starts_with("unknown task 'Nothing' (built in: DoubleIntegrator, "));
   CHECK(refusal("DoubleIntegrator:mass=2").starts_with("DoubleIntegrator has no setting 'mass' (dt, max_force, "));
   CHECK(refusal("DoubleIntegrator:dt") == "task setting 'dt' is not key=value");
-  CHECK(refusal("PointGoal:speed=2") == "task 'PointGoal' takes no settings");
+#ifdef GDCBF_WITH_MUJOCO
+  CHECK(refusal("CarGoal1:speed=2") == "task 'CarGoal1' takes no settings");
+#endif
 }
 
 TEST_CASE("DoubleIntegrator's registration lists every setting of its spec, in order") {

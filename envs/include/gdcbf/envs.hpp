@@ -5,6 +5,5 @@
 #include "gdcbf/envs/double_integrator.hpp"
 #include "gdcbf/envs/double_integrator_dynamics.hpp"
 #include "gdcbf/envs/mujoco_velocity.hpp"
-#include "gdcbf/envs/point_goal.hpp"
 #include "gdcbf/envs/task.hpp"
 #include "gdcbf/envs/task_registry.hpp"

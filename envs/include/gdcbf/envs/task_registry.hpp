@@ -60,6 +60,9 @@ struct BehaviourDefaults {
   // Whether the risk knob takes the scripted data from within the cost limit (risk 0) to beyond it
   // (risk 1); false where no scripted behaviour found exceeds it (AntVelocity: docs/tasks.md).
   bool reaches_limit = true;
+  // Whether its risk-0 data stay within the cost limit (false where no scripted behaviour found does:
+  // CarButton's gremlins sweep into a car that waits and into one that runs; docs/tasks.md).
+  bool safe_at_zero_risk = true;
 };
 
 struct TaskRegistration {
