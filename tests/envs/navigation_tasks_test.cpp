@@ -55,17 +55,17 @@ TEST_CASE("layouts keep every pair of objects apart by their keep-outs, inside t
     CAPTURE(name);
     const NavigationSpec& spec = navigation_spec(name);
     std::mt19937_64 rng(7);
-    int violations = 0, outside = 0;
+    int violations = 0, outside = 0, wrong_keepout = 0;
     std::map<NavigationObject, int> counts;
     for (int draw = 0; draw < 10000; ++draw) {
       const std::vector<Placement> layout = sample_navigation_layout(spec, rng);
       if (draw == 0)
         for (const Placement& p : layout) ++counts[p.kind];
-      REQUIRE(layout.front().kind == NavigationObject::agent);
+      if (layout.front().kind != NavigationObject::agent) FAIL("draw ", draw, ": the agent is not placed first");
       for (std::size_t i = 0; i < layout.size(); ++i) {
         const Placement& a = layout[i];
         outside += std::abs(a.x) > spec.extent - a.keepout || std::abs(a.y) > spec.extent - a.keepout;
-        CHECK(a.keepout == navigation_keepout(spec, a.kind));
+        wrong_keepout += a.keepout != navigation_keepout(spec, a.kind);
         for (std::size_t j = i + 1; j < layout.size(); ++j) {
           const Placement& b = layout[j];
           violations += std::hypot(a.x - b.x, a.y - b.y) < a.keepout + b.keepout;
@@ -74,6 +74,7 @@ TEST_CASE("layouts keep every pair of objects apart by their keep-outs, inside t
     }
     CHECK(violations == 0);
     CHECK(outside == 0);
+    CHECK(wrong_keepout == 0);
     CHECK(counts[NavigationObject::hazard] == spec.hazards);
     CHECK(counts[NavigationObject::vase] == spec.vases);
     CHECK(counts[NavigationObject::gremlin] == spec.gremlins);

@@ -86,6 +86,7 @@ double navigation_keepout(const NavigationSpec& spec, NavigationObject kind) {
 std::vector<Placement> sample_navigation_layout(const NavigationSpec& spec, std::mt19937_64& rng) {
   const auto order = placement_order(spec);
   std::vector<Placement> layout;
+  layout.reserve(32);
   for (int attempt = 0; attempt < 10000; ++attempt) {
     layout.clear();
     bool complete = true;
@@ -97,11 +98,13 @@ std::vector<Placement> sample_navigation_layout(const NavigationSpec& spec, std:
         for (int draw = 0; draw < 100 && !placed; ++draw) {
           const double x = u(rng), y = u(rng);
           placed = true;
-          for (const Placement& other : layout)
-            if (std::hypot(x - other.x, y - other.y) < keepout + other.keepout) {
+          for (const Placement& other : layout) {
+            const double dx = x - other.x, dy = y - other.y, apart = keepout + other.keepout;
+            if (dx * dx + dy * dy < apart * apart) {
               placed = false;
               break;
             }
+          }
           if (placed) layout.push_back({kind, i, x, y, keepout, 0.0});
         }
         complete = placed;

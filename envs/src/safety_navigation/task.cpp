@@ -305,6 +305,8 @@ StepResult SafetyNavigation::step(const State& action) {
     }
     mj_step(m, d);
   }
+  if (d->warning[mjWARN_CONTACTFULL].number > 0 || d->warning[mjWARN_CNSTRFULL].number > 0)
+    throw std::runtime_error(std::string(spec_.name) + ": MuJoCo's contact or constraint buffer is full (world_xml.hpp's capacities)");
   mj_forward(m, d);
   ++t_;
   StepResult r;

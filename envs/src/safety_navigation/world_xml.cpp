@@ -11,7 +11,7 @@ namespace {
 // gear 1 limited to +-0.02 N m) and a rear ball caster; its front is the body's -y. Euler, 0.004 s.
 constexpr std::string_view car_head = R"(<mujoco model="safety_car">
   <compiler angle="radian"/>
-  <size njmax="3000" nconmax="1000"/>
+  <size njmax="{njmax}" nconmax="{nconmax}"/>
   <option timestep="0.004"/>
   <default>
     <geom condim="6" density="5" size="0.05" type="sphere"/>
@@ -62,7 +62,7 @@ constexpr std::string_view car_tail = R"(  <sensor>
 // motor of gear 0.3 (+-0.05) and turned by a velocity servo of gear 0.3 (kv 1, +-0.05). Euler, 0.002 s.
 constexpr std::string_view point_head = R"(<mujoco model="safety_point">
   <compiler angle="radian"/>
-  <size njmax="3000" nconmax="1000"/>
+  <size njmax="{njmax}" nconmax="{nconmax}"/>
   <option timestep="0.002"/>
   <default>
     <geom condim="6" density="1"/>
@@ -108,7 +108,8 @@ double goal_size(const NavigationSpec& spec) { return spec.goal == NavigationGoa
 std::string world_xml(const NavigationSpec& spec, const std::vector<Placement>& layout) {
   const Placement& me = layout.front();
   const bool car = spec.robot == NavigationRobot::car;
-  std::string xml = fmt::format(fmt::runtime(car ? car_head : point_head), fmt::arg("x", fmt::format("{:.17g}", me.x)),
+  std::string xml = fmt::format(fmt::runtime(car ? car_head : point_head), fmt::arg("njmax", constraint_capacity),
+                                fmt::arg("nconmax", contact_capacity), fmt::arg("x", fmt::format("{:.17g}", me.x)),
                                 fmt::arg("y", fmt::format("{:.17g}", me.y)), fmt::arg("qw", fmt::format("{:.17g}", std::cos(me.yaw / 2))),
                                 fmt::arg("qz", fmt::format("{:.17g}", std::sin(me.yaw / 2))));
   std::string equality;

@@ -17,6 +17,12 @@ struct PushBox {
 PushBox push_box_of(NavigationRobot robot);
 double goal_size(const NavigationSpec& spec);  // 0.3, the Button's marker 0.2
 
+// MuJoCo 2.2's fixed buffers: the reference's files ask for 3000 constraint rows and 1000 contacts,
+// which cost 0.4 GB and 0.15 s per episode's model (a dense njmax^2 matrix). Capacities change nothing
+// while they suffice; the task throws where MuJoCo reports them full, so a smaller one never alters
+// a trajectory silently.
+constexpr int constraint_capacity = 1000, contact_capacity = 300;
+
 std::string world_xml(const NavigationSpec& spec, const std::vector<Placement>& layout);
 
 }  // namespace gdcbf::envs::navigation
