@@ -6,6 +6,7 @@
 #include "gdcbf/experiments/collect.hpp"
 #ifdef GDCBF_WITH_MUJOCO
 #include "gdcbf/envs/mujoco_velocity.hpp"
+#include "gdcbf/envs/safety_navigation.hpp"
 
 #include <mujoco/mujoco.h>
 #endif
@@ -86,6 +87,35 @@ void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
   mj_deleteData(d);
   mj_deleteModel(m);
 }
+
+// A navigation episode's model (the task's own, compiled from its MJCF) stepped bare: the controls
+// set, 10 mj_step calls; a new layout's model every 1000 steps is left out of the time.
+void navigation_physics(benchmark::State& state, const std::string& name) {
+  SafetyNavigation task(navigation_spec(name));
+  task.reset(1);
+  const std::string xml = task.model_xml();
+  auto vfs = std::make_unique<mjVFS>();
+  mj_defaultVFS(vfs.get());
+  mj_makeEmptyFileVFS(vfs.get(), "navigation.xml", int(xml.size()));
+  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), "navigation.xml")]));
+  char error[1000] = "";
+  mjModel* m = mj_loadXML("navigation.xml", vfs.get(), error, sizeof error);
+  mj_deleteVFS(vfs.get());
+  if (!m) {
+    state.SkipWithError(error);
+    return;
+  }
+  mjData* d = mj_makeData(m);
+  std::uint64_t t = 0;
+  for (auto _ : state) {
+    for (int k = 0; k < m->nu; ++k) d->ctrl[k] = std::clamp(std::sin(0.1 * double(t) + double(k)), -1.0, 1.0);
+    for (int k = 0; k < 10; ++k) mj_step(m, d);
+    if (++t % 1000 == 0) mj_resetData(m, d);
+  }
+  state.counters["steps/s"] = benchmark::Counter(double(state.iterations()), benchmark::Counter::kIsRate);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
 #endif
 
 #ifdef GDCBF_WITH_BULLET
@@ -113,6 +143,8 @@ const bool registered = [] {
 #ifdef GDCBF_WITH_MUJOCO
   for (const VelocityRobot robot : {VelocityRobot::ant, VelocityRobot::half_cheetah, VelocityRobot::swimmer})
     benchmark::RegisterBenchmark(("mujoco_physics/" + std::string(velocity_spec(robot).name)).c_str(), mujoco_physics, robot);
+  for (const char* name : {"CarGoal1", "CarGoal2", "CarButton1", "CarButton2", "CarPush1", "CarPush2", "PointGoal1", "PointGoal2"})
+    benchmark::RegisterBenchmark((std::string("navigation_physics/") + name).c_str(), navigation_physics, std::string(name));
 #endif
 #ifdef GDCBF_WITH_BULLET
   for (const std::string& name : task_names()) {
