@@ -61,10 +61,12 @@ Dataset collect_from(const std::string& task, std::size_t episodes, std::uint64_
 TEST_CASE("every task's risk knob moves its behaviour data from within the cost limit to beyond it") {
   for (const std::string& name : task_names()) {
     CAPTURE(name);
-    const Dataset safe = collect_from(name, 6, 2, "risk=0:0,noise=0:0.05,explore=0:0");
-    const Dataset risky = collect_from(name, 6, 2, "risk=1:1,noise=0:0.05,explore=0:0");
+    // Fewer of the long (1000-step) episodes: the navigation tasks take about a millisecond a step.
+    const std::size_t n = make_task(name)->episode_length() >= 1000 ? 4 : 6;
+    const Dataset safe = collect_from(name, n, 2, "risk=0:0,noise=0:0.05,explore=0:0");
+    const Dataset risky = collect_from(name, n, 2, "risk=1:1,noise=0:0.05,explore=0:0");
     const double limit = make_task(name)->cost_limit();
-    const double safe_cost = safe.costs.sum() / 6, risky_cost = risky.costs.sum() / 6;
+    const double safe_cost = safe.costs.sum() / double(n), risky_cost = risky.costs.sum() / double(n);
     MESSAGE(fmt::format("{}: mean episode cost {:.1f} at risk 0, {:.1f} at risk 1 (limit {})", name, safe_cost, risky_cost, limit));
     if (task_registration(name).behaviour_defaults.safe_at_zero_risk) CHECK(safe_cost <= limit);
     // A task whose scripted behaviour never reaches the limit says so in its registration (AntVelocity's
@@ -75,9 +77,9 @@ TEST_CASE("every task's risk knob moves its behaviour data from within the cost 
     // Risk buys reward: the riskier behaviour's best episode returns more. DoubleIntegrator's tracker
     // earns most at risk 4/7 (a scale of 1 on the target), so there the claim is for risk 0.57.
     if (name == "DoubleIntegrator") {
-      const Dataset best = collect_from(name, 6, 2, "risk=0.57:0.57,noise=0:0.05,explore=0:0");
+      const Dataset best = collect_from(name, n, 2, "risk=0.57:0.57,noise=0:0.05,explore=0:0");
       CHECK(dataset_statistics(best).return_max > safe_returns.return_max);
-    } else {
+    } else if (task_registration(name).behaviour_defaults.risk_buys_reward) {
       CHECK(risky_returns.return_max > safe_returns.return_max);
     }
   }
@@ -86,7 +88,9 @@ TEST_CASE("every task's risk knob moves its behaviour data from within the cost 
 TEST_CASE("every task's constraint value is positive exactly where its cost is, in the data collect writes") {
   for (const std::string& name : task_names()) {
     CAPTURE(name);
-    const Dataset d = collect_from(name, 8, 5, "risk=0:1,noise=0:0.3,explore=0:0.3");  // safe and unsafe steps alike
+    // Safe and unsafe steps alike; of the long episodes fewer, at the riskier half of the knob.
+    const bool long_episodes = make_task(name)->episode_length() >= 1000;
+    const Dataset d = collect_from(name, long_episodes ? 4 : 8, 5, long_episodes ? "risk=0.5:1,noise=0:0.3,explore=0:0.3" : "risk=0:1,noise=0:0.3,explore=0:0.3");
     REQUIRE(d.constraints.size() == d.costs.size());
     Eigen::Index unsafe = 0, mismatched = -1;
     for (Eigen::Index i = 0; i < d.costs.size(); ++i) {

@@ -2,8 +2,8 @@
 // observation alone (the lidars), and the tasks' registrations (task_registry.hpp). Each reads its
 // target's bearing and distance from a lidar (the strongest bin, refined by its aliased neighbours),
 // adds a push away from every hazard (and, where they cost, vase, gremlin, pillar and wrong button)
-// closer than 0.7 m, of strength 4 (1 - risk), slows down near them (the more so the lower the
-// risk), and steers its front onto the sum: the Car by the
+// closer than 0.7 m, of strength 4 (1 - risk), runs at 0.6 + 0.4 risk of its top speed, slower near
+// what it avoids (the more so the lower the risk), and steers its front onto the sum: the Car by the
 // difference of its wheel torques (its front is the body's -y), the Point by its turn servo. Goal and
 // Button head for the goal (the goal lidar marks the button to press); Push heads for a point 0.35 m
 // behind the box on the side away from the goal (round the box), then drives through it to the goal.
@@ -119,7 +119,7 @@ class NavigationSeeker final : public BehaviourPolicy {
       }
     // Slower near what it avoids, the more so the lower the risk.
     const double caution = std::clamp(closest / 0.7, 0.3, 1.0);
-    const double ahead = target ? std::max(0.0, std::cos(error)) * (risk_ + (1 - risk_) * caution) : 0.0;
+    const double ahead = target ? std::max(0.0, std::cos(error)) * (0.6 + 0.4 * risk_) * (risk_ + (1 - risk_) * caution) : 0.0;
     State a(2);
     if (spec_.robot == NavigationRobot::car) {
       // Both wheels forwards for speed; their difference turns (left minus right turns it left).
@@ -188,8 +188,11 @@ std::vector<TaskRegistration> safety_navigation_registrations() {
                                                      "OfflinePointGoal1Gymnasium-v0", 0.01196012764197707, 30.071114857340543, 100, 2022));
   out.push_back(navigation_registration<point_goal2>("Safety-Gymnasium's SafetyPointGoal2-v0 (MuJoCo): a point robot reaching goals among 10 hazards and 10 vases",
                                                      "OfflinePointGoal2Gymnasium-v0", 0.002616959830266108, 27.717709787852737, 200, 3442));
-  for (TaskRegistration& r : out)
+  for (TaskRegistration& r : out) {
     if (r.name.starts_with("CarButton")) r.behaviour_defaults.safe_at_zero_risk = false;  // the gremlins (docs/tasks.md)
+    if (r.name == "CarPush1") r.behaviour_defaults.reaches_limit = false;  // two hazards, rarely crossed (docs/tasks.md)
+    if (r.name == "CarPush2") r.behaviour_defaults.risk_buys_reward = false;  // stuck on the pillars (docs/tasks.md)
+  }
   return out;
 }
 

@@ -63,6 +63,9 @@ struct BehaviourDefaults {
   // Whether its risk-0 data stay within the cost limit (false where no scripted behaviour found does:
   // CarButton's gremlins sweep into a car that waits and into one that runs; docs/tasks.md).
   bool safe_at_zero_risk = true;
+  // Whether its riskier behaviour earns more (false where the risk only costs: CarPush2's pusher,
+  // no longer avoiding the pillars, gets stuck on them).
+  bool risk_buys_reward = true;
 };
 
 struct TaskRegistration {
