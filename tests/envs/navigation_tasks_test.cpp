@@ -91,6 +91,28 @@ TEST_CASE("layouts keep every pair of objects apart by their keep-outs, inside t
   CHECK(navigation_keepout(navigation_spec("CarButton1"), NavigationObject::gremlin) == 0.4);
 }
 
+TEST_CASE("a reset builds its model from its layout: every object where the layout put it") {
+  for (const char* name : names) {
+    CAPTURE(name);
+    SafetyNavigation task(navigation_spec(name));
+    for (std::uint64_t seed = 0; seed < 20; ++seed) {
+      task.reset(seed);
+      int misplaced = 0;
+      for (const Placement& p : task.layout()) {
+        if (p.kind == NavigationObject::goal || p.kind == NavigationObject::gremlin) continue;  // the goal is redrawn; gremlins move
+        const Eigen::Vector3d at = task.positions(p.kind)[std::size_t(p.kind == NavigationObject::agent ? 0 : p.index)];
+        misplaced += std::hypot(at.x() - p.x, at.y() - p.y) > 1e-9;
+      }
+      CHECK(misplaced == 0);
+      // The redrawn goal keeps its keep-out from everything else too.
+      const Eigen::Vector3d g = task.goal_position();
+      for (const Placement& p : task.layout())
+        if (p.kind != NavigationObject::goal && task.spec().goal != NavigationGoal::button)
+          CHECK(std::hypot(g.x() - p.x, g.y() - p.y) >= p.keepout + navigation_keepout(task.spec(), NavigationObject::goal) - 1e-12);
+    }
+  }
+}
+
 TEST_CASE("the pseudo-lidar reads max(0, 3 - d) / 3 in the bearing's bin and aliases it onto the neighbours") {
   Eigen::VectorXd bins(lidar_bins);
   const double width = 2 * std::numbers::pi / lidar_bins;
