@@ -24,7 +24,8 @@ gdcbf_add_library(experiments
   src/report_runs.cpp
   src/report_tables.cpp
   src/task_average.cpp
-  src/task_capabilities.cpp)
+  src/task_capabilities.cpp
+  src/trajectory_buffer.cpp)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)

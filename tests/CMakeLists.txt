@@ -118,6 +118,7 @@ set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED gdcbf_in
 gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_task_average experiments/task_average_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_plots experiments/plots_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(experiments_trajectory_buffer experiments/trajectory_buffer_test.cpp LIBS gdcbf::experiments)
 
 # Crash safety: gdcbf train killed with SIGKILL and resumed, against an uninterrupted run.
 gdcbf_add_suite(crash_resume crash/crash_resume_test.cpp LIBS gdcbf::neural)
