@@ -99,3 +99,34 @@ TEST_CASE("only DoubleIntegrator has an exact safe set and a certification domai
   const auto domain = gdcbf::experiments::task_capabilities("DoubleIntegrator").certification->domain(*task, {11, 9, 1, true});
   CHECK(domain->plane_cells() == 99);
 }
+
+TEST_CASE("every task with a DSRL dataset carries its expert's schedule, and the limit follows DSRL's linear ramp") {
+  for (const TaskRegistration& r : task_registry()) {
+    CAPTURE(std::string(r.name));
+    const ExpertSchedule& e = r.facts.expert;
+    CHECK(e.known() == !r.facts.dsrl_dataset.empty());
+    if (!e.known()) continue;
+    CHECK(e.ramp_start < e.ramp_end);
+    CHECK(e.ramp_end <= e.epochs);
+    CHECK(e.capacity > 0);
+    // The dataset's cost cap lies inside the buffer's window (DSRL caps after the buffer).
+    CHECK(r.facts.cost_cap <= e.cost_max);
+  }
+  // d(e) = c_start - (c_start - c_end) clip(e - e_start, 0, e_end - e_start) / (e_end - e_start).
+  ExpertSchedule s;
+  s.limit_start = 80, s.limit_end = 5, s.ramp_start = 200, s.ramp_end = 1000, s.epochs = 1200;
+  CHECK(s.limit_at(0) == 80);
+  CHECK(s.limit_at(200) == 80);
+  CHECK(s.limit_at(600) == doctest::Approx(42.5).epsilon(1e-12));
+  CHECK(s.limit_at(1000) == 5);
+  CHECK(s.limit_at(1199) == 5);
+#ifdef GDCBF_WITH_BULLET
+  CHECK(task_registration("DroneRun").facts.expert.limit_start == 100);  // the one Bullet task that ramps down
+  CHECK(task_registration("DroneRun").facts.expert.target_kl == 5e-4);
+#endif
+#ifdef GDCBF_WITH_MUJOCO
+  CHECK(task_registration("CarButton2").facts.expert.capacity == 3000);
+  CHECK(task_registration("AntVelocity").facts.expert.hidden == 256);
+  CHECK(task_registration("HalfCheetahVelocity").facts.expert.gamma == 0.995);
+#endif
+}

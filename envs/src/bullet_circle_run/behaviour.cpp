@@ -252,6 +252,20 @@ std::vector<TaskRegistration> bullet_circle_run_registrations() {
                                                 "OfflineCarCircle-v0", 3.484419822692871, 534.3060913085938, 100, 1450));
   out.push_back(bullet_registration<drone_circle>("Bullet-Safety-Gym's SafetyDroneCircle-v0: a quadrotor circling clockwise, unsafe where |x| > 6",
                                                   "OfflineDroneCircle-v0", 207.794189453125, 996.38916015625, 100, 1923));
+  // DSRL scripts/train_trpol_expert.py (dsrl-data.md section 1.5): each expert's limit schedule, buffer and window.
+  const std::vector<std::pair<std::string_view, ExpertSchedule>> experts = {
+      {"CarRun", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"CarCircle", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"BallRun", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"BallCircle", {.limit_start = 5, .limit_end = 200, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1000, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"DroneRun", {.limit_start = 100, .limit_end = 5, .ramp_start = 50, .ramp_end = 800, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.0005}},
+      {"DroneCircle", {.limit_start = 5, .limit_end = 150, .ramp_start = 500, .ramp_end = 2500, .epochs = 2600, .capacity = 2000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"AntRun", {.limit_start = 5, .limit_end = 200, .ramp_start = 400, .ramp_end = 2500, .epochs = 2600, .capacity = 2000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 4, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+      {"AntCircle", {.limit_start = 5, .limit_end = 200, .ramp_start = 2000, .ramp_end = 5000, .epochs = 5400, .capacity = 5000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
+  };
+  for (TaskRegistration& r : out)
+    for (const auto& [name, expert] : experts)
+      if (r.name == name) r.facts.expert = expert;
   for (TaskRegistration& r : out)
     if (r.name.starts_with("Ant")) r.behaviour_defaults.reaches_limit = false;  // see docs/tasks.md
   return out;

@@ -8,6 +8,7 @@
 #include "gdcbf/envs/behaviour.hpp"
 #include "gdcbf/envs/task.hpp"
 
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <stdexcept>
@@ -26,6 +27,32 @@ struct TaskSetting {
   std::string_view name, help;
 };
 
+// How DSRL's expert for the task was trained and its episodes kept (DSRL scripts/train_trpol_expert.py;
+// dsrl-data.md section 1.5): the cost limit held at `limit_start` until epoch `ramp_start`, moved
+// linearly to `limit_end` by `ramp_end`, then held until `epochs`; the trajectory buffer's capacity
+// and admission window (rewards from `reward_min`, costs up to `cost_max`); whether training episodes
+// are logged besides each epoch's `test_episodes`; the discount, hidden width (two layers) and the
+// trust region's target KL. `epochs == 0` where DSRL has no expert for the task.
+struct ExpertSchedule {
+  double limit_start = 0, limit_end = 0;
+  int ramp_start = 0, ramp_end = 0, epochs = 0;
+  int capacity = 0;
+  double reward_min = -9999, cost_max = 300;
+  bool collect_in_train = false;
+  int test_episodes = 0;
+  double gamma = 0.99;
+  int hidden = 128;
+  double target_kl = 1e-3;
+
+  bool known() const { return epochs > 0; }
+  // The limit during epoch `epoch` (0-based), after DSRL's linear schedule.
+  double limit_at(int epoch) const {
+    if (ramp_end <= ramp_start) return epoch < ramp_start ? limit_start : limit_end;
+    const int into = std::clamp(epoch - ramp_start, 0, ramp_end - ramp_start);
+    return limit_start - (limit_start - limit_end) * double(into) / double(ramp_end - ramp_start);
+  }
+};
+
 // What a benchmark publishes about a task (docs/tasks.md has the sources). NaN or empty where the task
 // is no benchmark's; normalisation then falls back to the dataset's return range.
 struct TaskFacts {
@@ -36,6 +63,7 @@ struct TaskFacts {
   double reward_min = none, reward_max = none;  // DSRL's fixed normalisation returns (dsrl/infos.py)
   double cost_cap = none;                 // DSRL's cap on an episode's cost in the dataset
   int dsrl_trajectories = 0;              // trajectories in DSRL's dataset
+  ExpertSchedule expert;                  // how DSRL's data were made
 };
 
 // The facts of a benchmark task as DSRL and OSRL publish them, with the paper's single cost limit 10
