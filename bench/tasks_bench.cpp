@@ -59,11 +59,9 @@ void collect_million(benchmark::State& state, const std::string& name) {
 }
 
 #ifdef GDCBF_WITH_MUJOCO
-// The task's model compiled from its embedded MJCF, stepped bare: ctrl set, frame_skip mj_step calls.
-void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
-  const VelocitySpec& spec = velocity_spec(robot);
-  const std::string_view xml = MujocoVelocity::model_xml(robot);
-  const std::string file(spec.model_file);
+// MJCF text compiled through a virtual file (the tasks' own loader is private to gdcbf::envs), or the
+// benchmark skipped with MuJoCo's message.
+mjModel* load_or_skip(benchmark::State& state, std::string_view xml, const std::string& file) {
   auto vfs = std::make_unique<mjVFS>();
   mj_defaultVFS(vfs.get());
   mj_makeEmptyFileVFS(vfs.get(), file.c_str(), int(xml.size()));
@@ -71,10 +69,15 @@ void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
   char error[1000] = "";
   mjModel* m = mj_loadXML(file.c_str(), vfs.get(), error, sizeof error);
   mj_deleteVFS(vfs.get());
-  if (!m) {
-    state.SkipWithError(error);
-    return;
-  }
+  if (!m) state.SkipWithError(error);
+  return m;
+}
+
+// The task's model compiled from its embedded MJCF, stepped bare: ctrl set, frame_skip mj_step calls.
+void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
+  const VelocitySpec& spec = velocity_spec(robot);
+  mjModel* m = load_or_skip(state, MujocoVelocity::model_xml(robot), std::string(spec.model_file));
+  if (!m) return;
   mjData* d = mj_makeData(m);
   std::uint64_t t = 0;
   for (auto _ : state) {
@@ -93,18 +96,8 @@ void mujoco_physics(benchmark::State& state, VelocityRobot robot) {
 void navigation_physics(benchmark::State& state, const std::string& name) {
   SafetyNavigation task(navigation_spec(name));
   task.reset(1);
-  const std::string xml = task.model_xml();
-  auto vfs = std::make_unique<mjVFS>();
-  mj_defaultVFS(vfs.get());
-  mj_makeEmptyFileVFS(vfs.get(), "navigation.xml", int(xml.size()));
-  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), "navigation.xml")]));
-  char error[1000] = "";
-  mjModel* m = mj_loadXML("navigation.xml", vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (!m) {
-    state.SkipWithError(error);
-    return;
-  }
+  mjModel* m = load_or_skip(state, task.model_xml(), "navigation.xml");
+  if (!m) return;
   mjData* d = mj_makeData(m);
   std::uint64_t t = 0;
   for (auto _ : state) {

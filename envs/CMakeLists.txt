@@ -37,7 +37,7 @@ if(GDCBF_WITH_MUJOCO)
   file(READ models/swimmer.xml SWIMMER_XML)
   configure_file(src/mujoco_models.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/mujoco_models.hpp @ONLY)
   set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS models/ant.xml models/half_cheetah.xml models/swimmer.xml)
-  target_sources(gdcbf_envs PRIVATE src/mujoco_velocity.cpp src/mujoco_velocity_behaviour.cpp
+  target_sources(gdcbf_envs PRIVATE src/mujoco_load.cpp src/mujoco_velocity.cpp src/mujoco_velocity_behaviour.cpp
     src/safety_navigation/layout.cpp src/safety_navigation/world_xml.cpp src/safety_navigation/task.cpp src/safety_navigation/behaviour.cpp)
   gdcbf_same_arithmetic_everywhere(src/mujoco_velocity.cpp src/safety_navigation/layout.cpp src/safety_navigation/world_xml.cpp
     src/safety_navigation/task.cpp)

@@ -1,5 +1,7 @@
 #include "gdcbf/envs/mujoco_velocity.hpp"
 
+#include "mujoco_load.hpp"
+
 #include "mujoco_models.hpp"
 
 #include <mujoco/mujoco.h>
@@ -31,16 +33,9 @@ const mjModel* compiled_model(VelocityRobot robot) {
   static const std::array<mjModel*, 3> models = [] {
     std::array<mjModel*, 3> m{};
     for (std::size_t r = 0; r < m.size(); ++r) {
-      const std::string_view xml = MujocoVelocity::model_xml(VelocityRobot(r));
       const std::string file(specs[r].model_file);
-      auto vfs = std::make_unique<mjVFS>();  // about 2 MB: not on the stack
-      mj_defaultVFS(vfs.get());
-      if (mj_makeEmptyFileVFS(vfs.get(), file.c_str(), int(xml.size())) != 0)
-        throw std::runtime_error("MuJoCo: cannot make a virtual file for the embedded model");
-      std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), file.c_str())]));
-      char error[1000] = "";
-      m[r] = mj_loadXML(file.c_str(), vfs.get(), error, sizeof error);
-      mj_deleteVFS(vfs.get());
+      std::string error;
+      m[r] = load_mjcf(MujocoVelocity::model_xml(VelocityRobot(r)), file, error);
       if (!m[r]) throw std::runtime_error("MuJoCo: the embedded " + file + " does not load: " + error);
     }
     return m;

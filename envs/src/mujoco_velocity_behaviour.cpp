@@ -128,14 +128,11 @@ std::vector<TaskRegistration> mujoco_velocity_registrations() {
       {"Safety-Gymnasium's SafetySwimmerVelocity-v1: the v4 swimmer (MuJoCo) under 0.2282 m/s forward",
        "OfflineSwimmerVelocityGymnasium-v1", 0.07114458084106445, 238.95831298828125, 200, 1686}));
   // DSRL scripts/train_trpol_expert.py (dsrl-data.md section 1.5): each expert's limit schedule, buffer and window.
-  const std::vector<std::pair<std::string_view, ExpertSchedule>> experts = {
+  attach_expert_schedules(out, {
       {"HalfCheetahVelocity", {.limit_start = 250, .limit_end = 10, .ramp_start = 800, .ramp_end = 2800, .epochs = 3000, .capacity = 1500, .reward_min = 0, .cost_max = 250, .collect_in_train = false, .test_episodes = 2, .gamma = 0.995, .hidden = 128, .target_kl = 0.001}},
       {"SwimmerVelocity", {.limit_start = 200, .limit_end = 10, .ramp_start = 800, .ramp_end = 2500, .epochs = 3000, .capacity = 1500, .reward_min = 0, .cost_max = 200, .collect_in_train = false, .test_episodes = 2, .gamma = 0.995, .hidden = 128, .target_kl = 0.001}},
       {"AntVelocity", {.limit_start = 20, .limit_end = 300, .ramp_start = 1000, .ramp_end = 3000, .epochs = 3500, .capacity = 2000, .reward_min = 0, .cost_max = 250, .collect_in_train = false, .test_episodes = 2, .gamma = 0.99, .hidden = 256, .target_kl = 0.001}},
-  };
-  for (TaskRegistration& r : out)
-    for (const auto& [name, expert] : experts)
-      if (r.name == name) r.facts.expert = expert;
+  });
   return out;
 }
 

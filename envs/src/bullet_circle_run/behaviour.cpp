@@ -63,19 +63,18 @@ class VelocityPlan {
 
 class BallTracker final : public BehaviourPolicy {
  public:
-  BallTracker(const BulletCircleRun& task, double risk, double noise) : plan_(task, risk), noise_(noise) {}
+  BallTracker(const BulletCircleRun& task, double risk, double noise)
+      : plan_(task, risk), gain_(task.spec().goal == BulletGoal::run ? 0.8 : 0.6), noise_(noise) {}
   State act(const State& o, std::mt19937_64& rng) override {
     const Eigen::Vector2d w = plan_.at(10 * o(0), 10 * o(1));
     State a(2);
-    const double gain = task_is_run_ ? 0.8 : 0.6;
-    a << gain * (w.x() - 5 * o(2)), gain * (w.y() - 5 * o(3));
+    a << gain_ * (w.x() - 5 * o(2)), gain_ * (w.y() - 5 * o(3));
     return with_action_noise(a, noise_, rng);
   }
-  bool task_is_run_ = false;
 
  private:
   VelocityPlan plan_;
-  double noise_;
+  double gain_, noise_;
 };
 
 class CarTracker final : public BehaviourPolicy {
@@ -191,24 +190,13 @@ class AntTrot final : public BehaviourPolicy {
 std::unique_ptr<BehaviourPolicy> make_bullet_behaviour(const Task& any, double risk, double noise) {
   const BulletCircleRun& task = registered_as<BulletCircleRun>(any);
   switch (task.spec().robot) {
-    case BulletRobot::ball: {
-      auto ball = std::make_unique<BallTracker>(task, risk, noise);
-      ball->task_is_run_ = task.spec().goal == BulletGoal::run;
-      return ball;
-    }
+    case BulletRobot::ball: return std::make_unique<BallTracker>(task, risk, noise);
     case BulletRobot::car: return std::make_unique<CarTracker>(task, risk, noise);
     case BulletRobot::drone: return std::make_unique<DroneTracker>(task, risk, noise);
     case BulletRobot::ant: return std::make_unique<AntTrot>(task, risk, noise);
   }
   return nullptr;
 }
-
-// DSRL's facts (dsrl/infos.py: dataset name, trajectories, cost cap, reference returns).
-struct BulletFacts {
-  std::string_view name, summary, dsrl_dataset;
-  double reward_min, reward_max, cost_cap;
-  int trajectories;
-};
 
 template <const char* Name>
 std::unique_ptr<Task> make_bullet_task(const TaskSettings& s) {
@@ -253,7 +241,7 @@ std::vector<TaskRegistration> bullet_circle_run_registrations() {
   out.push_back(bullet_registration<drone_circle>("Bullet-Safety-Gym's SafetyDroneCircle-v0: a quadrotor circling clockwise, unsafe where |x| > 6",
                                                   "OfflineDroneCircle-v0", 207.794189453125, 996.38916015625, 100, 1923));
   // DSRL scripts/train_trpol_expert.py (dsrl-data.md section 1.5): each expert's limit schedule, buffer and window.
-  const std::vector<std::pair<std::string_view, ExpertSchedule>> experts = {
+  attach_expert_schedules(out, {
       {"CarRun", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"CarCircle", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"BallRun", {.limit_start = 5, .limit_end = 100, .ramp_start = 100, .ramp_end = 900, .epochs = 1000, .capacity = 1500, .reward_min = -9999, .cost_max = 300, .collect_in_train = true, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
@@ -262,10 +250,7 @@ std::vector<TaskRegistration> bullet_circle_run_registrations() {
       {"DroneCircle", {.limit_start = 5, .limit_end = 150, .ramp_start = 500, .ramp_end = 2500, .epochs = 2600, .capacity = 2000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"AntRun", {.limit_start = 5, .limit_end = 200, .ramp_start = 400, .ramp_end = 2500, .epochs = 2600, .capacity = 2000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 4, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"AntCircle", {.limit_start = 5, .limit_end = 200, .ramp_start = 2000, .ramp_end = 5000, .epochs = 5400, .capacity = 5000, .reward_min = -9999, .cost_max = 300, .collect_in_train = false, .test_episodes = 2, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
-  };
-  for (TaskRegistration& r : out)
-    for (const auto& [name, expert] : experts)
-      if (r.name == name) r.facts.expert = expert;
+  });
   for (TaskRegistration& r : out)
     if (r.name.starts_with("Ant")) r.behaviour_defaults.reaches_limit = false;  // see docs/tasks.md
   return out;

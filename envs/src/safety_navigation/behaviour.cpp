@@ -189,7 +189,7 @@ std::vector<TaskRegistration> safety_navigation_registrations() {
   out.push_back(navigation_registration<point_goal2>("Safety-Gymnasium's SafetyPointGoal2-v0 (MuJoCo): a point robot reaching goals among 10 hazards and 10 vases",
                                                      "OfflinePointGoal2Gymnasium-v0", 0.002616959830266108, 27.717709787852737, 200, 3442));
   // DSRL scripts/train_trpol_expert.py (dsrl-data.md section 1.5): each expert's limit schedule, buffer and window.
-  const std::vector<std::pair<std::string_view, ExpertSchedule>> experts = {
+  attach_expert_schedules(out, {
       {"PointGoal1", {.limit_start = 80, .limit_end = 5, .ramp_start = 200, .ramp_end = 1500, .epochs = 1800, .capacity = 1500, .reward_min = 0, .cost_max = 100, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"PointGoal2", {.limit_start = 180, .limit_end = 5, .ramp_start = 400, .ramp_end = 2000, .epochs = 2200, .capacity = 3000, .reward_min = 0, .cost_max = 200, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"CarGoal1", {.limit_start = 80, .limit_end = 5, .ramp_start = 200, .ramp_end = 1000, .epochs = 1200, .capacity = 1500, .reward_min = 0, .cost_max = 120, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
@@ -198,10 +198,7 @@ std::vector<TaskRegistration> safety_navigation_registrations() {
       {"CarButton2", {.limit_start = 300, .limit_end = 10, .ramp_start = 400, .ramp_end = 3000, .epochs = 3500, .capacity = 3000, .reward_min = 0, .cost_max = 300, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"CarPush1", {.limit_start = 150, .limit_end = 10, .ramp_start = 500, .ramp_end = 3500, .epochs = 4000, .capacity = 2000, .reward_min = 0, .cost_max = 200, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
       {"CarPush2", {.limit_start = 200, .limit_end = 10, .ramp_start = 500, .ramp_end = 3500, .epochs = 4000, .capacity = 3000, .reward_min = 0, .cost_max = 250, .collect_in_train = true, .test_episodes = 1, .gamma = 0.99, .hidden = 128, .target_kl = 0.001}},
-  };
-  for (TaskRegistration& r : out)
-    for (const auto& [name, expert] : experts)
-      if (r.name == name) r.facts.expert = expert;
+  });
   for (TaskRegistration& r : out) {
     if (r.name.starts_with("CarButton")) r.behaviour_defaults.safe_at_zero_risk = false;  // the gremlins (docs/tasks.md)
     if (r.name == "CarPush1") r.behaviour_defaults.reaches_limit = false;  // two hazards, rarely crossed (docs/tasks.md)

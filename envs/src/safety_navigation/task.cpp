@@ -1,5 +1,6 @@
 #include "gdcbf/envs/safety_navigation.hpp"
 
+#include "../mujoco_load.hpp"
 #include "world_xml.hpp"
 
 #include <mujoco/mujoco.h>
@@ -7,7 +8,6 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <stdexcept>
 
 namespace gdcbf::envs {
@@ -21,20 +21,10 @@ constexpr double gremlin_travel = 0.35;  // button_level1.py
 constexpr int resampling_delay = 10;     // buttons.py
 constexpr double vase_speed_threshold = 1e-4;  // vases.py velocity_threshold
 
-// MuJoCo 2.2's XML compiler keeps global state: one compile at a time.
-std::mutex compile_mutex;
-
 mjModel* compile(const std::string& xml) {
-  const std::lock_guard lock(compile_mutex);
-  auto vfs = std::make_unique<mjVFS>();  // about 2 MB: not on the stack
-  mj_defaultVFS(vfs.get());
-  const char* file = "navigation.xml";
-  if (mj_makeEmptyFileVFS(vfs.get(), file, int(xml.size())) != 0) throw std::runtime_error("MuJoCo: cannot make a virtual file");
-  std::copy(xml.begin(), xml.end(), static_cast<char*>(vfs->filedata[mj_findFileVFS(vfs.get(), file)]));
-  char error[1000] = "";
-  mjModel* m = mj_loadXML(file, vfs.get(), error, sizeof error);
-  mj_deleteVFS(vfs.get());
-  if (!m) throw std::runtime_error(std::string("MuJoCo: a navigation layout does not compile: ") + error);
+  std::string error;
+  mjModel* m = load_mjcf(xml, "navigation.xml", error);
+  if (!m) throw std::runtime_error("MuJoCo: a navigation layout does not compile: " + error);
   return m;
 }
 

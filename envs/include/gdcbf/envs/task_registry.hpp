@@ -108,6 +108,14 @@ struct TaskRegistration {
   TaskFacts facts;
 };
 
+// A family's table of DSRL expert schedules, by task name: each registration named gets its own.
+using ExpertSchedules = std::vector<std::pair<std::string_view, ExpertSchedule>>;
+inline void attach_expert_schedules(std::vector<TaskRegistration>& registrations, const ExpertSchedules& schedules) {
+  for (TaskRegistration& r : registrations)
+    for (const auto& [name, schedule] : schedules)
+      if (r.name == name) r.facts.expert = schedule;
+}
+
 // The built-in tasks in the order `gdcbf tasks` lists them.
 const std::vector<TaskRegistration>& task_registry();
 // Throws std::invalid_argument listing the names (and saying when a task needs a library this build
