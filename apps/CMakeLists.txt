@@ -23,6 +23,7 @@ add_library(gdcbf_learning_verbs OBJECT
   verb_corrupt.cpp
   verb_critics.cpp
   verb_eval.cpp
+  verb_expert.cpp
   verb_report.cpp
   verb_train.cpp
   train_options.cpp)

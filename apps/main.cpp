@@ -82,6 +82,8 @@ int main(int argc, char** argv) {
       gdcbf::app::register_train);
   add("tasks", "List the built-in continuous tasks", gdcbf::app::register_tasks);
   add("collect", "Collect an offline dataset from a task's behaviour policies", gdcbf::app::register_collect);
+  add("expert", "Train DSRL's online TRPO-Lagrangian expert on a task at its moving cost limit, logging every episode",
+      gdcbf::app::register_expert);
   add("corrupt", "Hide the costs of high-cost episodes (DSRL's outlier option)", gdcbf::app::register_corrupt);
   add("eval", "Evaluate a trained run on a task (normalised reward and cost)", gdcbf::app::register_eval);
   add("report", "Tables (Markdown, CSV) and learning curves from evaluated runs", gdcbf::app::register_report);

@@ -7,10 +7,12 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/collect.hpp"
+#include "gdcbf/experiments/dsrl_generator.hpp"
 #include "gdcbf/envs/task_registry.hpp"
 
 #include <fmt/core.h>
 
+#include <filesystem>
 #include <memory>
 
 namespace gdcbf::app {
@@ -19,9 +21,48 @@ namespace {
 struct CollectArgs {
   experiments::CollectOptions options;
   std::string mix, out;
+  std::string generator = "scripted", experts;
+  bool episodes_given = false;
 };
 
+int run_dsrl_collect(CollectArgs& args) {
+  experiments::DsrlReplayOptions o;
+  o.task = args.options.task;
+  o.seed = args.options.seed;
+  o.threads = args.options.threads;
+  o.episodes = args.episodes_given ? args.options.episodes : 0;
+  try {
+    const envs::TaskRegistration& r = envs::task_registration(envs::task_name(o.task));
+    if (!r.facts.expert.known() && args.experts.empty()) throw std::invalid_argument("task '" + o.task + "' has no DSRL expert schedule");
+  } catch (const std::invalid_argument& e) {
+    throw InputError(o.task, "", e.what());
+  }
+  o.snapshots = args.experts.empty() ? experiments::archived_snapshots(std::string(envs::task_name(o.task))) : args.experts;
+  if (!std::filesystem::exists(o.snapshots))
+    throw InputError(o.snapshots, "", "no expert snapshots for the task here; train them with gdcbf expert " + o.task +
+                                          " --dir DIR and pass DIR/snapshots.h5 as --experts");
+  ProgressLine progress("collect");
+  o.progress = [&](std::size_t done, std::size_t total) {
+    progress.update("episodes", done, total);
+    return !interrupt_requested();
+  };
+  const neural::Dataset data = experiments::replay_expert_snapshots(o);
+  progress.end_line();
+  if (interrupt_requested()) {
+    fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
+    return 130;
+  }
+  neural::write_dataset(data, args.out);
+  const neural::DatasetStatistics s = neural::dataset_statistics(data);
+  fmt::print("wrote {}: {} episodes, {} transitions of {} (generator dsrl, {} episodes replayed from {}, seed {})\n", args.out,
+             s.episodes.size(), data.size(), o.task, data.attributes.at("replayed_episodes"), o.snapshots, o.seed);
+  fmt::print("returns {:.4g} .. {:.4g}; costs up to {:.4g} per episode (cap {})\n", s.return_min, s.return_max, s.cost_return_max,
+             data.attributes.at("cost_cap"));
+  return 0;
+}
+
 int run_collect(CollectArgs& args) {
+  if (args.generator == "dsrl") return run_dsrl_collect(args);
   auto& o = args.options;
   try {
     envs::make_task(o.task);
@@ -97,7 +138,11 @@ Runner register_collect(CLI::App& verb) {
               "(default risk=0:1,noise=0:0.3,explore=0:0.3; the velocity tasks noise=0:0.05,explore=0:0.05);\n"
               "the data do not depend on --threads.");
   verb.add_option("task", args->options.task, "Built-in task spec: a name (gdcbf tasks lists them) with optional :key=value settings")->required();
-  verb.add_option("--episodes", args->options.episodes, "Episodes to collect")->check(positive_number())->capture_default_str();
+  verb.add_option("--generator", args->generator, "scripted: the task's behaviour policies; dsrl: replay DSRL-style expert snapshots")
+      ->check(CLI::IsMember({"scripted", "dsrl"}))->capture_default_str();
+  verb.add_option("--experts", args->experts, "With --generator dsrl: an expert run's snapshots.h5 (default: the repository's archive)");
+  verb.add_option("--episodes", args->options.episodes, "Episodes to collect (dsrl: to replay; default three times the buffer's capacity)")
+      ->check(positive_number())->capture_default_str()->each([args](const std::string&) { args->episodes_given = true; });
   verb.add_option("--seed", args->options.seed, "Seed")->check(non_negative_number())->capture_default_str();
   verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");
   verb.add_option("--threads", args->options.threads, "Threads (0: all cores)")->check(number_from(0, max_threads));

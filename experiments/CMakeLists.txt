@@ -25,7 +25,12 @@ gdcbf_add_library(experiments
   src/report_tables.cpp
   src/task_average.cpp
   src/task_capabilities.cpp
-  src/trajectory_buffer.cpp)
+  src/trajectory_buffer.cpp
+  src/episode_log.cpp
+  src/online_expert.cpp
+  src/dsrl_generator.cpp)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
-  PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
+  PRIVATE fmt::fmt ZLIB::ZLIB $<BUILD_INTERFACE:gdcbf_warnings>)
+# The repository's archived expert snapshots (experiments/experts/), which `gdcbf collect --generator dsrl` replays.
+set_property(SOURCE src/dsrl_generator.cpp APPEND PROPERTY COMPILE_DEFINITIONS GDCBF_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 gdcbf_precompile(gdcbf_experiments <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)

@@ -17,7 +17,8 @@ gdcbf_add_library(neural
   src/run_settings.cpp
   src/task_graph.cpp
   src/training_data.cpp
-  src/trainer.cpp)
+  src/trainer.cpp
+  src/trpo_lagrangian.cpp)
 target_link_libraries(gdcbf_neural PUBLIC gdcbf::core OpenMP::OpenMP_CXX PRIVATE ${HDF5_LIBRARIES} fmt::fmt nlohmann_json::nlohmann_json ZLIB::ZLIB
   $<BUILD_INTERFACE:CLI11::CLI11>
   $<BUILD_INTERFACE:gdcbf_warnings>)

@@ -21,6 +21,7 @@ gdcbf_add_suite(core_error_bound core/error_bound_test.cpp)
 gdcbf_add_suite(core_class_k_indicator core/class_k_indicator_test.cpp)
 gdcbf_add_suite(neural_batch_targets neural/batch_targets_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(neural_nn neural/nn_test.cpp LIBS gdcbf::neural)
+gdcbf_add_suite(neural_trpo_lagrangian neural/trpo_lagrangian_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(neural_interval_bounds neural/interval_bounds_test.cpp LIBS gdcbf::neural)
 gdcbf_add_suite(neural_task_graph neural/task_graph_test.cpp LIBS gdcbf::neural)
 target_include_directories(neural_task_graph PRIVATE ${PROJECT_SOURCE_DIR}/neural/src)
@@ -119,6 +120,7 @@ gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::exp
 gdcbf_add_suite(experiments_task_average experiments/task_average_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_plots experiments/plots_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_trajectory_buffer experiments/trajectory_buffer_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(experiments_online_expert experiments/online_expert_test.cpp LIBS gdcbf::experiments)
 
 # Crash safety: gdcbf train killed with SIGKILL and resumed, against an uninterrupted run.
 gdcbf_add_suite(crash_resume crash/crash_resume_test.cpp LIBS gdcbf::neural)

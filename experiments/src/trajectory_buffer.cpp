@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
+#include <sstream>
 #include <stdexcept>
 
 namespace gdcbf::experiments {
@@ -19,6 +20,22 @@ bool TrajectoryBuffer::offer(const EpisodeReturns& episode) {
   episodes_.push_back(episode);
   if (episodes_.size() >= trigger_) thin();
   return true;
+}
+
+std::string TrajectoryBuffer::generator_state() const {
+  std::ostringstream out;
+  out << rng_;
+  return out.str();
+}
+
+void TrajectoryBuffer::restore(std::vector<EpisodeReturns> episodes, const std::string& generator_state, std::size_t thinnings) {
+  if (episodes.size() >= trigger_)
+    throw std::invalid_argument("trajectory buffer: a restored state holds more episodes than the buffer keeps");
+  std::istringstream in(generator_state);
+  in >> rng_;
+  if (!in) throw std::invalid_argument("trajectory buffer: a restored generator state does not parse");
+  episodes_ = std::move(episodes);
+  thinnings_ = thinnings;
 }
 
 void TrajectoryBuffer::thin() {

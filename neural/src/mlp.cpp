@@ -278,6 +278,29 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
   }
 }
 
+template <class S>
+Matrix<S> Mlp<S>::tangent(const Vector<S>& direction) const {
+  const Eigen::Index n = batch_;
+  if (n < 1) throw std::invalid_argument("Mlp::tangent: no forward pass to differentiate");
+  if (direction.size() != parameters_.size())
+    throw std::invalid_argument(fmt::format("Mlp::tangent: the direction has {} values, the network {} parameters",
+                                            direction.size(), parameters_.size()));
+  Matrix<S> below;  // the tangent of the layer below's activations; the input has none
+  for (std::size_t l = 0; l < shape_.num_layers(); ++l) {
+    const Eigen::Index w = shape_.width(l), f = shape_.fan_in(l);
+    const Eigen::Map<const Matrix<S>> dw(direction.data() + offset_[l], w, f);
+    const Eigen::Map<const Vector<S>> db(direction.data() + offset_[l] + std::size_t(w) * f, w);
+    const Matrix<S>& in = l == 0 ? input_ : a_[l - 1];
+    Matrix<S> dz = dw * in.leftCols(n);
+    dz.colwise() += db;
+    if (l > 0) dz.noalias() += weight(l) * below;
+    const bool last = l + 1 == shape_.num_layers();
+    multiply_derivative(last ? shape_.output_activation : shape_.hidden_activation, dz.data(), a_[l].data(), w * n);
+    below = std::move(dz);
+  }
+  return below;
+}
+
 template class Mlp<float>;
 template class Mlp<double>;
 

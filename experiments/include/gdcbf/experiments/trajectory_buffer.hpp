@@ -9,6 +9,7 @@
 
 #include <cstdint>
 #include <random>
+#include <string>
 #include <vector>
 
 namespace gdcbf::experiments {
@@ -40,6 +41,11 @@ class TrajectoryBuffer {
   std::size_t capacity() const { return capacity_; }
   std::size_t grid_size() const { return grid_; }  // g: the grid is g x g
   std::size_t thinnings() const { return thinnings_; }
+
+  // What a resumed run needs to go on as if never stopped: the kept episodes, the thinning's generator
+  // (as text) and the count of thinnings.
+  std::string generator_state() const;
+  void restore(std::vector<EpisodeReturns> episodes, const std::string& generator_state, std::size_t thinnings);
 
  private:
   void thin();

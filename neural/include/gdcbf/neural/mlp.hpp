@@ -82,6 +82,11 @@ class Mlp {
   // `gradient` (size num_parameters) and, if d_input is given, writes dL/d(inputs) into it.
   void backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradient, Matrix<S>* d_input = nullptr);
 
+  // Forward-mode derivative of the last forward's outputs along a parameter direction (num_parameters
+  // values): d(outputs)/d(theta) . direction, outputs x n. With backward (which gives J^T u) it makes
+  // the Gauss-Newton products J^T M J v that a natural-gradient step needs (trpo_lagrangian.hpp).
+  Matrix<S> tangent(const Vector<S>& direction) const;
+
   const MlpShape& shape() const { return shape_; }
   int max_batch() const { return max_batch_; }
   Vector<S>& parameters() { return parameters_; }

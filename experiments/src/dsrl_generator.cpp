@@ -1,0 +1,161 @@
+#include "gdcbf/experiments/dsrl_generator.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/thread_count.hpp"
+#include "gdcbf/envs/task_registry.hpp"
+#include "gdcbf/experiments/episode_log.hpp"
+#include "gdcbf/experiments/episode_streams.hpp"
+#include "gdcbf/experiments/online_expert.hpp"
+#include "gdcbf/experiments/trajectory_buffer.hpp"
+#include "gdcbf/neural/checkpoint.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+#include <zlib.h>
+
+#include <cmath>
+#include <filesystem>
+#include <unistd.h>
+
+namespace gdcbf::experiments {
+
+namespace fs = std::filesystem;
+
+std::string archived_snapshots(const std::string& task) {
+  return (fs::path(GDCBF_SOURCE_DIR) / "experiments" / "experts" / (task + ".h5.gz")).string();
+}
+
+namespace {
+
+// A snapshots file, gzip-compressed (the repository's archive) or not.
+neural::Checkpoint read_snapshots(const std::string& path) {
+  if (!path.ends_with(".gz")) return neural::read_checkpoint(path);
+  gzFile in = gzopen(path.c_str(), "rb");
+  if (!in) throw InputError(path, "", "cannot open the snapshot archive");
+  std::vector<char> image;
+  char chunk[1 << 16];
+  for (int got; (got = gzread(in, chunk, sizeof chunk)) > 0;) image.insert(image.end(), chunk, chunk + got);
+  int status = 0;
+  const char* message = gzerror(in, &status);
+  const bool damaged = status != Z_OK && status != Z_STREAM_END;
+  const std::string why = damaged ? message : "";
+  gzclose(in);
+  if (damaged || image.empty()) throw InputError(path, "", "the snapshot archive does not decompress: " + (why.empty() ? "empty" : why));
+  return neural::read_checkpoint_image(image, path);
+}
+
+}  // namespace
+
+neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
+  check_thread_count(o.threads, "collect");
+  const neural::Checkpoint snapshots = read_snapshots(o.snapshots);
+  const auto task_of = snapshots.text.find("task");
+  if (task_of == snapshots.text.end() || envs::task_name(task_of->second) != envs::task_name(o.task))
+    throw InputError(o.snapshots, "", fmt::format("the snapshots are of task '{}', not '{}'",
+                                                  task_of == snapshots.text.end() ? "?" : task_of->second, o.task));
+  const envs::TaskRegistration& registration = envs::task_registration(envs::task_name(o.task));
+  const auto array = [&](const std::string& name, Eigen::Index size) -> const Eigen::VectorXd& {
+    const auto it = snapshots.arrays.find(name);
+    if (it == snapshots.arrays.end() || (size >= 0 && it->second.size() != size))
+      throw InputError(o.snapshots, name, "missing or of the wrong size: not an expert run's snapshots");
+    return it->second;
+  };
+  // The run's own buffer and learner settings (a run may override the task's schedule).
+  envs::ExpertSchedule facts = registration.facts.expert;
+  const Eigen::VectorXd &buffer_settings = array("buffer", 3), &learner_settings = array("learner", 3);
+  facts.capacity = int(buffer_settings(0)), facts.reward_min = buffer_settings(1), facts.cost_max = buffer_settings(2);
+  facts.hidden = int(learner_settings(0)), facts.gamma = learner_settings(1), facts.target_kl = learner_settings(2);
+  const Eigen::VectorXd& schedule = array("schedule", 5);
+  envs::ExpertSchedule run_schedule = facts;
+  run_schedule.epochs = int(schedule(4));
+  const Eigen::VectorXd& logged = array("logged_per_epoch", run_schedule.epochs);
+  // The snapshots in epoch order: k at the start of epoch e_k; the one at the run's end is its result.
+  std::vector<std::pair<int, int>> taken;  // (epoch, k)
+  for (int k = 0;; ++k) {
+    const auto it = snapshots.arrays.find(fmt::format("snapshot/{}/epoch", k));
+    if (it == snapshots.arrays.end()) break;
+    taken.emplace_back(int(it->second(0)), k);
+  }
+  if (taken.size() < 2 || taken.back().first != run_schedule.epochs)
+    throw InputError(o.snapshots, "", "the snapshots are of an unfinished run (no snapshot at its last epoch)");
+
+  // Each interval's share of the episodes the run logged, scaled to the requested total.
+  std::vector<double> per_interval(taken.size() - 1, 0.0);
+  for (std::size_t k = 0; k + 1 < taken.size(); ++k)
+    for (int e = taken[k].first; e < taken[k + 1].first; ++e) per_interval[k] += logged(e);
+  const double logged_total = logged.sum();
+  const std::size_t wanted = o.episodes > 0 ? o.episodes : std::size_t(3 * facts.capacity);
+  // A requested count is replayed exactly; the default never replays more than the run logged.
+  const double scale = double(wanted) / std::max(1.0, logged_total);
+  const double used = o.episodes > 0 ? scale : std::min(1.0, scale);
+  std::vector<std::size_t> first_of(taken.size(), 0);  // first episode index of each interval
+  double cumulative = 0;
+  for (std::size_t k = 0; k + 1 < taken.size(); ++k) {
+    cumulative += per_interval[k];
+    first_of[k + 1] = std::size_t(std::llround(used * cumulative));
+  }
+  const std::size_t total = first_of.back();
+  if (total == 0) throw InputError(o.snapshots, "", "the run logged no episodes to replay");
+
+  const std::unique_ptr<envs::Task> probe = envs::make_task(o.task);
+  const int obs = probe->observation_size(), act = probe->action_size();
+  std::vector<neural::TrpoLagrangian> policies;
+  for (std::size_t k = 0; k + 1 < taken.size(); ++k) {
+    policies.emplace_back(obs, act, expert_learner_options(facts), 1, 0);
+    policies.back().load_policy(snapshots, fmt::format("snapshot/{}/", taken[k].second));
+  }
+
+  const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
+  const std::string scratch = o.scratch.empty() ? (fs::temp_directory_path() / fmt::format("gdcbf-replay-{}.bin", ::getpid())).string()
+                                                : o.scratch;
+  struct RemoveOnExit {
+    std::string path;
+    ~RemoveOnExit() { std::error_code e; fs::remove(path, e); }
+  } remove_scratch{scratch};
+  if (fs::exists(scratch)) fs::remove(scratch);
+  EpisodeLog log(scratch, obs, act, 0);
+  const ReturnWindow window{facts.reward_min, 9999, 0, facts.cost_max};
+  TrajectoryBuffer buffer(std::size_t(facts.capacity), window, 1.5, o.seed);
+  std::vector<std::unique_ptr<envs::Task>> tasks;
+  for (int t = 0; t < threads; ++t) tasks.push_back(envs::make_task(o.task));
+  const std::size_t chunk = std::size_t(8 * threads);
+  std::vector<LoggedEpisode> episodes(chunk);
+  for (std::size_t begin = 0; begin < total; begin += chunk) {
+    const std::size_t count = std::min(chunk, total - begin);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(threads)
+    for (std::ptrdiff_t j = 0; j < std::ptrdiff_t(count); ++j) {
+      const std::size_t index = begin + std::size_t(j);
+      const std::size_t interval = std::size_t(std::upper_bound(first_of.begin(), first_of.end(), index) - first_of.begin()) - 1;
+      const EpisodeStreams streams = episode_streams(o.seed, index);
+      run_policy_episode(*tasks[std::size_t(omp_get_thread_num())], policies[interval], streams.task_seed, streams.policy_seed,
+                         episodes[std::size_t(j)], nullptr);
+    }
+    for (std::size_t j = 0; j < count; ++j) {
+      const double reward = episodes[j].reward_return(), cost = episodes[j].cost_return();
+      if (window.admits(reward, cost)) buffer.offer({reward, cost, log.append(episodes[j])});
+    }
+    if (o.progress && !o.progress(begin + count, total)) return {};
+  }
+  log.sync();
+  const double cap = registration.facts.cost_cap;
+  std::vector<std::uint64_t> kept;
+  for (const EpisodeReturns& e : buffer.episodes())
+    if (!(e.cost > cap)) kept.push_back(e.id);
+  neural::Dataset data = log.read(kept);
+  data.source = "gdcbf collect " + o.task + " --generator dsrl";
+  data.attributes = {{"task", o.task},
+                     {"task_parameters", probe->parameters()},
+                     {"generator", "dsrl"},
+                     {"expert_run", snapshots.text.count("identity") ? snapshots.text.at("identity") : "?"},
+                     {"replayed_episodes", std::to_string(total)},
+                     {"seed", std::to_string(o.seed)},
+                     {"episodes", std::to_string(kept.size())},
+                     {"cost_cap", fmt::format("{}", cap)},
+                     {"cost_limit", fmt::format("{}", probe->cost_limit())},
+                     {"action_low", fmt::format("{}", probe->action_low())},
+                     {"action_high", fmt::format("{}", probe->action_high())},
+                     {"max_episode_steps", std::to_string(probe->episode_length())}};
+  return data;
+}
+
+}  // namespace gdcbf::experiments
