@@ -25,6 +25,7 @@ add_library(gdcbf_learning_verbs OBJECT
   verb_eval.cpp
   verb_expert.cpp
   verb_report.cpp
+  verb_summary.cpp
   verb_train.cpp
   train_options.cpp)
 target_link_libraries(gdcbf_exact_engine_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)

@@ -84,6 +84,7 @@ int main(int argc, char** argv) {
   add("collect", "Collect an offline dataset from a task's behaviour policies", gdcbf::app::register_collect);
   add("expert", "Train DSRL's online TRPO-Lagrangian expert on a task at its moving cost limit, logging every episode",
       gdcbf::app::register_expert);
+  add("summary", "A dataset's episodes on the reward-cost plane: counts, ranges, cost tenths, DSRL's scatter", gdcbf::app::register_summary);
   add("corrupt", "Hide the costs of high-cost episodes (DSRL's outlier option)", gdcbf::app::register_corrupt);
   add("eval", "Evaluate a trained run on a task (normalised reward and cost)", gdcbf::app::register_eval);
   add("report", "Tables (Markdown, CSV) and learning curves from evaluated runs", gdcbf::app::register_report);

@@ -20,6 +20,7 @@ Runner register_train(CLI::App& app);
 Runner register_critics(CLI::App& app);
 Runner register_collect(CLI::App& app);
 Runner register_expert(CLI::App& app);
+Runner register_summary(CLI::App& app);
 Runner register_tasks(CLI::App& app);
 Runner register_eval(CLI::App& app);
 Runner register_corrupt(CLI::App& app);

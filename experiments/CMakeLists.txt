@@ -28,7 +28,8 @@ gdcbf_add_library(experiments
   src/trajectory_buffer.cpp
   src/episode_log.cpp
   src/online_expert.cpp
-  src/dsrl_generator.cpp)
+  src/dsrl_generator.cpp
+  src/dataset_summary.cpp)
 target_link_libraries(gdcbf_experiments PUBLIC gdcbf::neural gdcbf::envs gdcbf::tabular OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json
   PRIVATE fmt::fmt ZLIB::ZLIB $<BUILD_INTERFACE:gdcbf_warnings>)
 # The repository's archived expert snapshots (experiments/experts/), which `gdcbf collect --generator dsrl` replays.

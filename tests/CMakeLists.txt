@@ -121,6 +121,7 @@ gdcbf_add_suite(experiments_task_average experiments/task_average_test.cpp LIBS 
 gdcbf_add_suite(experiments_plots experiments/plots_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_trajectory_buffer experiments/trajectory_buffer_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_online_expert experiments/online_expert_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(experiments_dataset_summary experiments/dataset_summary_test.cpp LIBS gdcbf::experiments)
 
 # Crash safety: gdcbf train killed with SIGKILL and resumed, against an uninterrupted run.
 gdcbf_add_suite(crash_resume crash/crash_resume_test.cpp LIBS gdcbf::neural)
