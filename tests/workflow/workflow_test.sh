@@ -149,5 +149,14 @@ if [[ $mode == local ]]; then
   ! tables "$work/disagree.yaml" -n >"$work/sixth.log" 2>&1 && grep -q "the tables disagree on 'steps'" "$work/sixth.log" ||
     fail "tables that disagree on the steps should be refused: $(tail -3 "$work/sixth.log")"
   echo "ok: two tables by one command share their runs; tables that disagree on a shared setting are refused"
+  # The DSRL-style generator as the workflow runs it: an expert job (one epoch: budget 0.001 of
+  # BallRun's 1000), then the replay of its snapshots into the task's dataset.
+  (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" --configfile "$smoke" \
+    --config gdcbf="$gdcbf" out="$work/dsrl" archive="$work/dsrl-archive" generator=dsrl experts=train expert_budget=0.001 \
+    --cores 2 "$work/dsrl/data/BallRun.h5") >"$work/seventh.log" 2>&1 || { tail -20 "$work/seventh.log"; fail "the dsrl generator's jobs failed"; }
+  [[ -f "$work/dsrl/experts/BallRun/done" && -s "$work/dsrl/experts/BallRun/snapshots.h5" ]] || fail "the expert job left no snapshots"
+  "$gdcbf" summary "$work/dsrl/data/BallRun.h5" >"$work/dsrl-summary.txt" 2>&1 || fail "the generated dataset does not read: $(cat "$work/dsrl-summary.txt")"
+  grep -q "generator dsrl" "$work/dsrl/logs/collect-BallRun.log" || fail "collect did not replay the expert: $(cat "$work/dsrl/logs/collect-BallRun.log")"
+  echo "ok: the dsrl generator's expert and collect jobs ran ($(head -1 "$work/dsrl-summary.txt" | cut -d: -f2))"
 fi
 echo "workflow checks passed ($mode)"
