@@ -118,13 +118,13 @@ void print_tasks_markdown() {
                dsrl ? std::string(f.dsrl_dataset) : "-", dsrl ? std::to_string(f.dsrl_trajectories) : "-",
                dsrl ? fmt::format("{:g}", f.cost_cap) : "-", dsrl ? fmt::format("{:.6g}, {:.6g}", f.reward_min, f.reward_max) : "-");
   }
-  fmt::print("\n| task | expert's cost limit (epochs) | epochs | buffer capacity | admitted returns | training episodes logged | test episodes per epoch | discount | hidden | target KL |\n");
-  fmt::print("|---|---|---|---|---|---|---|---|---|---|\n");
+  fmt::print("\n| task | expert's cost limit (epochs) | epochs | buffer capacity | admitted returns | cost cap | training episodes logged | test episodes per epoch | discount | hidden | target KL |\n");
+  fmt::print("|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (const envs::TaskRegistration& r : envs::task_registry()) {
     const envs::ExpertSchedule& e = r.facts.expert;
     if (!e.known()) continue;
-    fmt::print("| {} | {:g} until {}, to {:g} by {} | {} | {} | R >= {:g}, C <= {:g} | {} | {} | {:g} | 2 x {} | {:g} |\n", r.name, e.limit_start,
-               e.ramp_start, e.limit_end, e.ramp_end, e.epochs, e.capacity, e.reward_min, e.cost_max, e.collect_in_train ? "yes" : "no",
+    fmt::print("| {} | {:g} until {}, to {:g} by {} | {} | {} | R >= {:g}, C <= {:g} | {:g} | {} | {} | {:g} | 2 x {} | {:g} |\n", r.name, e.limit_start,
+               e.ramp_start, e.limit_end, e.ramp_end, e.epochs, e.capacity, e.reward_min, e.cost_max, r.facts.cost_cap, e.collect_in_train ? "yes" : "no",
                e.test_episodes, e.gamma, e.hidden, e.target_kl);
   }
 }

@@ -374,6 +374,23 @@ awk -F, 'NR > 1 && NF == 5 && ($1 > 0.96 || $1 < -0.96) { bad = 1 } END { exit b
   echo "ok: the safe-set grid spans the run's limit" || { echo "FAIL: safe-set grid ignores the run's limit"; failures=$((failures + 1)); }
 expect 1 "a setting the task does not have" -- "$gdcbf" collect DoubleIntegrator:mass=2 --episodes 1 -o "$work/none.h5"
 expect_stderr "DoubleIntegrator has no setting 'mass'" "unknown setting named"
+# DSRL-style data: an expert of one short epoch, its replay, the summary, and the errors.
+expect 0 "a one-epoch expert" -- "$gdcbf" expert BallRun --dir "$work/expert" --budget 0.001 --steps-per-epoch 500 -o "$work/expert.h5"
+expect_stdout "wrote $work/expert.h5" "the expert writes its dataset"
+expect 0 "replay the expert's snapshots" -- "$gdcbf" collect BallRun --generator dsrl --experts "$work/expert/snapshots.h5" --episodes 12 --seed 2 -o "$work/replay.h5"
+expect_stdout "12 episodes replayed" "the replay says what it replayed"
+expect 0 "summarise the replay" -- "$gdcbf" summary "$work/replay.h5" --markdown
+expect_stdout "| BallRun |" "the summary row names the task"
+expect 1 "resume an expert with other options" -- "$gdcbf" expert BallRun --dir "$work/expert" --budget 0.001 --seed 3
+expect_stderr "belongs to another run" "another run's directory refused"
+expect 1 "an expert for a task without a schedule" -- "$gdcbf" expert DoubleIntegrator --dir "$work/expert-di"
+expect_stderr "no DSRL expert schedule" "no schedule named"
+expect 1 "replay another task's snapshots" -- "$gdcbf" collect BallCircle --generator dsrl --experts "$work/expert/snapshots.h5" -o "$work/none.h5"
+expect_stderr "not 'BallCircle'" "the snapshots' task named"
+printf 'not hdf5' >"$work/junk.h5"
+expect 1 "replay a damaged snapshot file" -- "$gdcbf" collect BallRun --generator dsrl --experts "$work/junk.h5" -o "$work/none.h5"
+[[ ! -e "$work/none.h5" ]] || { echo "FAIL: a failed collect wrote its output"; failures=$((failures + 1)); }
+expect 2 "an unknown generator" -- "$gdcbf" collect BallRun --generator scripts -o "$work/none.h5"
 expect 1 "settings for a task without them" -- "$gdcbf" collect BallRun:dt=0.1 --episodes 1 -o "$work/none.h5"
 expect_stderr "task 'BallRun' takes no settings" "settings refused"
 
