@@ -6,11 +6,13 @@
 #include "verbs.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/experiments/dsrl_generator.hpp"
 #include "gdcbf/experiments/online_expert.hpp"
 
 #include <fmt/core.h>
 
 #include <chrono>
+#include <filesystem>
 #include <memory>
 
 namespace gdcbf::app {
@@ -18,7 +20,8 @@ namespace {
 
 struct ExpertArgs {
   experiments::ExpertOptions options;
-  std::string dataset;
+  std::string dataset, archive;
+  int archive_snapshots = 10;
   int every = 10;  // epochs between progress lines
 };
 
@@ -44,6 +47,10 @@ int run_expert(ExpertArgs& args) {
   if (!outcome.finished) {
     fmt::print(stderr, "gdcbf: expert interrupted after epoch {}; run it again to resume\n", outcome.last.epoch + 1);
     return 130;
+  }
+  if (!args.archive.empty()) {
+    experiments::write_snapshot_archive((std::filesystem::path(o.directory) / "snapshots.h5").string(), args.archive, args.archive_snapshots);
+    fmt::print("wrote {}: {} of the run's snapshots, {} bytes\n", args.archive, args.archive_snapshots, std::filesystem::file_size(args.archive));
   }
   if (!args.dataset.empty()) {
     const neural::Dataset data = experiments::expert_dataset(o.directory);
@@ -72,6 +79,9 @@ Runner register_expert(CLI::App& verb) {
   verb.add_option("--threads", args->options.threads, "Threads for a collect's episodes (0: all cores); the numbers do not depend on it")
       ->check(number_from(0, max_threads))->capture_default_str();
   verb.add_option("--every", args->every, "Epochs between progress lines")->check(positive_number())->capture_default_str();
+  verb.add_option("--archive", args->archive, "When the run is done, its snapshots as the repository archives them (experiments/experts/TASK.h5.gz)");
+  verb.add_option("--archive-snapshots", args->archive_snapshots, "Snapshots the archive keeps, evenly spread, the first and last always")
+      ->check(number_from(2, 1000))->capture_default_str();
   verb.add_option("-o,--out", args->dataset, "When the run is done, its buffer's episodes as a dataset (DSRL HDF5 layout)");
   return [args] { return run_expert(*args); };
 }

@@ -1,5 +1,6 @@
 #include "gdcbf/experiments/dsrl_generator.hpp"
 
+#include "gdcbf/core/atomic_file.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/thread_count.hpp"
 #include "gdcbf/envs/task_registry.hpp"
@@ -15,6 +16,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <unistd.h>
 
 namespace gdcbf::experiments {
@@ -41,10 +44,51 @@ neural::Checkpoint read_snapshots(const std::string& path) {
   const std::string why = damaged ? message : "";
   gzclose(in);
   if (damaged || image.empty()) throw InputError(path, "", "the snapshot archive does not decompress: " + (why.empty() ? "empty" : why));
-  return neural::read_checkpoint_image(image, path);
+  // The image gets a name no file has: HDF5 opens an existing file of the name instead of the image.
+  return neural::read_checkpoint_image(image, path + " (decompressed)");
 }
 
 }  // namespace
+
+void write_snapshot_archive(const std::string& snapshots_path, const std::string& archive, int keep) {
+  const neural::Checkpoint all = read_snapshots(snapshots_path);
+  std::vector<int> present;
+  for (int k = 0; all.arrays.count(fmt::format("snapshot/{}/epoch", k)); ++k) present.push_back(k);
+  if (present.size() < 2 || keep < 2)
+    throw InputError(snapshots_path, "", fmt::format("{} snapshots, keeping {}: an archive needs at least the first and the last",
+                                                     present.size(), keep));
+  neural::Checkpoint kept;
+  kept.text = all.text;
+  kept.text.erase("checksum");
+  for (const auto& [name, values] : all.arrays)
+    if (!name.starts_with("snapshot/")) kept.arrays[name] = values;
+  const std::size_t count = std::min(present.size(), std::size_t(keep));
+  for (std::size_t j = 0; j < count; ++j) {
+    // Evenly spread over the present ones, the last always kept; renumbered from 0 in epoch order.
+    const int k = present[j * (present.size() - 1) / (count - 1)];
+    for (const char* part : {"actor", "log_std", "epoch"})
+      kept.arrays[fmt::format("snapshot/{}/{}", j, part)] = all.arrays.at(fmt::format("snapshot/{}/{}", k, part));
+  }
+  const std::string plain = archive + ".plain.tmp";
+  neural::write_checkpoint(kept, plain);
+  std::ifstream in(plain, std::ios::binary);
+  const std::vector<char> image((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  fs::remove(plain);
+  z_stream z{};
+  // windowBits 15 + 16: a gzip wrapper, whose header zlib writes without a time stamp.
+  if (deflateInit2(&z, 9, Z_DEFLATED, 15 + 16, 9, Z_DEFAULT_STRATEGY) != Z_OK) throw InputError(archive, "", "zlib refused to start");
+  std::vector<char> packed(deflateBound(&z, uLong(image.size())) + 64);
+  z.next_in = reinterpret_cast<Bytef*>(const_cast<char*>(image.data()));
+  z.avail_in = uInt(image.size());
+  z.next_out = reinterpret_cast<Bytef*>(packed.data());
+  z.avail_out = uInt(packed.size());
+  const int status = deflate(&z, Z_FINISH);
+  packed.resize(z.total_out);
+  deflateEnd(&z);
+  if (status != Z_STREAM_END) throw InputError(archive, "", "zlib could not compress the snapshots");
+  write_file_atomically(archive, [&](std::ostream& out) { out.write(packed.data(), std::streamsize(packed.size())); });
+}
 
 neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
   check_thread_count(o.threads, "collect");

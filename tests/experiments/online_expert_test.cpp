@@ -135,6 +135,21 @@ TEST_CASE("A stopped expert run resumes to the numbers of one never stopped, on 
   // Actions are what the task executed: inside its bounds.
   CHECK(one.actions.cwiseAbs().maxCoeff() <= 1.0f);
 
+  // The archived form: the first and last snapshots, gzip'ed, the same bytes each time, and replayable.
+  const std::string archive = (whole / "BallRun.h5.gz").string();
+  write_snapshot_archive(replay.snapshots, archive, 2);
+  const std::string first_bytes = slurp(archive);
+  write_snapshot_archive(replay.snapshots, archive, 2);
+  CHECK(slurp(archive) == first_bytes);
+  CHECK(first_bytes.substr(0, 2) == "\x1f\x8b");
+  DsrlReplayOptions from_archive = replay;
+  from_archive.snapshots = archive;
+  const neural::Dataset archived = replay_expert_snapshots(from_archive);
+  CHECK(archived.attributes.at("replayed_episodes") == "25");
+  CHECK(archived.size() > 0);
+  CHECK_THROWS_WITH_AS(write_snapshot_archive(replay.snapshots, archive, 1), doctest::Contains("at least the first and the last"),
+                       gdcbf::InputError);
+
   replay.task = "BallCircle";
   CHECK_THROWS_WITH_AS(replay_expert_snapshots(replay), doctest::Contains("not 'BallCircle'"), gdcbf::InputError);
   fs::remove_all(whole);

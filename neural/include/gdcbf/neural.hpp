@@ -11,3 +11,4 @@
 #include "gdcbf/neural/mlp.hpp"
 #include "gdcbf/neural/policy.hpp"
 #include "gdcbf/neural/trainer.hpp"
+#include "gdcbf/neural/trpo_lagrangian.hpp"

@@ -28,6 +28,11 @@ struct DsrlReplayOptions {
 // The replayed dataset; throws InputError for a snapshot file of another task or a damaged one.
 neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& options);
 
+// A finished run's snapshots.h5 as the repository archives it: `keep` of its snapshots, evenly spread
+// and always the first and last, in an HDF5 file compressed by gzip (level 9, no time stamp, so the
+// same run gives the same bytes). The replay treats the dropped ones' spans as their predecessors'.
+void write_snapshot_archive(const std::string& snapshots, const std::string& archive, int keep);
+
 // Where the repository keeps a task's archived snapshots (experiments/experts/TASK.h5 under the
 // source tree this program was built from).
 std::string archived_snapshots(const std::string& task);
