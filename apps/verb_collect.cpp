@@ -141,7 +141,7 @@ Runner register_collect(CLI::App& verb) {
   verb.add_option("--generator", args->generator, "scripted: the task's behaviour policies; dsrl: replay DSRL-style expert snapshots")
       ->check(CLI::IsMember({"scripted", "dsrl"}))->capture_default_str();
   verb.add_option("--experts", args->experts, "With --generator dsrl: an expert run's snapshots.h5 (default: the repository's archive)");
-  verb.add_option("--episodes", args->options.episodes, "Episodes to collect (dsrl: to replay; default three times the buffer's capacity)")
+  verb.add_option("--episodes", args->options.episodes, "Episodes to collect (dsrl: to replay; default the archive's count, else all the run logged)")
       ->check(positive_number())->capture_default_str()->each([args](const std::string&) { args->episodes_given = true; });
   verb.add_option("--seed", args->options.seed, "Seed")->check(non_negative_number())->capture_default_str();
   verb.add_option("--mix", args->mix, "Behaviour mix: risk=A:B,noise=C:D,explore=E:F");

@@ -21,7 +21,8 @@ namespace {
 struct ExpertArgs {
   experiments::ExpertOptions options;
   std::string dataset, archive;
-  int archive_snapshots = 10;
+  int archive_snapshots = 0;
+  std::size_t archive_replay = 0;
   int every = 10;  // epochs between progress lines
 };
 
@@ -49,8 +50,9 @@ int run_expert(ExpertArgs& args) {
     return 130;
   }
   if (!args.archive.empty()) {
-    experiments::write_snapshot_archive((std::filesystem::path(o.directory) / "snapshots.h5").string(), args.archive, args.archive_snapshots);
-    fmt::print("wrote {}: {} of the run's snapshots, {} bytes\n", args.archive, args.archive_snapshots, std::filesystem::file_size(args.archive));
+    experiments::write_snapshot_archive((std::filesystem::path(o.directory) / "snapshots.h5").string(), args.archive, args.archive_snapshots,
+                                           args.archive_replay);
+    fmt::print("wrote {}: {} bytes\n", args.archive, std::filesystem::file_size(args.archive));
   }
   if (!args.dataset.empty()) {
     const neural::Dataset data = experiments::expert_dataset(o.directory);
@@ -76,12 +78,16 @@ Runner register_expert(CLI::App& verb) {
       ->check(positive_number())->capture_default_str();
   verb.add_option("--snapshots", args->options.snapshots, "Policies kept along the schedule for replay")->check(positive_number())
       ->capture_default_str();
+  verb.add_option("--log-std-min", args->options.log_std_min,
+                  "A floor under the policy's log std (default none, as FSRL; docs/dsrl-generator.md says when it is needed)");
   verb.add_option("--threads", args->options.threads, "Threads for a collect's episodes (0: all cores); the numbers do not depend on it")
       ->check(number_from(0, max_threads))->capture_default_str();
   verb.add_option("--every", args->every, "Epochs between progress lines")->check(positive_number())->capture_default_str();
   verb.add_option("--archive", args->archive, "When the run is done, its snapshots as the repository archives them (experiments/experts/TASK.h5.gz)");
-  verb.add_option("--archive-snapshots", args->archive_snapshots, "Snapshots the archive keeps, evenly spread, the first and last always")
-      ->check(number_from(2, 1000))->capture_default_str();
+  verb.add_option("--archive-snapshots", args->archive_snapshots,
+                  "Snapshots the archive keeps, evenly spread, the first and last always (0: all; the replay's cover needs them)")
+      ->check(number_from(0, 100000))->capture_default_str();
+  verb.add_option("--archive-replay", args->archive_replay, "The archive's default replay count (default: every episode the run logged)");
   verb.add_option("-o,--out", args->dataset, "When the run is done, its buffer's episodes as a dataset (DSRL HDF5 layout)");
   return [args] { return run_expert(*args); };
 }

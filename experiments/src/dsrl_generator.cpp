@@ -50,10 +50,11 @@ neural::Checkpoint read_snapshots(const std::string& path) {
 
 }  // namespace
 
-void write_snapshot_archive(const std::string& snapshots_path, const std::string& archive, int keep) {
+void write_snapshot_archive(const std::string& snapshots_path, const std::string& archive, int keep, std::size_t replay_episodes) {
   const neural::Checkpoint all = read_snapshots(snapshots_path);
   std::vector<int> present;
   for (int k = 0; all.arrays.count(fmt::format("snapshot/{}/epoch", k)); ++k) present.push_back(k);
+  if (keep == 0) keep = int(present.size());
   if (present.size() < 2 || keep < 2)
     throw InputError(snapshots_path, "", fmt::format("{} snapshots, keeping {}: an archive needs at least the first and the last",
                                                      present.size(), keep));
@@ -62,6 +63,7 @@ void write_snapshot_archive(const std::string& snapshots_path, const std::string
   kept.text.erase("checksum");
   for (const auto& [name, values] : all.arrays)
     if (!name.starts_with("snapshot/")) kept.arrays[name] = values;
+  if (replay_episodes > 0) kept.arrays["replay_episodes"] = Eigen::VectorXd::Constant(1, double(replay_episodes));
   const std::size_t count = std::min(present.size(), std::size_t(keep));
   for (std::size_t j = 0; j < count; ++j) {
     // Evenly spread over the present ones, the last always kept; renumbered from 0 in epoch order.
@@ -123,18 +125,25 @@ neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
   if (taken.size() < 2 || taken.back().first != run_schedule.epochs)
     throw InputError(o.snapshots, "", "the snapshots are of an unfinished run (no snapshot at its last epoch)");
 
-  // Each interval's share of the episodes the run logged, scaled to the requested total.
-  std::vector<double> per_interval(taken.size() - 1, 0.0);
-  for (std::size_t k = 0; k + 1 < taken.size(); ++k)
-    for (int e = taken[k].first; e < taken[k + 1].first; ++e) per_interval[k] += logged(e);
+  // Each snapshot stands for the epochs nearer to it than to its neighbours (an epoch by its middle),
+  // the run's final policy for the last of them: the episodes the run logged there are its share.
+  const std::size_t n_snapshots = taken.size();
+  std::vector<double> per_interval(n_snapshots, 0.0);
+  for (std::size_t k = 0; k < n_snapshots; ++k) {
+    const double from = k == 0 ? 0.0 : 0.5 * (taken[k - 1].first + taken[k].first);
+    const double to = k + 1 == n_snapshots ? double(run_schedule.epochs) : 0.5 * (taken[k].first + taken[k + 1].first);
+    for (int e = 0; e < run_schedule.epochs; ++e)
+      if (e + 0.5 >= from && e + 0.5 < to) per_interval[k] += logged(e);
+  }
   const double logged_total = logged.sum();
-  const std::size_t wanted = o.episodes > 0 ? o.episodes : std::size_t(3 * facts.capacity);
-  // A requested count is replayed exactly; the default never replays more than the run logged.
-  const double scale = double(wanted) / std::max(1.0, logged_total);
-  const double used = o.episodes > 0 ? scale : std::min(1.0, scale);
-  std::vector<std::size_t> first_of(taken.size(), 0);  // first episode index of each interval
+  const auto archived = snapshots.arrays.find("replay_episodes");
+  const std::size_t wanted = o.episodes > 0                       ? o.episodes
+                             : archived != snapshots.arrays.end() ? std::size_t(archived->second(0))
+                                                                  : std::size_t(logged_total);
+  const double used = double(wanted) / std::max(1.0, logged_total);
+  std::vector<std::size_t> first_of(n_snapshots + 1, 0);  // first episode index of each snapshot's share
   double cumulative = 0;
-  for (std::size_t k = 0; k + 1 < taken.size(); ++k) {
+  for (std::size_t k = 0; k < n_snapshots; ++k) {
     cumulative += per_interval[k];
     first_of[k + 1] = std::size_t(std::llround(used * cumulative));
   }
@@ -144,7 +153,7 @@ neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
   const std::unique_ptr<envs::Task> probe = envs::make_task(o.task);
   const int obs = probe->observation_size(), act = probe->action_size();
   std::vector<neural::TrpoLagrangian> policies;
-  for (std::size_t k = 0; k + 1 < taken.size(); ++k) {
+  for (std::size_t k = 0; k < n_snapshots; ++k) {
     policies.emplace_back(obs, act, expert_learner_options(facts), 1, 0);
     policies.back().load_policy(snapshots, fmt::format("snapshot/{}/", taken[k].second));
   }

@@ -93,7 +93,8 @@ std::string run_identity(const ExpertOptions& o, const envs::ExpertSchedule& s) 
                      "capacity={} window=R>={},C<={} logged={}+{} gamma={} hidden={} kl={}",
                      o.task, o.seed, o.budget, o.steps_per_epoch, o.episodes_per_collect, o.snapshots, s.limit_start, s.limit_end,
                      s.ramp_start, s.ramp_end, s.epochs, s.capacity, s.reward_min, s.cost_max, s.collect_in_train ? "train" : "",
-                     s.test_episodes, s.gamma, s.hidden, s.target_kl);
+                     s.test_episodes, s.gamma, s.hidden, s.target_kl) +
+         (std::isfinite(o.log_std_min) ? fmt::format(" log_std_min={}", o.log_std_min) : std::string());
 }
 
 std::string join_lines(const std::vector<std::string>& rows) {
@@ -133,7 +134,9 @@ ExpertOutcome train_expert(const ExpertOptions& o) {
   for (int k = 0; k < slot_count; ++k) slots.push_back(envs::make_task(o.task));
   envs::Task& probe = *slots.front();
   const int obs = probe.observation_size(), act = probe.action_size(), length = probe.episode_length();
-  TrpoLagrangian learner(obs, act, expert_learner_options(schedule), o.episodes_per_collect * length, o.seed);
+  neural::TrpoLagrangianOptions learner_options = expert_learner_options(schedule);
+  learner_options.log_std_min = o.log_std_min;
+  TrpoLagrangian learner(obs, act, learner_options, o.episodes_per_collect * length, o.seed);
   const ReturnWindow window{schedule.reward_min, 9999, 0, schedule.cost_max};
   TrajectoryBuffer buffer(std::size_t(schedule.capacity), window, 1.5, o.seed);
 

@@ -37,9 +37,12 @@ void write_checkpoint(const Checkpoint& checkpoint, const std::string& path) {
   try {
     H5::Exception::dontPrint();
     H5::H5File file = create_file_in_memory(path);
+    // Without the objects' time stamps, the same contents make the same bytes (archived snapshots).
+    H5::DSetCreatPropList untimed;
+    H5Pset_obj_track_times(untimed.getId(), false);
     for (const auto& [name, values] : checkpoint.arrays) {
       hsize_t dims[1] = {hsize_t(values.size())};
-      H5::DataSet ds = file.createDataSet(to_file_name(name), H5::PredType::IEEE_F64LE, H5::DataSpace(1, dims));
+      H5::DataSet ds = file.createDataSet(to_file_name(name), H5::PredType::IEEE_F64LE, H5::DataSpace(1, dims), untimed);
       if (values.size() > 0) ds.write(values.data(), H5::PredType::NATIVE_DOUBLE);
     }
     const H5::StrType text(H5::PredType::C_S1, H5T_VARIABLE);

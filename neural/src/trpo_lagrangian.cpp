@@ -229,7 +229,7 @@ TrpoUpdateStatistics TrpoLagrangian::update(const OnPolicyBatch& batch, double c
     bool accepted = false;
     for (int tries = 0; tries < options_.backtracks && !accepted; ++tries) {
       actor_.parameters() = (start.cast<double>() + step * x.head(p)).cast<float>();
-      log_std_ = (log_std.cast<double>() + step * x.tail(a)).cast<float>();
+      log_std_ = (log_std.cast<double>() + step * x.tail(a)).cwiseMax(options_.log_std_min).cast<float>();
       const Matrix<float> trial = actor_.evaluate(batch.observations);
       const double kl = mean_kl(mean, log_std, trial, log_std_);
       if (kl < options_.target_kl && surrogate(trial, log_std_, batch, old_log_prob, weight) < loss) {

@@ -12,6 +12,8 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <thread>
+#include <chrono>
 
 using namespace gdcbf;
 using namespace gdcbf::experiments;
@@ -139,6 +141,7 @@ TEST_CASE("A stopped expert run resumes to the numbers of one never stopped, on 
   const std::string archive = (whole / "BallRun.h5.gz").string();
   write_snapshot_archive(replay.snapshots, archive, 2);
   const std::string first_bytes = slurp(archive);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // HDF5's time stamps have seconds
   write_snapshot_archive(replay.snapshots, archive, 2);
   CHECK(slurp(archive) == first_bytes);
   CHECK(first_bytes.substr(0, 2) == "\x1f\x8b");

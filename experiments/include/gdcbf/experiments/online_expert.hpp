@@ -20,6 +20,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string>
 
@@ -51,6 +52,7 @@ struct ExpertOptions {
   double budget = 1.0;      // share of DSRL's epochs
   int steps_per_epoch = 10000, episodes_per_collect = 10;
   int snapshots = 20;
+  double log_std_min = -std::numeric_limits<double>::infinity();  // neural::TrpoLagrangianOptions
   // Instead of the task's registered schedule (tests, and tasks DSRL has none for), scaled by `budget` too.
   std::optional<envs::ExpertSchedule> schedule;
   int threads = 1;  // episodes of a collect run in parallel; the numbers do not depend on it

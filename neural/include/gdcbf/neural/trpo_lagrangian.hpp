@@ -19,6 +19,7 @@
 #include "gdcbf/neural/mlp.hpp"
 
 #include <cstdint>
+#include <limits>
 #include <random>
 #include <string>
 #include <vector>
@@ -60,6 +61,10 @@ struct TrpoLagrangianOptions {
   double damping = 0.1, backtrack_coefficient = 0.8;
   double learning_rate = 5e-4;  // Adam, on the critics
   double initial_log_std = -0.5;
+  // A floor under the log std, applied inside the line search (-infinity: none, FSRL's effective
+  // behaviour). DSRL's script asks for a clamp of [-1, 2] (at release) or [-3, 2] (today) that never
+  // acts on a state-independent sigma; without one the sigma of a deterministic task collapses.
+  double log_std_min = -std::numeric_limits<double>::infinity();
   double last_layer_scale = 1.0;  // on the mean head's initial weights (0.01 for DSRL's Walker2d)
   bool normalise_advantages = true;
   PidLagrangian pid;
