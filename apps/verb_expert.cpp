@@ -44,7 +44,9 @@ int run_expert(ExpertArgs& args) {
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - began).count());
     return !interrupt_requested();
   };
-  const experiments::ExpertOutcome outcome = experiments::train_expert(o);
+  // A finished run is archived (or written) as it is, whatever options it was started with.
+  const bool done = !args.archive.empty() && experiments::expert_run_finished(o.directory);
+  const experiments::ExpertOutcome outcome = done ? experiments::ExpertOutcome{true, {}} : experiments::train_expert(o);
   if (!outcome.finished) {
     fmt::print(stderr, "gdcbf: expert interrupted after epoch {}; run it again to resume\n", outcome.last.epoch + 1);
     return 130;

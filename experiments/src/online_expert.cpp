@@ -288,6 +288,17 @@ ExpertOutcome train_expert(const ExpertOptions& o) {
   return outcome;
 }
 
+bool expert_run_finished(const std::string& directory) {
+  const fs::path snapshots = fs::path(directory) / "snapshots.h5";
+  if (!fs::exists(snapshots)) return false;
+  const Checkpoint c = neural::read_checkpoint(snapshots.string());
+  const auto schedule = c.arrays.find("schedule");
+  if (schedule == c.arrays.end() || schedule->second.size() != 5) return false;
+  for (const auto& [name, values] : c.arrays)
+    if (name.starts_with("snapshot/") && name.ends_with("/epoch") && values.size() == 1 && values(0) == schedule->second(4)) return true;
+  return false;
+}
+
 neural::Dataset expert_dataset(const std::string& directory) {
   const std::string checkpoint_path = (fs::path(directory) / "checkpoint.h5").string();
   if (!fs::exists(checkpoint_path)) throw InputError(directory, "", "no expert run here (no checkpoint.h5)");

@@ -66,6 +66,8 @@ struct ExpertOutcome {
 };
 
 ExpertOutcome train_expert(const ExpertOptions& options);
+// Whether `directory` holds a run whose snapshots reach its last epoch.
+bool expert_run_finished(const std::string& directory);
 
 // The buffer's episodes at the end of a finished run, as the task's DSRL-style dataset (the cost cap
 // applied); throws InputError if the run is missing or unfinished.
