@@ -106,11 +106,14 @@ neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
       throw InputError(o.snapshots, name, "missing or of the wrong size: not an expert run's snapshots");
     return it->second;
   };
-  // The run's own buffer and learner settings (a run may override the task's schedule).
+  // The run's own buffer and learner settings (a run may override the task's schedule); runs from
+  // before they were recorded ran the task's registered ones.
   envs::ExpertSchedule facts = registration.facts.expert;
-  const Eigen::VectorXd &buffer_settings = array("buffer", 3), &learner_settings = array("learner", 3);
-  facts.capacity = int(buffer_settings(0)), facts.reward_min = buffer_settings(1), facts.cost_max = buffer_settings(2);
-  facts.hidden = int(learner_settings(0)), facts.gamma = learner_settings(1), facts.target_kl = learner_settings(2);
+  if (snapshots.arrays.count("buffer") || snapshots.arrays.count("learner")) {
+    const Eigen::VectorXd &buffer_settings = array("buffer", 3), &learner_settings = array("learner", 3);
+    facts.capacity = int(buffer_settings(0)), facts.reward_min = buffer_settings(1), facts.cost_max = buffer_settings(2);
+    facts.hidden = int(learner_settings(0)), facts.gamma = learner_settings(1), facts.target_kl = learner_settings(2);
+  }
   const Eigen::VectorXd& schedule = array("schedule", 5);
   envs::ExpertSchedule run_schedule = facts;
   run_schedule.epochs = int(schedule(4));
