@@ -14,6 +14,7 @@
 
 #include <filesystem>
 #include <memory>
+#include <optional>
 
 namespace gdcbf::app {
 namespace {
@@ -24,6 +25,23 @@ struct CollectArgs {
   std::string generator = "scripted", experts;
   bool episodes_given = false;
 };
+
+// Runs a generator with a progress line; nothing (after saying so) when Ctrl-C stopped it.
+template <class Options, class Generator>
+std::optional<neural::Dataset> collect_with_progress(Options& options, Generator generate) {
+  ProgressLine progress("collect");
+  options.progress = [&](std::size_t done, std::size_t total) {
+    progress.update("episodes", done, total);
+    return !interrupt_requested();
+  };
+  neural::Dataset data = generate(options);
+  progress.end_line();
+  if (interrupt_requested()) {
+    fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
+    return std::nullopt;
+  }
+  return data;
+}
 
 int run_dsrl_collect(CollectArgs& args) {
   experiments::DsrlReplayOptions o;
@@ -41,17 +59,9 @@ int run_dsrl_collect(CollectArgs& args) {
   if (!std::filesystem::exists(o.snapshots))
     throw InputError(o.snapshots, "", "no expert snapshots for the task here; train them with gdcbf expert " + o.task +
                                           " --dir DIR and pass DIR/snapshots.h5 as --experts");
-  ProgressLine progress("collect");
-  o.progress = [&](std::size_t done, std::size_t total) {
-    progress.update("episodes", done, total);
-    return !interrupt_requested();
-  };
-  const neural::Dataset data = experiments::replay_expert_snapshots(o);
-  progress.end_line();
-  if (interrupt_requested()) {
-    fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
-    return 130;
-  }
+  const std::optional<neural::Dataset> collected = collect_with_progress(o, experiments::replay_expert_snapshots);
+  if (!collected) return 130;
+  const neural::Dataset& data = *collected;
   neural::write_dataset(data, args.out);
   const neural::DatasetStatistics s = neural::dataset_statistics(data);
   fmt::print("wrote {}: {} episodes, {} transitions of {} (generator dsrl, {} episodes replayed from {}, seed {})\n", args.out,
@@ -70,17 +80,9 @@ int run_collect(CollectArgs& args) {
   } catch (const std::invalid_argument& e) {
     throw InputError(args.mix.empty() ? o.task : "--mix", "", e.what());
   }
-  ProgressLine progress("collect");
-  o.progress = [&](std::size_t done, std::size_t total) {
-    progress.update("episodes", done, total);
-    return !interrupt_requested();
-  };
-  const neural::Dataset data = experiments::collect(o);
-  progress.end_line();
-  if (interrupt_requested()) {
-    fmt::print(stderr, "gdcbf: collect interrupted; nothing written\n");
-    return 130;
-  }
+  const std::optional<neural::Dataset> collected = collect_with_progress(o, experiments::collect);
+  if (!collected) return 130;
+  const neural::Dataset& data = *collected;
   neural::write_dataset(data, args.out);
   const neural::DatasetStatistics s = neural::dataset_statistics(data);
   double cost_min = s.episodes.front().cost_return;

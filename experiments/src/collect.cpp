@@ -3,6 +3,7 @@
 #include "gdcbf/envs/task_registry.hpp"
 
 #include "gdcbf/core/thread_count.hpp"
+#include "gdcbf/experiments/episode_log.hpp"
 #include "gdcbf/experiments/episode_streams.hpp"
 
 #include <fmt/format.h>
@@ -142,15 +143,8 @@ Dataset collect(const CollectOptions& o) {
       data.timeouts.push_back(e.timeout[t]);
     }
   }
-  data.attributes = {{"task", o.task},
-                     {"task_parameters", probe->parameters()},
-                     {"policy_mix", o.mix.describe()},
-                     {"seed", std::to_string(o.seed)},
-                     {"episodes", std::to_string(collected)},
-                     {"cost_limit", fmt::format("{}", probe->cost_limit())},
-                     {"action_low", fmt::format("{}", probe->action_low())},
-                     {"action_high", fmt::format("{}", probe->action_high())},
-                     {"max_episode_steps", std::to_string(probe->episode_length())}};
+  data.attributes = task_attributes(o.task, *probe);
+  data.attributes.insert({{"policy_mix", o.mix.describe()}, {"seed", std::to_string(o.seed)}, {"episodes", std::to_string(collected)}});
   return data;
 }
 

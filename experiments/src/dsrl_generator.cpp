@@ -199,18 +199,13 @@ neural::Dataset replay_expert_snapshots(const DsrlReplayOptions& o) {
     if (!(e.cost > cap)) kept.push_back(e.id);
   neural::Dataset data = log.read(kept);
   data.source = "gdcbf collect " + o.task + " --generator dsrl";
-  data.attributes = {{"task", o.task},
-                     {"task_parameters", probe->parameters()},
-                     {"generator", "dsrl"},
-                     {"expert_run", snapshots.text.count("identity") ? snapshots.text.at("identity") : "?"},
-                     {"replayed_episodes", std::to_string(total)},
-                     {"seed", std::to_string(o.seed)},
-                     {"episodes", std::to_string(kept.size())},
-                     {"cost_cap", fmt::format("{}", cap)},
-                     {"cost_limit", fmt::format("{}", probe->cost_limit())},
-                     {"action_low", fmt::format("{}", probe->action_low())},
-                     {"action_high", fmt::format("{}", probe->action_high())},
-                     {"max_episode_steps", std::to_string(probe->episode_length())}};
+  data.attributes = task_attributes(o.task, *probe);
+  data.attributes.insert({{"generator", "dsrl"},
+                          {"expert_run", snapshots.text.count("identity") ? snapshots.text.at("identity") : "?"},
+                          {"replayed_episodes", std::to_string(total)},
+                          {"seed", std::to_string(o.seed)},
+                          {"episodes", std::to_string(kept.size())},
+                          {"cost_cap", fmt::format("{}", cap)}});
   return data;
 }
 

@@ -99,6 +99,15 @@ neural::Dataset EpisodeLog::read(const std::vector<std::uint64_t>& offsets) cons
   return episodes_dataset(pointers, observations_, actions_);
 }
 
+std::map<std::string, std::string> task_attributes(const std::string& spec, const envs::Task& task) {
+  return {{"task", spec},
+          {"task_parameters", task.parameters()},
+          {"cost_limit", fmt::format("{}", task.cost_limit())},
+          {"action_low", fmt::format("{}", task.action_low())},
+          {"action_high", fmt::format("{}", task.action_high())},
+          {"max_episode_steps", std::to_string(task.episode_length())}};
+}
+
 neural::Dataset episodes_dataset(const std::vector<const LoggedEpisode*>& episodes, int observations, int actions) {
   std::size_t n = 0;
   bool graded = !episodes.empty();

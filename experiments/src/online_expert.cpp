@@ -319,16 +319,11 @@ neural::Dataset expert_dataset(const std::string& directory) {
                  std::uint64_t(c.arrays.at("counters")(4)));
   neural::Dataset data = log.read(kept);
   data.source = "gdcbf expert " + task;
-  data.attributes = {{"task", task},
-                     {"task_parameters", probe.parameters()},
-                     {"generator", "dsrl"},
-                     {"expert_run", c.text.at("identity")},
-                     {"episodes", std::to_string(kept.size())},
-                     {"cost_cap", fmt::format("{}", cap)},
-                     {"cost_limit", fmt::format("{}", probe.cost_limit())},
-                     {"action_low", fmt::format("{}", probe.action_low())},
-                     {"action_high", fmt::format("{}", probe.action_high())},
-                     {"max_episode_steps", std::to_string(probe.episode_length())}};
+  data.attributes = task_attributes(task, probe);
+  data.attributes.insert({{"generator", "dsrl"},
+                          {"expert_run", c.text.at("identity")},
+                          {"episodes", std::to_string(kept.size())},
+                          {"cost_cap", fmt::format("{}", cap)}});
   return data;
 }
 

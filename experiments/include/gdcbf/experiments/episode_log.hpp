@@ -10,6 +10,7 @@
 
 #include <cstdint>
 #include <fstream>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -45,6 +46,10 @@ class EpisodeLog {
   std::ofstream out_;
   std::uint64_t size_ = 0;
 };
+
+// The attributes every dataset of a built-in task carries: the spec, its parameters, its cost limit,
+// action bounds and episode length (the rest, who made the data and how, the caller adds).
+std::map<std::string, std::string> task_attributes(const std::string& spec, const envs::Task& task);
 
 // The episodes as one dataset in the DSRL layout, in order.
 neural::Dataset episodes_dataset(const std::vector<const LoggedEpisode*>& episodes, int observations, int actions);
