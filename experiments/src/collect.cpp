@@ -18,16 +18,6 @@ namespace gdcbf::experiments {
 
 using namespace gdcbf::envs;
 using namespace gdcbf::neural;
-namespace {
-
-struct EpisodeData {
-  std::vector<State> s, a, s_next;
-  std::vector<double> r, c, g;
-  std::vector<std::uint8_t> terminal, timeout;
-};
-
-}  // namespace
-
 std::string BehaviourMix::describe() const {
   return fmt::format("risk={}:{},noise={}:{},explore={}:{}", risk_low, risk_high, noise_low, noise_high, explore_low,
                      explore_high);
@@ -67,7 +57,7 @@ Dataset collect(const CollectOptions& o) {
   if (o.episodes < 1) throw std::invalid_argument(fmt::format("collect: episodes is {}; it must be at least 1", o.episodes));
   const std::unique_ptr<Task> probe = make_task(o.task);
   const int obs = probe->observation_size(), act = probe->action_size();
-  std::vector<EpisodeData> episodes(o.episodes);
+  std::vector<LoggedEpisode> episodes(o.episodes);
   std::atomic<std::size_t> done{0};
   std::atomic<bool> stop{false};
   const int threads = o.threads > 0 ? o.threads : omp_get_max_threads();
@@ -82,7 +72,7 @@ Dataset collect(const CollectOptions& o) {
                          (task->action_high() - task->action_low()) / 2;
     const double explore = std::uniform_real_distribution<double>(o.mix.explore_low, o.mix.explore_high)(rng);
     std::unique_ptr<BehaviourPolicy> policy = make_behaviour(*task, risk, noise);
-    EpisodeData& d = episodes[std::size_t(e)];
+    LoggedEpisode& d = episodes[std::size_t(e)];
     State s = task->reset(streams.task_seed);
     std::uniform_real_distribution<double> unit(0.0, 1.0), action_range(task->action_low(), task->action_high());
     // Bursts of mean length 5 steps started with probability q after a policy step cover a share
@@ -100,49 +90,18 @@ Dataset collect(const CollectOptions& o) {
       else burst_left = 0;  // -1 marks the policy step that must follow each burst
       a = a.cwiseMax(task->action_low()).cwiseMin(task->action_high());
       StepResult r = task->step(a);
-      d.s.push_back(s);
-      d.a.push_back(a);
-      d.s_next.push_back(r.observation);
-      d.r.push_back(r.reward);
-      d.c.push_back(r.cost);
-      d.g.push_back(r.constraint);
-      d.terminal.push_back(r.terminal);
-      d.timeout.push_back(r.timeout || (!r.terminal && t + 1 == task->episode_length()));
+      d.record(s, a, r, t + 1 == task->episode_length());
       s = r.observation;
       if (r.terminal || r.timeout) break;
     }
     const std::size_t finished = ++done;
     if (o.progress && omp_get_thread_num() == 0 && !o.progress(finished, o.episodes)) stop = true;
   }
-  std::size_t n = 0;
-  for (const auto& e : episodes) n += e.r.size();
-  Dataset data;
-  data.source = "gdcbf collect " + o.task;
-  data.observations.resize(obs, Eigen::Index(n));
-  data.next_observations.resize(obs, Eigen::Index(n));
-  data.actions.resize(act, Eigen::Index(n));
-  data.rewards.resize(Eigen::Index(n));
-  data.costs.resize(Eigen::Index(n));
-  // A task states its constraint values everywhere or nowhere; only then are they worth storing.
-  bool graded = n > 0;
-  for (const auto& e : episodes)
-    for (double g : e.g) graded = graded && std::isfinite(g);
-  if (graded) data.constraints.resize(Eigen::Index(n));
-  Eigen::Index i = 0;
+  std::vector<const LoggedEpisode*> order;
   std::size_t collected = 0;
-  for (const auto& e : episodes) {
-    collected += !e.r.empty();
-    for (std::size_t t = 0; t < e.r.size(); ++t, ++i) {
-      data.observations.col(i) = e.s[t].cast<float>();
-      data.next_observations.col(i) = e.s_next[t].cast<float>();
-      data.actions.col(i) = e.a[t].cast<float>();
-      data.rewards(i) = float(e.r[t]);
-      data.costs(i) = float(e.c[t]);
-      if (graded) data.constraints(i) = float(e.g[t]);
-      data.terminals.push_back(e.terminal[t]);
-      data.timeouts.push_back(e.timeout[t]);
-    }
-  }
+  for (const LoggedEpisode& e : episodes) order.push_back(&e), collected += e.size() > 0;
+  Dataset data = episodes_dataset(order, obs, act);
+  data.source = "gdcbf collect " + o.task;
   data.attributes = task_attributes(o.task, *probe);
   data.attributes.insert({{"policy_mix", o.mix.describe()}, {"seed", std::to_string(o.seed)}, {"episodes", std::to_string(collected)}});
   return data;

@@ -14,6 +14,18 @@ namespace gdcbf::experiments {
 double LoggedEpisode::reward_return() const { return std::accumulate(rewards.begin(), rewards.end(), 0.0); }
 double LoggedEpisode::cost_return() const { return std::accumulate(costs.begin(), costs.end(), 0.0); }
 
+void LoggedEpisode::record(const envs::State& observation, const envs::State& action, const envs::StepResult& result,
+                           bool length_reached) {
+  observations.push_back(observation);
+  actions.push_back(action);
+  next_observations.push_back(result.observation);
+  rewards.push_back(result.reward);
+  costs.push_back(result.cost);
+  constraints.push_back(result.constraint);
+  terminals.push_back(result.terminal);
+  timeouts.push_back(!result.terminal && (result.timeout || length_reached));
+}
+
 void LoggedEpisode::clear() {
   observations.clear(), next_observations.clear(), actions.clear();
   rewards.clear(), costs.clear(), constraints.clear();
@@ -69,10 +81,11 @@ void EpisodeLog::sync() {
     throw InputError(path_, "", fmt::format("cannot flush the episode log to the disk (errno {})", status));
 }
 
-neural::Dataset EpisodeLog::read(const std::vector<std::uint64_t>& offsets) const {
-  std::ifstream in(path_, std::ios::binary);
-  if (!in) throw InputError(path_, "", "cannot open the episode log");
-  const std::size_t width = floats_per_step(observations_, actions_);
+neural::Dataset EpisodeLog::read_episode_log(const std::string& path, int observations, int actions,
+                                             const std::vector<std::uint64_t>& offsets) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open the episode log");
+  const std::size_t width = floats_per_step(observations, actions);
   std::vector<LoggedEpisode> episodes(offsets.size());
   for (std::size_t k = 0; k < offsets.size(); ++k) {
     std::uint32_t steps = 0;
@@ -80,13 +93,13 @@ neural::Dataset EpisodeLog::read(const std::vector<std::uint64_t>& offsets) cons
     in.read(reinterpret_cast<char*>(&steps), sizeof steps);
     std::vector<float> row(width * steps);
     in.read(reinterpret_cast<char*>(row.data()), std::streamsize(row.size() * sizeof(float)));
-    if (!in || steps == 0) throw InputError(path_, fmt::format("byte {}", offsets[k]), "no whole episode record there");
+    if (!in || steps == 0) throw InputError(path, fmt::format("byte {}", offsets[k]), "no whole episode record there");
     LoggedEpisode& e = episodes[k];
     const float* p = row.data();
     for (std::uint32_t t = 0; t < steps; ++t) {
-      e.observations.push_back(Eigen::Map<const Eigen::VectorXf>(p, observations_).cast<double>()), p += observations_;
-      e.next_observations.push_back(Eigen::Map<const Eigen::VectorXf>(p, observations_).cast<double>()), p += observations_;
-      e.actions.push_back(Eigen::Map<const Eigen::VectorXf>(p, actions_).cast<double>()), p += actions_;
+      e.observations.push_back(Eigen::Map<const Eigen::VectorXf>(p, observations).cast<double>()), p += observations;
+      e.next_observations.push_back(Eigen::Map<const Eigen::VectorXf>(p, observations).cast<double>()), p += observations;
+      e.actions.push_back(Eigen::Map<const Eigen::VectorXf>(p, actions).cast<double>()), p += actions;
       e.rewards.push_back(*p++);
       e.costs.push_back(*p++);
       e.constraints.push_back(*p++);
@@ -96,7 +109,7 @@ neural::Dataset EpisodeLog::read(const std::vector<std::uint64_t>& offsets) cons
   }
   std::vector<const LoggedEpisode*> pointers;
   for (const LoggedEpisode& e : episodes) pointers.push_back(&e);
-  return episodes_dataset(pointers, observations_, actions_);
+  return episodes_dataset(pointers, observations, actions);
 }
 
 std::map<std::string, std::string> task_attributes(const std::string& spec, const envs::Task& task) {
@@ -110,11 +123,11 @@ std::map<std::string, std::string> task_attributes(const std::string& spec, cons
 
 neural::Dataset episodes_dataset(const std::vector<const LoggedEpisode*>& episodes, int observations, int actions) {
   std::size_t n = 0;
-  bool graded = !episodes.empty();
-  for (const LoggedEpisode* e : episodes) {
-    n += e->size();
+  for (const LoggedEpisode* e : episodes) n += e->size();
+  // A task states its constraint values everywhere or nowhere; only then are they worth storing.
+  bool graded = n > 0;
+  for (const LoggedEpisode* e : episodes)
     for (double g : e->constraints) graded = graded && std::isfinite(g);
-  }
   neural::Dataset data;
   data.observations.resize(observations, Eigen::Index(n));
   data.next_observations.resize(observations, Eigen::Index(n));

@@ -61,15 +61,8 @@ void run_policy_episode(envs::Task& task, const TrpoLagrangian& learner, std::ui
     const envs::State executed = low + (a.cast<double>().array().max(-1.0).min(1.0) + 1.0) * (0.5 * (high - low));
     envs::StepResult r = task.step(executed);
     if (sampled) sampled->col(t) = a;
-    logged.observations.push_back(s);
-    logged.actions.push_back(executed);
-    logged.next_observations.push_back(r.observation);
-    logged.rewards.push_back(r.reward);
-    logged.costs.push_back(r.cost);
-    logged.constraints.push_back(r.constraint);
-    logged.terminals.push_back(r.terminal);
+    logged.record(s, executed, r, t + 1 == length);
     const bool last = r.terminal || r.timeout || t + 1 == length;
-    logged.timeouts.push_back(last && !r.terminal);
     s = std::move(r.observation);
     if (last) break;
   }
@@ -315,9 +308,8 @@ neural::Dataset expert_dataset(const std::string& directory) {
   std::vector<std::uint64_t> kept;
   for (Eigen::Index i = 0; i < cost.size(); ++i)
     if (!(cost(i) > cap)) kept.push_back(std::uint64_t(offset(i)));
-  EpisodeLog log((fs::path(directory) / "episodes.bin").string(), probe.observation_size(), probe.action_size(),
-                 std::uint64_t(c.arrays.at("counters")(4)));
-  neural::Dataset data = log.read(kept);
+  neural::Dataset data = EpisodeLog::read_episode_log((fs::path(directory) / "episodes.bin").string(), probe.observation_size(),
+                                                      probe.action_size(), kept);
   data.source = "gdcbf expert " + task;
   data.attributes = task_attributes(task, probe);
   data.attributes.insert({{"generator", "dsrl"},

@@ -21,6 +21,9 @@ struct LoggedEpisode {
   std::vector<double> rewards, costs, constraints;
   std::vector<std::uint8_t> terminals, timeouts;
   std::size_t size() const { return rewards.size(); }
+  // Appends a step: from `observation` the task ran `action` and gave `result`; a step that is the
+  // episode's last (`length_reached`) and no terminal is a time-out.
+  void record(const envs::State& observation, const envs::State& action, const envs::StepResult& result, bool length_reached);
   double reward_return() const;
   double cost_return() const;
   void clear();
@@ -38,7 +41,10 @@ class EpisodeLog {
   const std::string& path() const { return path_; }
 
   // The episodes at `offsets`, in that order, as a dataset (constraints kept only if every step has one).
-  neural::Dataset read(const std::vector<std::uint64_t>& offsets) const;
+  neural::Dataset read(const std::vector<std::uint64_t>& offsets) const { return read_episode_log(path_, observations_, actions_, offsets); }
+  // The same from a log on disk, which is left as it is (a finished run's, say).
+  static neural::Dataset read_episode_log(const std::string& path, int observations, int actions,
+                                          const std::vector<std::uint64_t>& offsets);
 
  private:
   std::string path_;
