@@ -1,34 +1,46 @@
 // Gradient steps per second of Algorithm 1's full step (batch 512, ensembles of 2) at the paper's 2 x 256
 // ReLU critics for observation/action sizes 8/2, 40/2, 72/2 and 27/8, and at the 2 x 64 networks of the
-// DoubleIntegrator recipe (obs/act 4/1 and 8/2), on 1 and 2 threads, with the FLOPs of a step turned
-// into GFLOP/s; against Eigen's own single-precision GEMM rate of a hidden layer's product at the same
-// width (W x W weights times W x 512 activations) measured in this binary (one product per thread, two
-// at once on 2 threads).
+// DoubleIntegrator recipe (obs/act 4/1 and 8/2), on 1 and 2 threads and on each matrix kernel, with the
+// FLOPs of a step turned into GFLOP/s; against each kernel's single-precision GEMM rate on the step's
+// own product shapes (gemm_shapes.hpp) measured in this binary (one product per thread, two at once on
+// 2 threads). bench_gemm_openblas and bench_gemm_blis, where those libraries are installed, give the
+// same shapes on the BLAS libraries.
+#include "gemm_shapes.hpp"
+
 #include "gdcbf/neural/agent.hpp"
+#include "gdcbf/neural/matrix_kernel.hpp"
 
 #include <benchmark/benchmark.h>
 #include <omp.h>
 
 #include <random>
+#include <string>
+#include <vector>
 
 namespace {
 
 using gdcbf::neural::FloatMatrix;
 
-void BM_eigen_gemm(benchmark::State& state) {
-  const int width = int(state.range(0)), threads = int(state.range(1));
-  std::vector<FloatMatrix> w, x, z;
+// Kernel 0 is Eigen, 1 oneDNN (matrix_kernel.hpp); shape indexes gemm_shapes.hpp.
+void BM_gemm(benchmark::State& state) {
+  const auto kernel = gdcbf::neural::matrix_kernels[std::size_t(state.range(0))];
+  const auto& shape = gdcbf::bench::step_gemm_shapes[std::size_t(state.range(1))];
+  const int threads = int(state.range(2));
+  state.SetLabel(std::string(shape.name) + " " + std::string(gdcbf::neural::to_string(kernel)));
+  std::vector<FloatMatrix> a, b, c;
   for (int t = 0; t < threads; ++t) {
-    w.push_back(FloatMatrix::Random(width, width));
-    x.push_back(FloatMatrix::Random(width, 512));
-    z.emplace_back(width, 512);
+    a.push_back(FloatMatrix::Random(shape.a_row_major ? shape.k : shape.m, shape.a_row_major ? shape.m : shape.k));
+    b.push_back(FloatMatrix::Random(shape.b_row_major ? shape.n : shape.k, shape.b_row_major ? shape.k : shape.n));
+    c.push_back(FloatMatrix::Zero(shape.m, shape.n));
   }
   for (auto _ : state) {
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
-    for (int t = 0; t < threads; ++t) z[t].noalias() = w[t] * x[t];
-    benchmark::DoNotOptimize(z[0].data());
+    for (int t = 0; t < threads; ++t)
+      gdcbf::neural::multiply_add(kernel, shape.a_row_major, shape.b_row_major, shape.m, shape.n, shape.k, a[t].data(),
+                                  a[t].rows(), b[t].data(), b[t].rows(), c[t].data(), shape.m);
+    benchmark::DoNotOptimize(c[0].data());
   }
-  const double flops = 2.0 * width * width * 512 * threads;
+  const double flops = 2.0 * shape.m * shape.n * shape.k * threads;
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
@@ -38,6 +50,8 @@ void BM_train_step(benchmark::State& state) {
   omp_set_num_threads(threads);
   gdcbf::neural::AgentConfig config;  // Table 5: batch 512, ensembles of 2
   config.hidden = {width, width};
+  config.matrix_kernel = gdcbf::neural::matrix_kernels[std::size_t(state.range(4))];
+  state.SetLabel(std::string(gdcbf::neural::to_string(config.matrix_kernel)));
   gdcbf::neural::Agent agent(config, obs, act, -1.0);
   agent.initialize();
   gdcbf::neural::Minibatch batch(obs, act, config.batch_size);
@@ -60,15 +74,19 @@ void BM_train_step(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_eigen_gemm)->ArgsProduct({{64, 256}, {1, 2}})->ArgNames({"width", "threads"})->UseRealTime()->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_gemm)
+    ->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, {1, 2}})
+    ->ArgNames({"kernel", "shape", "threads"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_train_step)
-    ->ArgsProduct({{8}, {2}, {256}, {1, 2}})
-    ->Args({40, 2, 256, 1})->Args({40, 2, 256, 2})
-    ->Args({72, 2, 256, 1})->Args({72, 2, 256, 2})
-    ->Args({27, 8, 256, 1})->Args({27, 8, 256, 2})
-    ->Args({4, 1, 64, 1})->Args({4, 1, 64, 2})
-    ->Args({8, 2, 64, 1})->Args({8, 2, 64, 2})
-    ->ArgNames({"obs", "act", "width", "threads"})
+    ->ArgsProduct({{8}, {2}, {256}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{40}, {2}, {256}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{72}, {2}, {256}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{27}, {8}, {256}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{4}, {1}, {64}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{8}, {2}, {64}, {1, 2}, {0, 1}})
+    ->ArgNames({"obs", "act", "width", "threads", "kernel"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

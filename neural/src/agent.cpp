@@ -55,7 +55,17 @@ Agent::Agent(const AgentConfig& config, int observations, int actions, double r_
   for (FloatArray* a : {&v_h_next_, &v_r_next_, &y_h_, &y_r_, &qh_max_, &qr_min_, &qh_target_max_, &qr_target_min_,
                         &v_r_mask_, &actor_weight_})
     a->resize(batch);
+  for (Mlp<float>* net : networks()) net->set_kernel(config.matrix_kernel);
   build_step_schedule();
+}
+
+std::vector<Mlp<float>*> Agent::networks() {
+  std::vector<Mlp<float>*> all{&vh_.net, &vr_.net, &actor_.network()};
+  for (auto* critics : {&qh_, &qr_})
+    for (TrainedNetwork& c : *critics) all.push_back(&c.net);
+  for (auto* targets : {&qh_target_, &qr_target_})
+    for (Mlp<float>& t : *targets) all.push_back(&t);
+  return all;
 }
 
 void Agent::initialize() {

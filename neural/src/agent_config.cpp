@@ -101,7 +101,7 @@ namespace {
 using Member = std::variant<std::string AgentConfig::*, int AgentConfig::*, double AgentConfig::*, bool AgentConfig::*, std::uint64_t AgentConfig::*,
                             std::vector<int> AgentConfig::*, Activation AgentConfig::*, PsiKind AgentConfig::*,
                             QhLoss AgentConfig::*, RewardTargetMode AgentConfig::*, ActionRule AgentConfig::*,
-                            SafetySignal AgentConfig::*>;
+                            SafetySignal AgentConfig::*, MatrixKernel AgentConfig::*>;
 
 struct Field {
   ConfigField info;
@@ -117,6 +117,8 @@ const std::vector<Field>& fields() {
       {{"hidden", "", "Hidden layer widths, comma-separated (Table 5: 256,256)"}, &C::hidden},
       {{"activation", "", "Hidden activation: relu, tanh"}, &C::activation},
       {{"critic_ensemble", "ensemble", "Members of each critic ensemble"}, &C::critic_ensemble},
+      {{"matrix_kernel", "", "Kernel of the matrix products: onednn (fast), eigen (the products of runs before 0.2)"},
+       &C::matrix_kernel},
       {{"batch_size", "", "Minibatch size"}, &C::batch_size},
       {{"learning_rate", "lr", "Adam learning rate"}, &C::learning_rate},
       {{"weight_decay", "", "Adam L2 weight decay"}, &C::weight_decay},
@@ -215,6 +217,7 @@ struct FromText {
   void operator()(RewardTargetMode& v) const { v = parse_reward_target(text); }
   void operator()(ActionRule& v) const { v = parse_action_rule(text); }
   void operator()(SafetySignal& v) const { v = parse_safety_signal(text); }
+  void operator()(MatrixKernel& v) const { v = parse_matrix_kernel(text); }
 };
 
 struct ToJson {
@@ -337,6 +340,7 @@ std::string config_to_json(const AgentConfig& c) {
 AgentConfig config_from_json(const std::string& text, AgentConfig c) {
   const nlohmann::json j = nlohmann::json::parse(text);
   if (!j.is_object()) throw std::invalid_argument("a configuration is a JSON object");
+  if (!j.contains("matrix_kernel")) c.matrix_kernel = MatrixKernel::eigen;
   for (const auto& item : j.items()) {  // no structured binding: clang 14 cannot capture one in a lambda
     const std::string& key = item.key();
     const nlohmann::json& value = item.value();

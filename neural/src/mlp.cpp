@@ -1,11 +1,13 @@
 #include "gdcbf/neural/mlp.hpp"
 
 #include "gemm_packing.hpp"
+#include "onednn_products.hpp"
 
 #include <fmt/format.h>
 
 #include <cmath>
 #include <stdexcept>
+#include <type_traits>
 
 namespace gdcbf::neural {
 
@@ -56,7 +58,54 @@ struct GemmWorkspace {
   }
 };
 
+std::string_view to_string(MatrixKernel kernel) {
+  switch (kernel) {
+    case MatrixKernel::eigen: return "eigen";
+    case MatrixKernel::onednn: return "onednn";
+  }
+  return "?";
+}
+
+MatrixKernel parse_matrix_kernel(std::string_view text) {
+  for (MatrixKernel k : matrix_kernels)
+    if (text == to_string(k)) return k;
+  throw std::invalid_argument("unknown matrix kernel '" + std::string(text) + "' (eigen, onednn)");
+}
+
 namespace {
+
+template <int LhsOrder, int RhsOrder>
+void eigen_multiply_add(std::int64_t m, std::int64_t n, std::int64_t k, const float* a, std::int64_t lda, const float* b,
+                        std::int64_t ldb, float* c, std::int64_t ldc) {
+  detail::multiply_add<LhsOrder, RhsOrder>(m, n, k, a, lda, b, ldb, c, ldc, detail::BlockSizes::of<float>(m, n, k));
+}
+
+}  // namespace
+
+void multiply_add(MatrixKernel kernel, bool a_row_major, bool b_row_major, std::int64_t m, std::int64_t n, std::int64_t k,
+                  const float* a, std::int64_t lda, const float* b, std::int64_t ldb, float* c, std::int64_t ldc) {
+  if (kernel == MatrixKernel::onednn) return detail::onednn_multiply_add(a_row_major, b_row_major, m, n, k, a, lda, b, ldb, c, ldc);
+  constexpr int col = Eigen::ColMajor, row = Eigen::RowMajor;
+  if (a_row_major && b_row_major) eigen_multiply_add<row, row>(m, n, k, a, lda, b, ldb, c, ldc);
+  else if (a_row_major) eigen_multiply_add<row, col>(m, n, k, a, lda, b, ldb, c, ldc);
+  else if (b_row_major) eigen_multiply_add<col, row>(m, n, k, a, lda, b, ldb, c, ldc);
+  else eigen_multiply_add<col, col>(m, n, k, a, lda, b, ldb, c, ldc);
+}
+
+namespace {
+
+// C += op(A) op(B) on the network's kernel (gemm_packing.hpp gives the operands' meaning).
+template <int LhsOrder, int RhsOrder, class S>
+void multiply_add(MatrixKernel kernel, Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda, const S* b,
+                  Eigen::Index ldb, S* c, Eigen::Index ldc, const detail::BlockSizes& sizes) {
+  if constexpr (std::is_same_v<S, float>) {
+    if (kernel == MatrixKernel::onednn) {
+      detail::onednn_multiply_add(LhsOrder == Eigen::RowMajor, RhsOrder == Eigen::RowMajor, m, n, k, a, lda, b, ldb, c, ldc);
+      return;
+    }
+  }
+  detail::multiply_add<LhsOrder, RhsOrder>(m, n, k, a, lda, b, ldb, c, ldc, sizes);
+}
 
 // z <- f(z) in place: the backward pass needs only f(z) (relu' = [f(z) > 0], tanh' = 1 - f(z)^2).
 template <class S>
@@ -97,7 +146,7 @@ Mlp<S>& Mlp<S>::operator=(Mlp&& other) noexcept = default;
 template <class S>
 Mlp<S>::Mlp(const Mlp& other)
     : shape_(other.shape_), max_batch_(other.max_batch_), parameters_(other.parameters_), offset_(other.offset_),
-      a_(other.a_), input_(other.input_), batch_(other.batch_),
+      a_(other.a_), input_(other.input_), batch_(other.batch_), kernel_(other.kernel_),
       gemm_(other.gemm_ ? std::make_unique<GemmWorkspace<S>>(other.shape_, other.max_batch_) : nullptr) {}
 template <class S>
 Mlp<S>& Mlp<S>::operator=(const Mlp& other) {
@@ -166,7 +215,7 @@ void Mlp<S>::layer_forward(std::size_t l, const S* in, Eigen::Index in_stride, S
   if (w == 1)
     z.row(0).noalias() += weight(l).row(0) * Eigen::Map<const Matrix<S>, 0, Eigen::OuterStride<>>(in, f, n, Eigen::OuterStride<>(in_stride));
   else
-    detail::multiply_add<Eigen::ColMajor, Eigen::ColMajor>(w, n, f, weight(l).data(), w, in, in_stride, out, w, gemm_->forward[l]);
+    multiply_add<Eigen::ColMajor, Eigen::ColMajor>(kernel_, w, n, f, weight(l).data(), w, in, in_stride, out, w, gemm_->forward[l]);
   const bool last = l + 1 == shape_.num_layers();
   activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, out, w * n);
 }
@@ -254,7 +303,7 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
       Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>> grad_w(gradient.data() + offset_[l], f);
       grad_w.noalias() += delta.row(0) * in.leftCols(n).transpose();
     } else
-      detail::multiply_add<Eigen::ColMajor, Eigen::RowMajor>(w, f, n, delta.data(), w, in.data(), in.rows(),
+      multiply_add<Eigen::ColMajor, Eigen::RowMajor>(kernel_, w, f, n, delta.data(), w, in.data(), in.rows(),
                                                              gradient.data() + offset_[l], w, gemm_->weight[l]);
     grad_b.noalias() += delta.rowwise().sum();
     // The layer below's delta, or the caller's d_input (f x n at the start of a matrix of f rows).
@@ -273,7 +322,7 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     }
     // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
     below.setZero();
-    detail::multiply_add<Eigen::RowMajor, Eigen::ColMajor>(f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
+    multiply_add<Eigen::RowMajor, Eigen::ColMajor>(kernel_, f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
                                                            gemm_->input[l]);
   }
 }

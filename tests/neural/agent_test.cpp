@@ -58,6 +58,17 @@ void* realloc(void* p, std::size_t size) {
   allocations.fetch_add(1, std::memory_order_relaxed);
   return __libc_realloc(p, size);
 }
+// Aligned allocations (oneDNN's, for one): glibc's memalign underlies them all.
+void* __libc_memalign(std::size_t, std::size_t);
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  *out = __libc_memalign(alignment, size);
+  return *out ? 0 : 12;  // ENOMEM
+}
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  allocations.fetch_add(1, std::memory_order_relaxed);
+  return __libc_memalign(alignment, size);
+}
 }
 #endif
 
@@ -227,29 +238,50 @@ TEST_CASE("training from a checkpoint continues bit for bit, and 1, 2 and 3 thre
 }
 
 // Skipped (and reported as such) in sanitizer builds, where malloc cannot be replaced.
-TEST_CASE("a training step allocates nothing once the agent is built (no malloc, Eigen's products included)" *
+TEST_CASE("a training step allocates nothing once the agent is built (Eigen's products included; oneDNN's own buffers aside)" *
           doctest::skip(!GDCBF_COUNT_MALLOC)) {
 #if GDCBF_COUNT_MALLOC
   const tabular::Model m = tabular::leakage_example(0.9);
   const Dataset data = experiments::dataset_of_model(m, 8, 1);
-  const AgentConfig config = small_config();
-  const TrainingData training = prepare_training_data(data, config);
-  Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
-  agent.initialize();
-  std::mt19937_64 rng(1);
-  Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
-  sample_minibatch(training, rng, batch);
-  agent.train_step(batch, true);  // warm-up: OpenMP's thread pool is created here
-  const long before = allocations.load();
-  for (int i = 0; i < 5; ++i) {
+  for (MatrixKernel kernel : matrix_kernels) {
+    INFO(to_string(kernel));
+    AgentConfig config = small_config();
+    config.matrix_kernel = kernel;
+    const TrainingData training = prepare_training_data(data, config);
+    Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
+    agent.initialize();
+    std::mt19937_64 rng(1);
+    Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
     sample_minibatch(training, rng, batch);
-    agent.train_step(batch, true);
+    agent.train_step(batch, true);  // warm-up: OpenMP's thread pool is created here
+    std::vector<long> per_step;
+    for (int i = 0; i < 5; ++i) {
+      const long before = allocations.load();
+      sample_minibatch(training, rng, batch);
+      agent.train_step(batch, true);
+      per_step.push_back(allocations.load() - before);
+    }
+    // gdcbf's own buffers are sized once. oneDNN's sgemm takes its packing buffers from the heap at
+    // every product (docs/performance.md measures what that costs); their count does not grow.
+    if (kernel == MatrixKernel::eigen) CHECK(per_step == std::vector<long>(5, 0));
+    else CHECK(std::all_of(per_step.begin(), per_step.end(), [&](long n) { return n == per_step.front(); }));
   }
-  CHECK(allocations.load() - before == 0);
+  const long before = allocations.load();
   // The counter does count: one more vector.
   std::vector<double> probe(100);
   CHECK(allocations.load() - before >= 1);
 #endif
+}
+
+TEST_CASE("a record without a matrix kernel is older than the choice and reads as eigen; new records name theirs") {
+  CHECK(AgentConfig{}.matrix_kernel == MatrixKernel::onednn);
+  CHECK(config_from_json("{}").matrix_kernel == MatrixKernel::eigen);
+  CHECK(config_from_json(config_to_json(AgentConfig{})).matrix_kernel == MatrixKernel::onednn);
+  AgentConfig eigen;
+  eigen.matrix_kernel = MatrixKernel::eigen;
+  CHECK(config_to_json(eigen).find("\"matrix_kernel\": \"eigen\"") != std::string::npos);
+  CHECK_THROWS_WITH_AS(config_from_json(R"({"matrix_kernel": "blas"})"), "matrix_kernel: unknown matrix kernel 'blas' (eigen, onednn)",
+                       std::invalid_argument);
 }
 
 TEST_CASE("a checkpoint that does not fit the network is refused with the name of the array") {

@@ -111,10 +111,13 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
   const auto random_float = [&](Eigen::Index rows, Eigen::Index cols) {
     return Matrix<float>(random_matrix(draw.engine(), rows, cols).cast<float>());
   };
-  for (std::size_t k = 0; k < 60; ++k) {
+  for (std::size_t k = 0; k < 120; ++k) {
+    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
     const MlpShape shape_a = random_shape(), shape_b = random_shape();
     const int n = int(1 + draw.index(80));
     Mlp<float> a(shape_a, n), b(shape_b, n);
+    a.set_kernel(kernel);
+    b.set_kernel(kernel);
     a.initialize(draw.engine());
     b.initialize(draw.engine());
     Mlp<float> alone = a;
@@ -140,9 +143,10 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
     std::thread([&] { on_other_thread = a.evaluate(x_a); }).join();
 
     cases.expect(out == expected_out && evaluated == expected_out && on_other_thread == expected_out, k,
-                 "{} -> {} -> {}, batch {}: outputs differ", shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
-    cases.expect(gradient == expected_gradient, k, "{} -> {} -> {}, batch {}: the gradient differs after another network's passes",
-                 shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
+                 "{}: {} -> {} -> {}, batch {}: outputs differ", to_string(kernel), shape_a.inputs, fmt::join(shape_a.hidden, ","),
+                 shape_a.outputs, n);
+    cases.expect(gradient == expected_gradient, k, "{}: {} -> {} -> {}, batch {}: the gradient differs after another network's passes",
+                 to_string(kernel), shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
     cases.expect(evaluated_b.rows() == shape_b.outputs && evaluated_b.cols() == n, k, "evaluate's view is {} x {}",
                  evaluated_b.rows(), evaluated_b.cols());
   }
@@ -151,22 +155,27 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
 
 // The trainer fills each forward pass in two column ranges, on whichever threads its plan says; the
 // numbers must not depend on that. (Eigen's products take columns 4 and 8 at a time from a product's
-// first column, so ranges that start at multiples of 8 see every column in the same kernel path.)
+// first column, so ranges that start at multiples of 8 see every column in the same kernel path;
+// oneDNN's run over k in one order for any number of columns but one, which it takes as a
+// matrix-vector product.)
 TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs and gradients bit for bit") {
   constexpr std::uint64_t seed = 43;
   test::Draw draw(seed);
   test::Cases cases("forward in column ranges", seed);
-  for (std::size_t k = 0; k < 80; ++k) {
+  for (std::size_t k = 0; k < 160; ++k) {
+    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
     MlpShape shape{int(1 + draw.index(40)), {}, int(1 + draw.index(3))};
     for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
     shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
     const Eigen::Index n = Eigen::Index(1 + draw.index(140));
-    // Range starts: multiples of 8 below n, one to three ranges, in a random order of filling.
+    // Range starts: multiples of 8 below n - 1 (every range at least two columns), one to three ranges,
+    // in a random order of filling.
     std::vector<Eigen::Index> starts{0};
-    for (std::size_t r = draw.index(3); r > 0 && n > 8; --r) starts.push_back(8 * Eigen::Index(1 + draw.index(std::size_t((n - 1) / 8))));
+    for (std::size_t r = draw.index(3); r > 0 && n > 9; --r) starts.push_back(8 * Eigen::Index(1 + draw.index(std::size_t((n - 2) / 8))));
     std::sort(starts.begin(), starts.end());
     starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
     Mlp<float> whole(shape, int(n));
+    whole.set_kernel(kernel);
     whole.initialize(draw.engine());
     Mlp<float> parts = whole;
     const Matrix<float> x = random_matrix(draw.engine(), shape.inputs, n).cast<float>();
@@ -187,11 +196,11 @@ TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs
     }
     Vector<float> gradient = Vector<float>::Zero(parts.parameters().size());
     parts.backward(d_out, gradient, &d_input);
-    cases.expect(out == expected, k, "{} -> {} -> {}, batch {}, ranges from {}: outputs differ", shape.inputs,
-                 fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
+    cases.expect(out == expected, k, "{}: {} -> {} -> {}, batch {}, ranges from {}: outputs differ", to_string(kernel),
+                 shape.inputs, fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
     cases.expect(gradient == expected_gradient && d_input == expected_d_input, k,
-                 "{} -> {} -> {}, batch {}, ranges from {}: gradients differ", shape.inputs, fmt::join(shape.hidden, ","),
-                 shape.outputs, n, fmt::join(starts, ","));
+                 "{}: {} -> {} -> {}, batch {}, ranges from {}: gradients differ", to_string(kernel), shape.inputs,
+                 fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
   }
   CHECK(cases.failures() == 0);
   Mlp<float> net(MlpShape{3, {4}, 2}, 16);
@@ -209,7 +218,8 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
   constexpr std::uint64_t seed = 47;
   test::Draw draw(seed);
   test::Cases cases("one-unit layer's backward", seed);
-  for (std::size_t k = 0; k < 60; ++k) {
+  for (std::size_t k = 0; k < 120; ++k) {
+    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
     MlpShape shape{int(1 + draw.index(40)), {}, 1};
     for (std::size_t l = 0, layers = draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
     shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
@@ -219,6 +229,8 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
     MlpShape wider = shape;
     wider.outputs = 2;
     Mlp<float> two(wider, int(n));
+    one.set_kernel(kernel);
+    two.set_kernel(kernel);
     const std::size_t top = shape.num_layers() - 1;
     two.parameters().setZero();
     for (std::size_t l = 0; l < top; ++l) two.weight(l) = one.weight(l), two.bias(l) = one.bias(l);
@@ -234,10 +246,50 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
     one.backward(d_out.topRows(1), g_one, &in_one);
     two.backward(d_out, g_two, &in_two);
     const Eigen::Index below = g_one.size() - Eigen::Index(shape.fan_in(top) + 1);  // every layer's but the top's
-    cases.expect(in_one == in_two && g_one.head(below) == g_two.head(below), k, "{} -> {} -> 1 ({}), batch {}: the paths differ",
-                 shape.inputs, fmt::join(shape.hidden, ","), to_string(shape.hidden_activation), n);
+    cases.expect(in_one == in_two && g_one.head(below) == g_two.head(below), k, "{}: {} -> {} -> 1 ({}), batch {}: the paths differ",
+                 to_string(kernel), shape.inputs, fmt::join(shape.hidden, ","), to_string(shape.hidden_activation), n);
   }
   CHECK(cases.failures() == 0);
+}
+
+// Both kernels compute the same sums in float: against the same network in double, each is within
+// float rounding of the exact products (tolerance 1e-4 of the values' scale, for sums of up to 600
+// terms), outputs, parameter gradients and input gradients alike.
+TEST_CASE("the eigen and onednn kernels give a float network the double network's values within 1e-4") {
+  constexpr std::uint64_t seed = 53;
+  test::Draw draw(seed);
+  test::Cases cases("kernels against double", seed);
+  for (std::size_t k = 0; k < 40; ++k) {
+    MlpShape shape{int(1 + draw.index(72)), {}, int(1 + draw.index(3))};
+    for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(300)));
+    shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
+    const Eigen::Index n = Eigen::Index(1 + draw.index(600));
+    Mlp<double> exact(shape, int(n));
+    exact.initialize(draw.engine());
+    const MatrixD x = random_matrix(draw.engine(), shape.inputs, n), d_out = random_matrix(draw.engine(), shape.outputs, n);
+    const MatrixD out = exact.forward(x);
+    VectorD gradient = VectorD::Zero(exact.parameters().size());
+    MatrixD d_input(shape.inputs, n);
+    exact.backward(d_out, gradient, &d_input);
+    const auto scaled_error = [](const auto& approximate, const auto& reference) {
+      return (approximate.template cast<double>() - reference).cwiseAbs().maxCoeff() / (1 + reference.cwiseAbs().maxCoeff());
+    };
+    for (MatrixKernel kernel : matrix_kernels) {
+      Mlp<float> net(shape, int(n));
+      net.set_kernel(kernel);
+      net.parameters() = exact.parameters().cast<float>();
+      const Matrix<float> out_f = net.forward(x.cast<float>());
+      Vector<float> gradient_f = Vector<float>::Zero(net.parameters().size());
+      Matrix<float> d_input_f(shape.inputs, n);
+      net.backward(d_out.cast<float>(), gradient_f, &d_input_f);
+      const double worst = std::max({scaled_error(out_f, out), scaled_error(gradient_f, gradient), scaled_error(d_input_f, d_input)});
+      cases.expect(worst <= 1e-4, k, "{}: {} -> {} -> {}, batch {}: error {:.3g} of the values' scale", to_string(kernel),
+                   shape.inputs, fmt::join(shape.hidden, ","), shape.outputs, n, worst);
+    }
+  }
+  CHECK(cases.failures() == 0);
+  CHECK(parse_matrix_kernel("onednn") == MatrixKernel::onednn);
+  CHECK_THROWS_WITH_AS(parse_matrix_kernel("mkl"), "unknown matrix kernel 'mkl' (eigen, onednn)", std::invalid_argument);
 }
 
 // Shape checks are errors, not assertions: they hold in Release builds and name both shapes.

@@ -102,6 +102,8 @@ class Agent {
   double flops_per_step() const;
 
  private:
+  std::vector<Mlp<float>*> networks();  // every network the agent holds, targets included
+
   AgentConfig config_;
   int observations_, actions_;
   double r_min_;

@@ -33,6 +33,9 @@ struct AgentConfig {
   std::vector<int> hidden{256, 256};
   Activation activation = Activation::relu;
   int critic_ensemble = 2;
+  // The kernel of the float products (matrix_kernel.hpp). A record without this key is older than
+  // the choice and ran on Eigen's, so config_from_json reads it as eigen.
+  MatrixKernel matrix_kernel = MatrixKernel::onednn;
 
   // Optimisation (Table 5).
   int batch_size = 512;

@@ -5,6 +5,8 @@
 // training step allocates nothing. Templated on the scalar: float to train, double for gradient checks.
 #pragma once
 
+#include "gdcbf/neural/matrix_kernel.hpp"
+
 #include <Eigen/Core>
 
 #include <cstdint>
@@ -66,7 +68,8 @@ class Mlp {
   // The same forward pass in column ranges, which threads may fill at once, each its own range:
   // begin_forward(n), then forward_columns(x.middleCols(first, count), first) for ranges that cover the
   // n columns; backward then differentiates all n. A column's outputs are forward's own bits when each
-  // range starts at a multiple of column_alignment (Eigen's products take columns 4 and 8 at a time).
+  // range starts at a multiple of column_alignment (Eigen's products take columns 4 and 8 at a time)
+  // and holds at least two columns (oneDNN runs a single column as a matrix-vector product).
   static constexpr Eigen::Index column_alignment = 8;
   void begin_forward(Eigen::Index n);
   Eigen::Block<Matrix<S>, Eigen::Dynamic, Eigen::Dynamic, true> forward_columns(const Eigen::Ref<const Matrix<S>>& x,
@@ -86,6 +89,10 @@ class Mlp {
   // values): d(outputs)/d(theta) . direction, outputs x n. With backward (which gives J^T u) it makes
   // the Gauss-Newton products J^T M J v that a natural-gradient step needs (trpo_lagrangian.hpp).
   Matrix<S> tangent(const Vector<S>& direction) const;
+
+  // The kernel of the matrix products (matrix_kernel.hpp); Eigen's until set. A copy keeps it.
+  void set_kernel(MatrixKernel kernel) { kernel_ = kernel; }
+  MatrixKernel kernel() const { return kernel_; }
 
   const MlpShape& shape() const { return shape_; }
   int max_batch() const { return max_batch_; }
@@ -109,6 +116,7 @@ class Mlp {
   std::vector<Matrix<S>> a_;         // per layer: its activation f(z), width x max_batch
   Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
   int batch_ = 0;
+  MatrixKernel kernel_ = MatrixKernel::eigen;
   std::unique_ptr<GemmWorkspace<S>> gemm_;
 };
 
