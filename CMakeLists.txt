@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(gdcbf VERSION 0.1.0 DESCRIPTION "Persistent-safety-set guided offline safe RL" LANGUAGES CXX)
+project(gdcbf VERSION 0.2.0 DESCRIPTION "Persistent-safety-set guided offline safe RL" LANGUAGES CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)

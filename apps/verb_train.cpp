@@ -15,6 +15,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
 #include <chrono>
 #include <map>
 #include <memory>
@@ -53,7 +54,9 @@ int run_train(TrainArgs& args) {
   const std::string resumed = r.resumed_from >= 0 ? fmt::format(" (resumed from step {})", r.resumed_from) : "";
   fmt::print("{} {} at step {}{} in {:.1f} s; checkpoint {}\n", options.run_dir, r.interrupted ? "interrupted" : "trained",
              r.steps_done, resumed, r.seconds, neural::run_checkpoint_path(options.run_dir));
-  if (r.steps_done >= options.metrics_every)
+  if (r.steps_done >= options.metrics_every && std::isnan(r.last.loss_qh))
+    fmt::print("last metrics: loss actor {:.4g} (behaviour cloning trains the actor alone)\n", r.last.loss_actor);
+  else if (r.steps_done >= options.metrics_every)
     fmt::print("last metrics: loss Q_h {:.4g}, V_h {:.4g}, Q_r {:.4g}, V_r {:.4g}, actor {:.4g}; mean Q_h {:.4g}, "
              "Q_h > 0 on {:.1f}% of pairs; Q_r safe {:.4g}, unsafe {:.4g}\n",
              r.last.loss_qh, r.last.loss_vh, r.last.loss_qr, r.last.loss_vr, r.last.loss_actor, r.last.mean_qh,

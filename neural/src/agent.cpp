@@ -194,6 +194,14 @@ void Agent::build_step_schedule() {
     return all;
   };
   const double per_value = 16.0 * double(n);
+  if (trains_actor_only()) {
+    const std::vector<int> mean = columns(StepTaskKind::actor_mean, 0, actor_.network());
+    const int weights = add({StepTaskKind::actor_weights}, per_value, {});
+    add({StepTaskKind::update_actor}, update_cost(actor_.network()), joined({mean, {weights}}));
+    sched->stamps = TaskStamps(sched->graph.size());
+    schedule_ = std::move(sched);
+    return;
+  }
   std::vector<std::vector<int>> fqh, fqr, tqh, tqr;
   for (int k = 0; k < e; ++k) fqh.push_back(columns(StepTaskKind::forward_qh, k, qh_[std::size_t(k)].net));
   for (int k = 0; k < e; ++k) fqr.push_back(columns(StepTaskKind::forward_qr, k, qr_[std::size_t(k)].net));
@@ -281,6 +289,11 @@ void Agent::run_task(int task, const Minibatch& b) {
       reward_targets(config_.reward_target, RewardTargets{config_.gamma, r_min_}, b.r, v_r_next_, b.not_done, qh_max_, y_r_);
       return;
     case StepTaskKind::actor_weights:
+      // exp(0 * (Q_r - V_r)) is exactly 1 for any finite critic values: the same weights without them.
+      if (trains_actor_only()) {
+        actor_weight_.head(n).setConstant(std::min(1.0f, float(config_.max_weight)));
+        return;
+      }
       actor_weight_.head(n) =
           (float(config_.beta) * (qr_target_min_.head(n) - vr_.output.head(n))).exp().min(float(config_.max_weight));
       return;
@@ -354,6 +367,11 @@ StepMetrics Agent::train_step(const Minibatch& b, bool with_metrics) {
 StepMetrics Agent::metrics(Eigen::Index n) const {
   const int e = int(qh_.size());
   StepMetrics m;
+  if (trains_actor_only()) {
+    constexpr double none = std::numeric_limits<double>::quiet_NaN();
+    m = {none, none, none, none, actor_loss_, none, none, none, none, none, none, none, none, actor_norm_};
+    return m;
+  }
   for (int k = 0; k < e; ++k) {
     m.loss_qh += qh_[k].loss / e;
     m.loss_qr += qr_[k].loss / e;
@@ -416,6 +434,7 @@ double Agent::flops_per_step() const {
   const MlpShape& value = vh_.net.shape();
   const MlpShape& actor = actor_.network().shape();
   const double e = double(qh_.size());
+  if (trains_actor_only()) return forward(actor) + backward(actor);
   return 2 * e * (forward(critic) + backward(critic))  // Q_h and Q_r members
          + 2 * e * forward(critic)                     // their targets
          + 2 * (2 * forward(value) + backward(value))  // V_h and V_r at s' and s

@@ -142,6 +142,8 @@ const std::vector<Field>& fields() {
        &C::v_r_safe_only},
       {{"beta", "", "AWR temperature"}, &C::beta},
       {{"max_weight", "", "AWR weight clip"}, &C::max_weight},
+      {{"train_unused_critics", "", "Train the critics even where the actor ignores them (beta 0: behaviour cloning)", true},
+       &C::train_unused_critics},
       {{"safe_episodes_only", "", "Learn only from episodes within the dataset's cost limit (BC-Safe)", true},
        &C::safe_episodes_only},
       {{"timeouts_end_episodes", "", "Mask V(s') at timeouts too (public code)", true}, &C::timeouts_end_episodes},

@@ -273,6 +273,50 @@ TEST_CASE("a training step allocates nothing once the agent is built (Eigen's pr
 #endif
 }
 
+TEST_CASE("behaviour cloning trains the actor alone, with the actor's numbers of a run that trains every critic beside it") {
+  const tabular::Model m = tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9});
+  const Dataset data = experiments::dataset_of_model(m, 16, 2);
+  const auto trained = [&](bool train_unused_critics) {
+    AgentConfig c = small_config();
+    apply_method(c, "bc-all");
+    c.train_unused_critics = train_unused_critics;
+    const TrainingData t = prepare_training_data(data, c);
+    auto agent = std::make_unique<Agent>(c, data.observation_size(), data.action_size(), t.r_min);
+    agent->initialize();
+    std::mt19937_64 rng(5);
+    Minibatch batch(data.observation_size(), data.action_size(), c.batch_size);
+    StepMetrics last;
+    for (int i = 0; i < 40; ++i) {
+      sample_minibatch(t, rng, batch);
+      last = agent->train_step(batch, true);
+    }
+    return std::pair{std::move(agent), last};
+  };
+  const auto [alone, alone_metrics] = trained(false);
+  const auto [beside, beside_metrics] = trained(true);
+  CHECK(alone->trains_actor_only());
+  CHECK_FALSE(beside->trains_actor_only());
+  const auto a = alone->state(), b = beside->state();
+  std::size_t actor_arrays = 0, critic_arrays_moved = 0;
+  for (const auto& [name, values] : a) {
+    INFO(name);
+    if (name.rfind("actor", 0) == 0 || name.rfind("log_std", 0) == 0) {
+      ++actor_arrays;
+      CHECK(values == b.at(name));  // bit for bit
+    } else if (name.find("adam") == std::string::npos && values != b.at(name)) {
+      ++critic_arrays_moved;  // trained beside, as initialised alone
+    }
+  }
+  CHECK(actor_arrays >= 2);
+  CHECK(critic_arrays_moved > 0);
+  CHECK(alone_metrics.loss_actor == beside_metrics.loss_actor);
+  CHECK(alone_metrics.grad_actor == beside_metrics.grad_actor);
+  CHECK(std::isnan(alone_metrics.loss_qh));
+  CHECK(std::isnan(alone_metrics.mean_qr_safe));
+  CHECK(std::isfinite(beside_metrics.loss_qh));
+  CHECK(alone->flops_per_step() < 0.2 * beside->flops_per_step());
+}
+
 TEST_CASE("a record without a matrix kernel is older than the choice and reads as eigen; new records name theirs") {
   CHECK(AgentConfig{}.matrix_kernel == MatrixKernel::onednn);
   CHECK(config_from_json("{}").matrix_kernel == MatrixKernel::eigen);

@@ -101,6 +101,12 @@ class Agent {
   // FLOPs of one train_step (2 per multiply-add, forward and backward passes).
   double flops_per_step() const;
 
+  // Whether a step trains the actor alone: with AWR's beta 0 (behaviour cloning) every weight is
+  // exp(0) = 1, clipped at max_weight, so no critic's value reaches the actor's loss and none is
+  // trained (unless config.train_unused_critics). The actor gets the numbers it gets beside trained
+  // critics; the critics stay as initialised and their metrics are NaN.
+  bool trains_actor_only() const { return config_.beta == 0 && !config_.train_unused_critics; }
+
  private:
   std::vector<Mlp<float>*> networks();  // every network the agent holds, targets included
 

@@ -63,6 +63,9 @@ struct AgentConfig {
   bool v_r_safe_only = false; // V_r learns from the pairs with Q_h <= 0 only: the value of the best safe action
   double beta = 3.0;          // AWR temperature
   double max_weight = 100.0;  // AWR weight clip
+  // With beta 0 (behaviour cloning) no critic reaches the actor, so none is trained unless asked
+  // (to look at a cloning run's Q_h, say): Agent::trains_actor_only.
+  bool train_unused_critics = false;
 
   // Data.
   bool safe_episodes_only = false;     // BC-Safe: learn only from episodes within the dataset's cost limit
