@@ -3,7 +3,8 @@
 // DoubleIntegrator recipe (obs/act 4/1 and 8/2), on 1 and 2 threads and on each matrix kernel, with the
 // FLOPs of a step turned into GFLOP/s; against each kernel's single-precision GEMM rate on the step's
 // own product shapes (gemm_shapes.hpp) measured in this binary (one product per thread, two at once on
-// 2 threads). bench_gemm_openblas and bench_gemm_blis, where those libraries are installed, give the
+// 2 threads). Product kinds: 0 Eigen, 1 oneDNN float32, 2 oneDNN bfloat16 operands with float32 sums
+// (--precision bf16). bench_gemm_openblas and bench_gemm_blis, where those libraries are installed, give the
 // same shapes on the BLAS libraries.
 #include "gemm_shapes.hpp"
 
@@ -21,12 +22,23 @@ namespace {
 
 using gdcbf::neural::FloatMatrix;
 
-// Kernel 0 is Eigen, 1 oneDNN (matrix_kernel.hpp); shape indexes gemm_shapes.hpp.
+struct ProductKind {
+  gdcbf::neural::MatrixKernel kernel;
+  gdcbf::neural::Precision precision;
+  const char* name;
+};
+constexpr ProductKind product_kinds[] = {
+    {gdcbf::neural::MatrixKernel::eigen, gdcbf::neural::Precision::f32, "eigen"},
+    {gdcbf::neural::MatrixKernel::onednn, gdcbf::neural::Precision::f32, "onednn"},
+    {gdcbf::neural::MatrixKernel::onednn, gdcbf::neural::Precision::bf16, "onednn-bf16"},
+};
+
+// Shape indexes gemm_shapes.hpp.
 void BM_gemm(benchmark::State& state) {
-  const auto kernel = gdcbf::neural::matrix_kernels[std::size_t(state.range(0))];
+  const ProductKind& kind = product_kinds[std::size_t(state.range(0))];
   const auto& shape = gdcbf::bench::step_gemm_shapes[std::size_t(state.range(1))];
   const int threads = int(state.range(2));
-  state.SetLabel(std::string(shape.name) + " " + std::string(gdcbf::neural::to_string(kernel)));
+  state.SetLabel(std::string(shape.name) + " " + kind.name);
   std::vector<FloatMatrix> a, b, c;
   for (int t = 0; t < threads; ++t) {
     a.push_back(FloatMatrix::Random(shape.a_row_major ? shape.k : shape.m, shape.a_row_major ? shape.m : shape.k));
@@ -36,7 +48,7 @@ void BM_gemm(benchmark::State& state) {
   for (auto _ : state) {
 #pragma omp parallel for num_threads(threads) schedule(static, 1)
     for (int t = 0; t < threads; ++t)
-      gdcbf::neural::multiply_add(kernel, shape.a_row_major, shape.b_row_major, shape.m, shape.n, shape.k, a[t].data(),
+      gdcbf::neural::multiply_add(kind.kernel, kind.precision, shape.a_row_major, shape.b_row_major, shape.m, shape.n, shape.k, a[t].data(),
                                   a[t].rows(), b[t].data(), b[t].rows(), c[t].data(), shape.m);
     benchmark::DoNotOptimize(c[0].data());
   }
@@ -50,8 +62,10 @@ void BM_train_step(benchmark::State& state) {
   omp_set_num_threads(threads);
   gdcbf::neural::AgentConfig config;  // Table 5: batch 512, ensembles of 2
   config.hidden = {width, width};
-  config.matrix_kernel = gdcbf::neural::matrix_kernels[std::size_t(state.range(4))];
-  state.SetLabel(std::string(gdcbf::neural::to_string(config.matrix_kernel)));
+  const ProductKind& kind = product_kinds[std::size_t(state.range(4))];
+  config.matrix_kernel = kind.kernel;
+  config.precision = kind.precision;
+  state.SetLabel(kind.name);
   gdcbf::neural::Agent agent(config, obs, act, -1.0);
   agent.initialize();
   gdcbf::neural::Minibatch batch(obs, act, config.batch_size);
@@ -75,17 +89,17 @@ void BM_train_step(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_gemm)
-    ->ArgsProduct({{0, 1}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, {1, 2}})
+    ->ArgsProduct({{0, 1, 2}, {0, 1, 2, 3, 4, 5, 6, 7, 8, 9}, {1, 2}})
     ->ArgNames({"kernel", "shape", "threads"})
     ->UseRealTime()
     ->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_train_step)
-    ->ArgsProduct({{8}, {2}, {256}, {1, 2}, {0, 1}})
-    ->ArgsProduct({{40}, {2}, {256}, {1, 2}, {0, 1}})
-    ->ArgsProduct({{72}, {2}, {256}, {1, 2}, {0, 1}})
-    ->ArgsProduct({{27}, {8}, {256}, {1, 2}, {0, 1}})
-    ->ArgsProduct({{4}, {1}, {64}, {1, 2}, {0, 1}})
-    ->ArgsProduct({{8}, {2}, {64}, {1, 2}, {0, 1}})
+    ->ArgsProduct({{8}, {2}, {256}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{40}, {2}, {256}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{72}, {2}, {256}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{27}, {8}, {256}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{4}, {1}, {64}, {1, 2}, {0, 1, 2}})
+    ->ArgsProduct({{8}, {2}, {64}, {1, 2}, {0, 1, 2}})
     ->ArgNames({"obs", "act", "width", "threads", "kernel"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);

@@ -19,6 +19,7 @@ gdcbf_add_library(neural
   src/h5_attributes.cpp
   src/interval_bounds.cpp
   src/mlp.cpp
+  src/onednn_bf16_products.cpp
   src/onednn_products.cpp
   src/policy.cpp
   src/run_settings.cpp

@@ -55,7 +55,7 @@ Agent::Agent(const AgentConfig& config, int observations, int actions, double r_
   for (FloatArray* a : {&v_h_next_, &v_r_next_, &y_h_, &y_r_, &qh_max_, &qr_min_, &qh_target_max_, &qr_target_min_,
                         &v_r_mask_, &actor_weight_})
     a->resize(batch);
-  for (Mlp<float>* net : networks()) net->set_kernel(config.matrix_kernel);
+  for (Mlp<float>* net : networks()) net->set_kernel(config.matrix_kernel, config.precision);
   build_step_schedule();
 }
 

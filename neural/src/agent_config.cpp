@@ -101,7 +101,7 @@ namespace {
 using Member = std::variant<std::string AgentConfig::*, int AgentConfig::*, double AgentConfig::*, bool AgentConfig::*, std::uint64_t AgentConfig::*,
                             std::vector<int> AgentConfig::*, Activation AgentConfig::*, PsiKind AgentConfig::*,
                             QhLoss AgentConfig::*, RewardTargetMode AgentConfig::*, ActionRule AgentConfig::*,
-                            SafetySignal AgentConfig::*, MatrixKernel AgentConfig::*>;
+                            SafetySignal AgentConfig::*, MatrixKernel AgentConfig::*, Precision AgentConfig::*>;
 
 struct Field {
   ConfigField info;
@@ -119,6 +119,8 @@ const std::vector<Field>& fields() {
       {{"critic_ensemble", "ensemble", "Members of each critic ensemble"}, &C::critic_ensemble},
       {{"matrix_kernel", "", "Kernel of the matrix products: onednn (fast), eigen (the products of runs before 0.2)"},
        &C::matrix_kernel},
+      {{"precision", "", "Operands of the matrix products: f32, bf16 (bfloat16 operands, float32 sums; onednn kernel, wide networks)"},
+       &C::precision},
       {{"batch_size", "", "Minibatch size"}, &C::batch_size},
       {{"learning_rate", "lr", "Adam learning rate"}, &C::learning_rate},
       {{"weight_decay", "", "Adam L2 weight decay"}, &C::weight_decay},
@@ -220,6 +222,7 @@ struct FromText {
   void operator()(ActionRule& v) const { v = parse_action_rule(text); }
   void operator()(SafetySignal& v) const { v = parse_safety_signal(text); }
   void operator()(MatrixKernel& v) const { v = parse_matrix_kernel(text); }
+  void operator()(Precision& v) const { v = parse_precision(text); }
 };
 
 struct ToJson {
@@ -397,6 +400,8 @@ void validate(const AgentConfig& c) {
   non_negative("beta", c.beta);
   at_least_one("max_episode_steps", c.max_episode_steps);
   at_least_one("eval_samples", c.eval_samples);
+  if (c.precision == Precision::bf16 && c.matrix_kernel != MatrixKernel::onednn)
+    throw std::invalid_argument("precision: bf16 runs on matrix_kernel onednn, not " + std::string(to_string(c.matrix_kernel)));
 }
 
 }  // namespace gdcbf::neural

@@ -1,6 +1,7 @@
 #include "gdcbf/neural/mlp.hpp"
 
 #include "gemm_packing.hpp"
+#include "onednn_bf16_products.hpp"
 #include "onednn_products.hpp"
 
 #include <fmt/format.h>
@@ -72,7 +73,26 @@ MatrixKernel parse_matrix_kernel(std::string_view text) {
   throw std::invalid_argument("unknown matrix kernel '" + std::string(text) + "' (eigen, onednn)");
 }
 
+std::string_view to_string(Precision precision) {
+  switch (precision) {
+    case Precision::f32: return "f32";
+    case Precision::bf16: return "bf16";
+  }
+  return "?";
+}
+
+Precision parse_precision(std::string_view text) {
+  for (Precision p : precisions)
+    if (text == to_string(p)) return p;
+  throw std::invalid_argument("unknown precision '" + std::string(text) + "' (f32, bf16)");
+}
+
 namespace {
+
+void require_kernel_for(MatrixKernel kernel, Precision precision) {
+  if (precision == Precision::bf16 && kernel != MatrixKernel::onednn)
+    throw std::invalid_argument("bf16 products run on the onednn kernel, not on " + std::string(to_string(kernel)));
+}
 
 template <int LhsOrder, int RhsOrder>
 void eigen_multiply_add(std::int64_t m, std::int64_t n, std::int64_t k, const float* a, std::int64_t lda, const float* b,
@@ -81,6 +101,15 @@ void eigen_multiply_add(std::int64_t m, std::int64_t n, std::int64_t k, const fl
 }
 
 }  // namespace
+
+void multiply_add(MatrixKernel kernel, Precision precision, bool a_row_major, bool b_row_major, std::int64_t m,
+                  std::int64_t n, std::int64_t k, const float* a, std::int64_t lda, const float* b, std::int64_t ldb,
+                  float* c, std::int64_t ldc) {
+  require_kernel_for(kernel, precision);
+  if (precision == Precision::bf16)
+    return detail::onednn_bf16_multiply_add(a_row_major, b_row_major, m, n, k, a, lda, b, ldb, c, ldc);
+  multiply_add(kernel, a_row_major, b_row_major, m, n, k, a, lda, b, ldb, c, ldc);
+}
 
 void multiply_add(MatrixKernel kernel, bool a_row_major, bool b_row_major, std::int64_t m, std::int64_t n, std::int64_t k,
                   const float* a, std::int64_t lda, const float* b, std::int64_t ldb, float* c, std::int64_t ldc) {
@@ -96,11 +125,16 @@ namespace {
 
 // C += op(A) op(B) on the network's kernel (gemm_packing.hpp gives the operands' meaning).
 template <int LhsOrder, int RhsOrder, class S>
-void multiply_add(MatrixKernel kernel, Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a, Eigen::Index lda, const S* b,
-                  Eigen::Index ldb, S* c, Eigen::Index ldc, const detail::BlockSizes& sizes) {
+void multiply_add(MatrixKernel kernel, Precision precision, Eigen::Index m, Eigen::Index n, Eigen::Index k, const S* a,
+                  Eigen::Index lda, const S* b, Eigen::Index ldb, S* c, Eigen::Index ldc, const detail::BlockSizes& sizes) {
   if constexpr (std::is_same_v<S, float>) {
+    constexpr bool a_rows = LhsOrder == Eigen::RowMajor, b_rows = RhsOrder == Eigen::RowMajor;
+    if (precision == Precision::bf16) {
+      detail::onednn_bf16_multiply_add(a_rows, b_rows, m, n, k, a, lda, b, ldb, c, ldc);
+      return;
+    }
     if (kernel == MatrixKernel::onednn) {
-      detail::onednn_multiply_add(LhsOrder == Eigen::RowMajor, RhsOrder == Eigen::RowMajor, m, n, k, a, lda, b, ldb, c, ldc);
+      detail::onednn_multiply_add(a_rows, b_rows, m, n, k, a, lda, b, ldb, c, ldc);
       return;
     }
   }
@@ -146,7 +180,7 @@ Mlp<S>& Mlp<S>::operator=(Mlp&& other) noexcept = default;
 template <class S>
 Mlp<S>::Mlp(const Mlp& other)
     : shape_(other.shape_), max_batch_(other.max_batch_), parameters_(other.parameters_), offset_(other.offset_),
-      a_(other.a_), input_(other.input_), batch_(other.batch_), kernel_(other.kernel_),
+      a_(other.a_), input_(other.input_), batch_(other.batch_), kernel_(other.kernel_), precision_(other.precision_),
       gemm_(other.gemm_ ? std::make_unique<GemmWorkspace<S>>(other.shape_, other.max_batch_) : nullptr) {}
 template <class S>
 Mlp<S>& Mlp<S>::operator=(const Mlp& other) {
@@ -201,6 +235,15 @@ Eigen::Map<const Vector<S>> Mlp<S>::bias(std::size_t l) const {
 }
 
 template <class S>
+void Mlp<S>::set_kernel(MatrixKernel kernel, Precision precision) {
+  require_kernel_for(kernel, precision);
+  if (precision == Precision::bf16 && !std::is_same_v<S, float>)
+    throw std::invalid_argument("bf16 products are for float networks");
+  kernel_ = kernel;
+  precision_ = precision;
+}
+
+template <class S>
 void Mlp<S>::check_input(const char* what, const Eigen::Ref<const Matrix<S>>& x) const {
   if (x.rows() != shape_.inputs || x.cols() > max_batch_ || x.cols() < 1)
     throw std::invalid_argument(fmt::format("Mlp::{}: the input is {} x {}; the network takes {} rows and 1 to {} columns", what,
@@ -215,7 +258,7 @@ void Mlp<S>::layer_forward(std::size_t l, const S* in, Eigen::Index in_stride, S
   if (w == 1)
     z.row(0).noalias() += weight(l).row(0) * Eigen::Map<const Matrix<S>, 0, Eigen::OuterStride<>>(in, f, n, Eigen::OuterStride<>(in_stride));
   else
-    multiply_add<Eigen::ColMajor, Eigen::ColMajor>(kernel_, w, n, f, weight(l).data(), w, in, in_stride, out, w, gemm_->forward[l]);
+    multiply_add<Eigen::ColMajor, Eigen::ColMajor>(kernel_, precision_, w, n, f, weight(l).data(), w, in, in_stride, out, w, gemm_->forward[l]);
   const bool last = l + 1 == shape_.num_layers();
   activate_in_place(last ? shape_.output_activation : shape_.hidden_activation, out, w * n);
 }
@@ -303,7 +346,7 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
       Eigen::Map<Eigen::Matrix<S, 1, Eigen::Dynamic>> grad_w(gradient.data() + offset_[l], f);
       grad_w.noalias() += delta.row(0) * in.leftCols(n).transpose();
     } else
-      multiply_add<Eigen::ColMajor, Eigen::RowMajor>(kernel_, w, f, n, delta.data(), w, in.data(), in.rows(),
+      multiply_add<Eigen::ColMajor, Eigen::RowMajor>(kernel_, precision_, w, f, n, delta.data(), w, in.data(), in.rows(),
                                                              gradient.data() + offset_[l], w, gemm_->weight[l]);
     grad_b.noalias() += delta.rowwise().sum();
     // The layer below's delta, or the caller's d_input (f x n at the start of a matrix of f rows).
@@ -322,7 +365,7 @@ void Mlp<S>::backward(const Eigen::Ref<const Matrix<S>>& d_out, Vector<S>& gradi
     }
     // d(in) = W^T delta: W (w x f, column-major) read row-major is W^T.
     below.setZero();
-    multiply_add<Eigen::RowMajor, Eigen::ColMajor>(kernel_, f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
+    multiply_add<Eigen::RowMajor, Eigen::ColMajor>(kernel_, precision_, f, n, w, weight(l).data(), w, delta.data(), w, below.data(), f,
                                                            gemm_->input[l]);
   }
 }

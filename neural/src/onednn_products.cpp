@@ -1,32 +1,13 @@
 #include "onednn_products.hpp"
 
+#include "onednn_threads.hpp"
+
 #include <dnnl.h>
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <stdexcept>
 
 namespace gdcbf::neural::detail {
-
-namespace {
-
-// oneDNN sizes its thread team by the calling thread's OpenMP setting, read at each call.
-class SingleThreadedScope {
- public:
-  SingleThreadedScope() : saved_(omp_get_max_threads()) {
-    if (saved_ != 1) omp_set_num_threads(1);
-  }
-  SingleThreadedScope(const SingleThreadedScope&) = delete;
-  SingleThreadedScope& operator=(const SingleThreadedScope&) = delete;
-  ~SingleThreadedScope() {
-    if (saved_ != 1) omp_set_num_threads(saved_);
-  }
-
- private:
-  int saved_;
-};
-
-}  // namespace
 
 void onednn_multiply_add(bool a_row_major, bool b_row_major, std::int64_t m, std::int64_t n, std::int64_t k, const float* a,
                          std::int64_t lda, const float* b, std::int64_t ldb, float* c, std::int64_t ldc) {

@@ -190,51 +190,58 @@ TEST_CASE("the learnt Q_h's sign matches the exact safe set of a gridworld on at
   CHECK(share >= 0.95);
 }
 
-TEST_CASE("training from a checkpoint continues bit for bit, and 1, 2 and 3 threads give the same numbers") {
-  const auto dir = std::filesystem::temp_directory_path() / "gdcbf_agent_test";
-  std::filesystem::remove_all(dir);
-  std::filesystem::create_directories(dir);
-  const std::string data_path = (dir / "grid.h5").string();
-  write_dataset(experiments::dataset_of_model(tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9}), 16, 2), data_path);
-  TrainOptions o;
-  o.data_path = data_path;
-  o.config = small_config();
-  o.config.batch_size = 32;
-  o.steps = 60;
-  o.metrics_every = 10;
-  o.checkpoint_every = 1000;
-  o.threads = 2;
-  o.run_dir = (dir / "straight").string();
-  train(o);
-  // Interrupted after 25 steps, then resumed.
-  o.run_dir = (dir / "resumed").string();
-  o.on_step = [](std::int64_t step, std::int64_t) { return step < 25; };
-  CHECK(train(o).interrupted);
-  o.on_step = nullptr;
-  o.resume = true;
-  CHECK(train(o).steps_done == 60);
-  // On one thread.
-  o.resume = false;
-  o.threads = 1;
-  o.run_dir = (dir / "one_thread").string();
-  train(o);
-  // A team larger than the tasks' count per phase allows an even split (the plan gives each thread its own list).
-  o.threads = 3;
-  o.run_dir = (dir / "three_threads").string();
-  train(o);
-  const Checkpoint straight = read_checkpoint(run_checkpoint_path((dir / "straight").string()));
-  for (const char* other : {"resumed", "one_thread", "three_threads"}) {
-    INFO(other);
-    const Checkpoint c = read_checkpoint(run_checkpoint_path((dir / other).string()));
-    REQUIRE(c.arrays.size() == straight.arrays.size());
-    for (const auto& [name, values] : straight.arrays) CHECK(c.arrays.at(name) == values);
-    CHECK(c.text.at("sampler") == straight.text.at("sampler"));
-    CHECK(read_file(run_metrics_path((dir / other).string())) == read_file(run_metrics_path((dir / "straight").string())));
+TEST_CASE("training from a checkpoint continues bit for bit, and 1, 2 and 3 threads give the same numbers, on every kind of product") {
+  const std::pair<MatrixKernel, Precision> kinds[] = {
+      {MatrixKernel::eigen, Precision::f32}, {MatrixKernel::onednn, Precision::f32}, {MatrixKernel::onednn, Precision::bf16}};
+  for (const auto& [kernel, precision] : kinds) {
+    INFO(to_string(kernel), "/", to_string(precision));
+    const auto dir = std::filesystem::temp_directory_path() / "gdcbf_agent_test";
+    std::filesystem::remove_all(dir);
+    std::filesystem::create_directories(dir);
+    const std::string data_path = (dir / "grid.h5").string();
+    write_dataset(experiments::dataset_of_model(tabular::grid_world({{"S.H", "...", "H.G"}, 0.1, 0.9}), 16, 2), data_path);
+    TrainOptions o;
+    o.data_path = data_path;
+    o.config = small_config();
+    o.config.matrix_kernel = kernel;
+    o.config.precision = precision;
+    o.config.batch_size = 32;
+    o.steps = 60;
+    o.metrics_every = 10;
+    o.checkpoint_every = 1000;
+    o.threads = 2;
+    o.run_dir = (dir / "straight").string();
+    train(o);
+    // Interrupted after 25 steps, then resumed.
+    o.run_dir = (dir / "resumed").string();
+    o.on_step = [](std::int64_t step, std::int64_t) { return step < 25; };
+    CHECK(train(o).interrupted);
+    o.on_step = nullptr;
+    o.resume = true;
+    CHECK(train(o).steps_done == 60);
+    // On one thread.
+    o.resume = false;
+    o.threads = 1;
+    o.run_dir = (dir / "one_thread").string();
+    train(o);
+    // A team larger than the tasks' count per phase allows an even split (the plan gives each thread its own list).
+    o.threads = 3;
+    o.run_dir = (dir / "three_threads").string();
+    train(o);
+    const Checkpoint straight = read_checkpoint(run_checkpoint_path((dir / "straight").string()));
+    for (const char* other : {"resumed", "one_thread", "three_threads"}) {
+      INFO(other);
+      const Checkpoint c = read_checkpoint(run_checkpoint_path((dir / other).string()));
+      REQUIRE(c.arrays.size() == straight.arrays.size());
+      for (const auto& [name, values] : straight.arrays) CHECK(c.arrays.at(name) == values);
+      CHECK(c.text.at("sampler") == straight.text.at("sampler"));
+      CHECK(read_file(run_metrics_path((dir / other).string())) == read_file(run_metrics_path((dir / "straight").string())));
+    }
+    // A loaded run evaluates exactly like the agent it was saved from.
+    LoadedRun run = load_run((dir / "straight").string());
+    CHECK(run.agent->steps() == 60);
+    std::filesystem::remove_all(dir);
   }
-  // A loaded run evaluates exactly like the agent it was saved from.
-  LoadedRun run = load_run((dir / "straight").string());
-  CHECK(run.agent->steps() == 60);
-  std::filesystem::remove_all(dir);
 }
 
 // Skipped (and reported as such) in sanitizer builds, where malloc cannot be replaced.
@@ -243,10 +250,13 @@ TEST_CASE("a training step allocates nothing once the agent is built (Eigen's pr
 #if GDCBF_COUNT_MALLOC
   const tabular::Model m = tabular::leakage_example(0.9);
   const Dataset data = experiments::dataset_of_model(m, 8, 1);
-  for (MatrixKernel kernel : matrix_kernels) {
-    INFO(to_string(kernel));
+  const std::pair<MatrixKernel, Precision> kinds[] = {
+      {MatrixKernel::eigen, Precision::f32}, {MatrixKernel::onednn, Precision::f32}, {MatrixKernel::onednn, Precision::bf16}};
+  for (const auto& [kernel, precision] : kinds) {
+    INFO(to_string(kernel), "/", to_string(precision));
     AgentConfig config = small_config();
     config.matrix_kernel = kernel;
+    config.precision = precision;
     const TrainingData training = prepare_training_data(data, config);
     Agent agent(config, data.observation_size(), data.action_size(), training.r_min);
     agent.initialize();
@@ -262,7 +272,8 @@ TEST_CASE("a training step allocates nothing once the agent is built (Eigen's pr
       per_step.push_back(allocations.load() - before);
     }
     // gdcbf's own buffers are sized once. oneDNN's sgemm takes its packing buffers from the heap at
-    // every product (docs/performance.md measures what that costs); their count does not grow.
+    // every product (docs/performance.md measures what that costs), and its bfloat16 products plan
+    // each shape once on each thread: their count does not grow.
     if (kernel == MatrixKernel::eigen) CHECK(per_step == std::vector<long>(5, 0));
     else CHECK(std::all_of(per_step.begin(), per_step.end(), [&](long n) { return n == per_step.front(); }));
   }

@@ -14,6 +14,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <functional>
 #include <numeric>
 #include <thread>
@@ -48,6 +49,16 @@ MatrixD random_matrix(std::mt19937_64& rng, Eigen::Index rows, Eigen::Index cols
     for (Eigen::Index i = 0; i < rows; ++i) m(i, j) = normal(rng);
   return m;
 }
+
+// What runs a float network's products: each kernel in float32, and oneDNN's with bfloat16 operands.
+struct ProductKind {
+  MatrixKernel kernel;
+  Precision precision;
+  std::string name() const { return fmt::format("{}/{}", to_string(kernel), to_string(precision)); }
+};
+const ProductKind product_kinds[] = {
+    {MatrixKernel::eigen, Precision::f32}, {MatrixKernel::onednn, Precision::f32}, {MatrixKernel::onednn, Precision::bf16}};
+constexpr std::size_t product_kind_count = std::size(product_kinds);
 
 // L = sum_ij target_ij * out_ij + 0.5 out_ij^2: a loss whose gradient d_out = target + out is known.
 double probe_loss(Mlp<double>& net, const MatrixD& x, const MatrixD& target) {
@@ -112,12 +123,12 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
     return Matrix<float>(random_matrix(draw.engine(), rows, cols).cast<float>());
   };
   for (std::size_t k = 0; k < 120; ++k) {
-    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
+    const ProductKind kind = product_kinds[k % product_kind_count];
     const MlpShape shape_a = random_shape(), shape_b = random_shape();
     const int n = int(1 + draw.index(80));
     Mlp<float> a(shape_a, n), b(shape_b, n);
-    a.set_kernel(kernel);
-    b.set_kernel(kernel);
+    a.set_kernel(kind.kernel, kind.precision);
+    b.set_kernel(kind.kernel, kind.precision);
     a.initialize(draw.engine());
     b.initialize(draw.engine());
     Mlp<float> alone = a;
@@ -143,10 +154,10 @@ TEST_CASE("evaluate gives forward's outputs bit for bit, keeps nothing, and netw
     std::thread([&] { on_other_thread = a.evaluate(x_a); }).join();
 
     cases.expect(out == expected_out && evaluated == expected_out && on_other_thread == expected_out, k,
-                 "{}: {} -> {} -> {}, batch {}: outputs differ", to_string(kernel), shape_a.inputs, fmt::join(shape_a.hidden, ","),
+                 "{}: {} -> {} -> {}, batch {}: outputs differ", kind.name(), shape_a.inputs, fmt::join(shape_a.hidden, ","),
                  shape_a.outputs, n);
     cases.expect(gradient == expected_gradient, k, "{}: {} -> {} -> {}, batch {}: the gradient differs after another network's passes",
-                 to_string(kernel), shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
+                 kind.name(), shape_a.inputs, fmt::join(shape_a.hidden, ","), shape_a.outputs, n);
     cases.expect(evaluated_b.rows() == shape_b.outputs && evaluated_b.cols() == n, k, "evaluate's view is {} x {}",
                  evaluated_b.rows(), evaluated_b.cols());
   }
@@ -162,8 +173,8 @@ TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs
   constexpr std::uint64_t seed = 43;
   test::Draw draw(seed);
   test::Cases cases("forward in column ranges", seed);
-  for (std::size_t k = 0; k < 160; ++k) {
-    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
+  for (std::size_t k = 0; k < 240; ++k) {
+    const ProductKind kind = product_kinds[k % product_kind_count];
     MlpShape shape{int(1 + draw.index(40)), {}, int(1 + draw.index(3))};
     for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
     shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
@@ -175,7 +186,7 @@ TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs
     std::sort(starts.begin(), starts.end());
     starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
     Mlp<float> whole(shape, int(n));
-    whole.set_kernel(kernel);
+    whole.set_kernel(kind.kernel, kind.precision);
     whole.initialize(draw.engine());
     Mlp<float> parts = whole;
     const Matrix<float> x = random_matrix(draw.engine(), shape.inputs, n).cast<float>();
@@ -196,10 +207,10 @@ TEST_CASE("a forward pass filled in column ranges gives the whole pass's outputs
     }
     Vector<float> gradient = Vector<float>::Zero(parts.parameters().size());
     parts.backward(d_out, gradient, &d_input);
-    cases.expect(out == expected, k, "{}: {} -> {} -> {}, batch {}, ranges from {}: outputs differ", to_string(kernel),
+    cases.expect(out == expected, k, "{}: {} -> {} -> {}, batch {}, ranges from {}: outputs differ", kind.name(),
                  shape.inputs, fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
     cases.expect(gradient == expected_gradient && d_input == expected_d_input, k,
-                 "{}: {} -> {} -> {}, batch {}, ranges from {}: gradients differ", to_string(kernel), shape.inputs,
+                 "{}: {} -> {} -> {}, batch {}, ranges from {}: gradients differ", kind.name(), shape.inputs,
                  fmt::join(shape.hidden, ","), shape.outputs, n, fmt::join(starts, ","));
   }
   CHECK(cases.failures() == 0);
@@ -219,7 +230,8 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
   test::Draw draw(seed);
   test::Cases cases("one-unit layer's backward", seed);
   for (std::size_t k = 0; k < 120; ++k) {
-    const MatrixKernel kernel = matrix_kernels[k % matrix_kernels.size()];
+    // bf16 rounds the two-unit layer's operands, while a one-unit layer's products stay float32.
+    const ProductKind kind = product_kinds[k % 2];
     MlpShape shape{int(1 + draw.index(40)), {}, 1};
     for (std::size_t l = 0, layers = draw.index(3); l < layers; ++l) shape.hidden.push_back(int(1 + draw.index(70)));
     shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
@@ -229,8 +241,8 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
     MlpShape wider = shape;
     wider.outputs = 2;
     Mlp<float> two(wider, int(n));
-    one.set_kernel(kernel);
-    two.set_kernel(kernel);
+    one.set_kernel(kind.kernel, kind.precision);
+    two.set_kernel(kind.kernel, kind.precision);
     const std::size_t top = shape.num_layers() - 1;
     two.parameters().setZero();
     for (std::size_t l = 0; l < top; ++l) two.weight(l) = one.weight(l), two.bias(l) = one.bias(l);
@@ -247,7 +259,7 @@ TEST_CASE("a one-unit layer's backward pass gives the layers below what the matr
     two.backward(d_out, g_two, &in_two);
     const Eigen::Index below = g_one.size() - Eigen::Index(shape.fan_in(top) + 1);  // every layer's but the top's
     cases.expect(in_one == in_two && g_one.head(below) == g_two.head(below), k, "{}: {} -> {} -> 1 ({}), batch {}: the paths differ",
-                 to_string(kernel), shape.inputs, fmt::join(shape.hidden, ","), to_string(shape.hidden_activation), n);
+                 kind.name(), shape.inputs, fmt::join(shape.hidden, ","), to_string(shape.hidden_activation), n);
   }
   CHECK(cases.failures() == 0);
 }
@@ -290,6 +302,92 @@ TEST_CASE("the eigen and onednn kernels give a float network the double network'
   CHECK(cases.failures() == 0);
   CHECK(parse_matrix_kernel("onednn") == MatrixKernel::onednn);
   CHECK_THROWS_WITH_AS(parse_matrix_kernel("mkl"), "unknown matrix kernel 'mkl' (eigen, onednn)", std::invalid_argument);
+}
+
+namespace {
+
+// x rounded to the nearest bfloat16 (ties to even), as a float: the top 16 bits of its pattern.
+float bfloat16_rounded(float x) {
+  std::uint32_t bits;
+  std::memcpy(&bits, &x, sizeof bits);
+  bits = (bits + 0x7fffu + ((bits >> 16) & 1u)) & 0xffff0000u;
+  float rounded;
+  std::memcpy(&rounded, &bits, sizeof rounded);
+  return rounded;
+}
+
+MatrixD bfloat16_rounded(const Matrix<float>& m) {
+  return m.unaryExpr([](float v) { return bfloat16_rounded(v); }).cast<double>();
+}
+
+}  // namespace
+
+// The mixed-precision mode's meaning, exactly: a layer's three products are those of its operands
+// rounded to bfloat16, summed in float32. One linear layer, so that every operand is an input of the
+// test; against the same sums in double, within 1e-5 of the values' scale (float32 sums of up to
+// 300 terms). Deeper networks then stay within 2^-4 of the float32 network's scale: each rounded
+// operand pair adds up to 2^-8 of relative error, a pass through four layers and back chains up to
+// eight such products, and 2 is the margin (the cases measure 0.012 to 0.025).
+TEST_CASE("bf16 products are the products of the operands rounded to bfloat16, with float32 sums") {
+  constexpr std::uint64_t seed = 59;
+  test::Draw draw(seed);
+  test::Cases cases("bfloat16 products", seed);
+  const auto random_float = [&](Eigen::Index rows, Eigen::Index cols) {
+    return Matrix<float>(random_matrix(draw.engine(), rows, cols).cast<float>());
+  };
+  const auto scaled_error = [](const auto& approximate, const auto& reference) {
+    return (approximate.template cast<double>() - reference).cwiseAbs().maxCoeff() / (1 + reference.cwiseAbs().maxCoeff());
+  };
+  for (std::size_t k = 0; k < 60; ++k) {
+    const MlpShape shape{int(1 + draw.index(300)), {}, int(2 + draw.index(300))};
+    const Eigen::Index n = Eigen::Index(2 + draw.index(300));
+    Mlp<float> net(shape, int(n));
+    net.set_kernel(MatrixKernel::onednn, Precision::bf16);
+    net.initialize(draw.engine());
+    const Matrix<float> x = random_float(shape.inputs, n), d_out = random_float(shape.outputs, n);
+    const Matrix<float> out = net.forward(x);
+    Vector<float> gradient = Vector<float>::Zero(net.parameters().size());
+    Matrix<float> d_input(shape.inputs, n);
+    net.backward(d_out, gradient, &d_input);
+
+    const MatrixD w = bfloat16_rounded(Matrix<float>(net.weight(0))), xr = bfloat16_rounded(x), dr = bfloat16_rounded(d_out);
+    const MatrixD expected_out = (w * xr).colwise() + net.bias(0).cast<double>();
+    const MatrixD expected_grad_w = dr * xr.transpose(), expected_d_input = w.transpose() * dr;
+    const Eigen::Map<const Matrix<float>> grad_w(gradient.data(), shape.outputs, shape.inputs);
+    const double worst = std::max({scaled_error(out, expected_out), scaled_error(Matrix<float>(grad_w), expected_grad_w),
+                                   scaled_error(d_input, expected_d_input)});
+    cases.expect(worst <= 1e-5, k, "{} -> {}, batch {}: error {:.3g} of the values' scale", shape.inputs, shape.outputs, n, worst);
+  }
+  for (std::size_t k = 0; k < 30; ++k) {
+    MlpShape shape{int(1 + draw.index(72)), {}, int(1 + draw.index(3))};
+    for (std::size_t l = 0, layers = 1 + draw.index(3); l < layers; ++l) shape.hidden.push_back(int(2 + draw.index(300)));
+    shape.hidden_activation = draw.coin() ? Activation::relu : Activation::tanh;
+    const Eigen::Index n = Eigen::Index(2 + draw.index(600));
+    Mlp<float> reference(shape, int(n));
+    reference.initialize(draw.engine());
+    Mlp<float> mixed = reference;
+    reference.set_kernel(MatrixKernel::onednn, Precision::f32);
+    mixed.set_kernel(MatrixKernel::onednn, Precision::bf16);
+    const Matrix<float> x = random_float(shape.inputs, n), d_out = random_float(shape.outputs, n);
+    const MatrixD out = reference.forward(x).cast<double>();
+    Vector<float> gradient = Vector<float>::Zero(reference.parameters().size());
+    reference.backward(d_out, gradient);
+    const Matrix<float> out_mixed = mixed.forward(x);
+    Vector<float> gradient_mixed = Vector<float>::Zero(mixed.parameters().size());
+    mixed.backward(d_out, gradient_mixed);
+    const double worst = std::max(scaled_error(out_mixed, out), scaled_error(gradient_mixed, VectorD(gradient.cast<double>())));
+    cases.expect(worst <= 0.0625, k, "{} -> {} -> {}, batch {}: error {:.3g} of the float32 network's scale", shape.inputs,
+                 fmt::join(shape.hidden, ","), shape.outputs, n, worst);
+  }
+  CHECK(cases.failures() == 0);
+  CHECK(parse_precision("bf16") == Precision::bf16);
+  CHECK_THROWS_WITH_AS(parse_precision("fp16"), "unknown precision 'fp16' (f32, bf16)", std::invalid_argument);
+  Mlp<float> net(MlpShape{3, {4}, 2}, 8);
+  CHECK_THROWS_WITH_AS(net.set_kernel(MatrixKernel::eigen, Precision::bf16), "bf16 products run on the onednn kernel, not on eigen",
+                       std::invalid_argument);
+  Mlp<double> exact(MlpShape{3, {4}, 2}, 8);
+  CHECK_THROWS_WITH_AS(exact.set_kernel(MatrixKernel::onednn, Precision::bf16), "bf16 products are for float networks",
+                       std::invalid_argument);
 }
 
 // Shape checks are errors, not assertions: they hold in Release builds and name both shapes.

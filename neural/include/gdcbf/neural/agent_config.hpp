@@ -36,6 +36,10 @@ struct AgentConfig {
   // The kernel of the float products (matrix_kernel.hpp). A record without this key is older than
   // the choice and ran on Eigen's, so config_from_json reads it as eigen.
   MatrixKernel matrix_kernel = MatrixKernel::onednn;
+  // bf16: every product of the networks on bfloat16 operands with float32 sums (the parameters, Adam,
+  // the targets and the losses stay float32); on the onednn kernel. docs/performance.md measures it
+  // and docs/cli.md says where it must not be used.
+  Precision precision = Precision::f32;
 
   // Optimisation (Table 5).
   int batch_size = 512;

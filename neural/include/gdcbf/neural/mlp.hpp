@@ -90,9 +90,11 @@ class Mlp {
   // the Gauss-Newton products J^T M J v that a natural-gradient step needs (trpo_lagrangian.hpp).
   Matrix<S> tangent(const Vector<S>& direction) const;
 
-  // The kernel of the matrix products (matrix_kernel.hpp); Eigen's until set. A copy keeps it.
-  void set_kernel(MatrixKernel kernel) { kernel_ = kernel; }
+  // The kernel and precision of the matrix products (matrix_kernel.hpp); Eigen's in float32 until set.
+  // A copy keeps them. bf16 needs the onednn kernel and a float network (std::invalid_argument).
+  void set_kernel(MatrixKernel kernel, Precision precision = Precision::f32);
   MatrixKernel kernel() const { return kernel_; }
+  Precision precision() const { return precision_; }
 
   const MlpShape& shape() const { return shape_; }
   int max_batch() const { return max_batch_; }
@@ -117,6 +119,7 @@ class Mlp {
   Matrix<S> input_;                  // the last forward's input (copied: the caller's may change)
   int batch_ = 0;
   MatrixKernel kernel_ = MatrixKernel::eigen;
+  Precision precision_ = Precision::f32;
   std::unique_ptr<GemmWorkspace<S>> gemm_;
 };
 
