@@ -55,6 +55,11 @@ std::pair<unsigned, unsigned> cell_grid(const std::string& text) {
 
 int run_certify(const CertifyArgs& args) {
   neural::LoadedRun run = neural::load_run(args.run_dir, 1);
+  // The bounds are sound for the float32 evaluation; a bf16 run's critics and policy evaluate otherwise.
+  if (run.agent->config().precision != neural::Precision::f32)
+    throw InputError(args.run_dir, "config.json",
+                     "the run was trained with --precision bf16: its networks evaluate through bfloat16 products, which the "
+                     "certificate's float32 bounds do not cover");
   const RunTask run_task = task_of_run(args.task, neural::read_dataset(run.data_path));
   const std::string& task_spec = run_task.spec;
   const experiments::CertificationCapability* certification = experiments::task_capabilities(run_task.task->name()).certification;

@@ -468,6 +468,14 @@ expect 2 "evaluate with a fractional seed" -- "$gdcbf" eval "$work/run-di" --see
 expect_stderr "^gdcbf: --seeds: expected whole numbers separated by commas, got '1,2.5'$" "a list of integers says so"
 expect 2 "evaluate with a negative seed" -- "$gdcbf" eval "$work/run-di" --seeds 1,-2
 expect_stderr "^gdcbf: --seeds: must be 0 or more, got -2$" "each seed of the list is checked"
+expect 0 "train in mixed precision" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di-bf16" --steps 20 --hidden 16,16 --batch-size 32 --metrics-every 10 --precision bf16
+grep -q '"precision": "bf16"' "$work/run-di-bf16/config.json" && echo "ok: config.json records the precision" ||
+  { echo "FAIL: config.json lacks the precision"; failures=$((failures + 1)); }
+expect 1 "certify a bf16 run" -- "$gdcbf" certify "$work/run-di-bf16" --cells 21x21 --json "$work/none.json"
+expect_stderr "config.json: the run was trained with --precision bf16" "certify refuses what its bounds do not cover"
+expect 1 "bf16 on Eigen's kernel" -- "$gdcbf" train --data "$work/di.h5" -o "$work/none-run" --steps 20 --precision bf16 --matrix-kernel eigen
+expect_stderr "precision: bf16 runs on matrix_kernel onednn, not eigen" "the precision names the kernel it needs"
+[[ ! -e "$work/none-run" ]] || { echo "FAIL: a refused train made its run directory"; failures=$((failures + 1)); }
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
 expect_stderr "only DoubleIntegrator" "certify names what it needs"
 [[ ! -e "$work/none.json" ]] || { echo "FAIL: a refused certify wrote a file"; failures=$((failures + 1)); }
