@@ -150,7 +150,7 @@ const std::vector<Field>& fields() {
        &C::safe_episodes_only},
       {{"timeouts_end_episodes", "", "Mask V(s') at timeouts too (public code)", true}, &C::timeouts_end_episodes},
       {{"scale_rewards", "", "Scale rewards by max_episode_steps / return range (public code)", true}, &C::scale_rewards},
-      {{"max_episode_steps", "", "For scale_rewards"}, &C::max_episode_steps},
+      {{"max_episode_steps", "", "For scale_rewards: the episode length (0: the data's longest episode)"}, &C::max_episode_steps},
       {{"normalize_observations", "normalize", "Normalise observations by the dataset's mean and std", true},
        &C::normalize_observations},
       {{"action_rule", "", "Evaluation: argmin-qh (paper), mean, safest-then-best"}, &C::action_rule},
@@ -255,6 +255,27 @@ void smooth_table5(AgentConfig& c) {
 
 }  // namespace
 
+// Table 5 as printed, every setting it names (Section C.4's batch 512 and Adam 3e-4 are the
+// defaults), with Smooth, the mixer of the paper's main results (Appendix B.1), and Algorithm 1's
+// evaluation: the sample of N = 16 actor actions with the least max Q_h acts. Settings Table 5 does
+// not name (observation normalisation, the safety signal) stay the preset's.
+void paper_table5(AgentConfig& c) {
+  c.psi = PsiKind::smooth;
+  c.hidden = {256, 256};
+  c.activation = Activation::relu;
+  c.learning_rate = 3e-4;
+  c.batch_size = 512;
+  c.gamma = 0.99;
+  c.target_rate = 0.001;
+  c.tau_r = 0.75;
+  c.tau_h = 0.15;
+  c.beta = 3.0;
+  c.r_min = -1e-3;
+  c.reward_target = RewardTargetMode::safety_aware;
+  c.action_rule = ActionRule::argmin_qh;
+  c.eval_samples = 16;
+}
+
 const std::vector<Method>& methods() {
   static const std::vector<Method> table{
       {"gdcbf-maximum", "Algorithm 1, Eq. 12, Maximum", [](AgentConfig& c) { c.psi = PsiKind::maximum; }},
@@ -269,6 +290,21 @@ const std::vector<Method>& methods() {
        [](AgentConfig& c) {
          smooth_table5(c);
          c.safe_episodes_only = true;
+       }},
+      {"gdcbf-paper", "Algorithm 1 as Table 5 prints it: Smooth, r_min = -1e-3, tau_h 0.15, beta 3, 2 x 256, argmin Q_h of 16 samples",
+       paper_table5},
+      {"gdcbf-paper-data-rmin", "gdcbf-paper with Eq. 12's r_min the dataset's smallest reward",
+       [](AgentConfig& c) {
+         paper_table5(c);
+         c.r_min = NAN;
+       }},
+      // FISOR's reward scaling: returns then span about one episode length whatever the task's reward
+      // units, so that Eq. 12's r_min = -1e-3 sits at the same place relative to the rewards.
+      {"gdcbf-paper-scaled", "gdcbf-paper with rewards scaled as FISOR does (episode length / return range)",
+       [](AgentConfig& c) {
+         paper_table5(c);
+         c.scale_rewards = true;
+         c.max_episode_steps = 0;
        }},
       // The methods below do not use Q_h to act, but train it beside (Figure 3 plots IQL's): each names
       // its mixing function, so that the preset's default never changes a table row.
@@ -398,7 +434,7 @@ void validate(const AgentConfig& c) {
   positive("cost_scale", c.cost_scale);
   positive("max_weight", c.max_weight);
   non_negative("beta", c.beta);
-  at_least_one("max_episode_steps", c.max_episode_steps);
+  if (c.max_episode_steps < 0) fail("max_episode_steps", c.max_episode_steps, "is negative (0: the data's longest episode)");
   at_least_one("eval_samples", c.eval_samples);
   if (c.precision == Precision::bf16 && c.matrix_kernel != MatrixKernel::onednn)
     throw std::invalid_argument("precision: bf16 runs on matrix_kernel onednn, not " + std::string(to_string(c.matrix_kernel)));

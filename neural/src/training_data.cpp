@@ -8,6 +8,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -70,7 +71,10 @@ TrainingData prepare_training_data(const Dataset& all, const AgentConfig& config
   if (config.scale_rewards) {
     const DatasetStatistics stats = dataset_statistics(data);
     const double spread = stats.return_max - stats.return_min;
-    if (spread > 0) t.r *= float(config.max_episode_steps / spread);
+    double length = config.max_episode_steps;
+    if (length == 0)
+      for (const Episode& e : stats.episodes) length = std::max(length, double(e.end - e.begin));
+    if (spread > 0) t.r *= float(length / spread);
   }
   t.not_done.resize(t.r.size());
   for (Eigen::Index i = 0; i < t.r.size(); ++i) {

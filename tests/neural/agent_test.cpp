@@ -408,6 +408,33 @@ TEST_CASE("methods are named bundles of settings, recorded in the configuration"
   CHECK(safe_episodes.beta == table5.beta);
   CHECK(safe_episodes.reward_target == RewardTargetMode::safety_aware);
   CHECK(config_from_json(config_to_json(safe_episodes)).method == "gdcbf-safe-episodes");
+  // gdcbf-paper is Table 5 whatever the preset under it: the recommended one sets tau_h 0.05 and
+  // narrower networks are common on the command line before the method.
+  AgentConfig paper = AgentConfig::recommended();
+  paper.hidden = {64, 64};
+  paper.eval_samples = 4;
+  apply_method(paper, "gdcbf-paper");
+  CHECK(paper.psi == PsiKind::smooth);
+  CHECK(paper.r_min == -1e-3);
+  CHECK(paper.tau_h == 0.15);
+  CHECK(paper.tau_r == 0.75);
+  CHECK(paper.beta == 3.0);
+  CHECK(paper.target_rate == 0.001);
+  CHECK(paper.hidden == std::vector<int>{256, 256});
+  CHECK(paper.action_rule == ActionRule::argmin_qh);
+  CHECK(paper.eval_samples == 16);
+  CHECK(paper.reward_target == RewardTargetMode::safety_aware);
+  CHECK(!paper.scale_rewards);
+  AgentConfig data_rmin;
+  apply_method(data_rmin, "gdcbf-paper-data-rmin");
+  CHECK(std::isnan(data_rmin.r_min));
+  CHECK(data_rmin.tau_h == 0.15);
+  AgentConfig scaled;
+  apply_method(scaled, "gdcbf-paper-scaled");
+  CHECK(scaled.scale_rewards);
+  CHECK(scaled.max_episode_steps == 0);
+  CHECK(scaled.r_min == -1e-3);
+  CHECK(config_from_json(config_to_json(scaled)).max_episode_steps == 0);
   CHECK_THROWS_WITH_AS(apply_method(c, "bc"), doctest::Contains("unknown method 'bc' (gdcbf-maximum"), std::invalid_argument);
 }
 
@@ -426,6 +453,25 @@ Dataset blank_dataset(const std::string& source, Eigen::Index n) {
   return d;
 }
 }  // namespace
+
+// FISOR's scaling: r * T / (max return - min return), with T the episode length given or, at 0, the
+// data's longest episode. Episodes of 2 and 4 steps with returns 1 and 9: T = 4, spread 8.
+TEST_CASE("reward scaling multiplies rewards by the episode length over the return range") {
+  Dataset d = blank_dataset("scaled", 6);
+  d.rewards << 0.5f, 0.5f, 3.0f, 2.0f, 1.0f, 3.0f;
+  d.terminals = {0, 1, 0, 0, 0, 0};
+  d.timeouts = {0, 0, 0, 0, 0, 1};
+  AgentConfig c;
+  c.scale_rewards = true;
+  c.max_episode_steps = 0;
+  const TrainingData from_data = prepare_training_data(d, c);
+  for (Eigen::Index i = 0; i < 6; ++i) CHECK(from_data.r(i) == doctest::Approx(d.rewards(i) * 4.0 / 8.0).epsilon(1e-6));
+  c.max_episode_steps = 100;
+  const TrainingData given = prepare_training_data(d, c);
+  CHECK(given.r(2) == doctest::Approx(3.0 * 100.0 / 8.0).epsilon(1e-6));
+  c.max_episode_steps = -1;
+  CHECK_THROWS_WITH_AS(validate(c), "max_episode_steps: -1 is negative (0: the data's longest episode)", std::invalid_argument);
+}
 
 // Two episodes of 3 steps: cost returns 0 and 3, cost limit 1: bc-safe learns from the first only.
 TEST_CASE("bc-safe keeps exactly the episodes within the dataset's cost limit") {

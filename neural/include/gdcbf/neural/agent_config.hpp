@@ -75,7 +75,7 @@ struct AgentConfig {
   bool safe_episodes_only = false;     // BC-Safe: learn only from episodes within the dataset's cost limit
   bool timeouts_end_episodes = false;  // the paper: terminals only; the public code: terminals or timeouts
   bool scale_rewards = false;          // the public code: r * max_episode_steps / (max return - min return)
-  int max_episode_steps = 1000;        // for scale_rewards
+  int max_episode_steps = 1000;        // for scale_rewards; 0: the data's longest episode
   bool normalize_observations = false;
 
   // Evaluation.
@@ -105,6 +105,9 @@ SafetySignal parse_safety_signal(std::string_view text);
 //   gdcbf-smooth-table5  Smooth with Table 5's r_min = -1e-3 instead of the dataset's smallest reward,
 //                   the actor's mean acting
 //   gdcbf-safe-episodes  gdcbf-smooth-table5 on the episodes within the cost limit only (BC-Safe's data)
+//   gdcbf-paper     Table 5 as printed with Smooth, 2 x 256, acting by argmin Q_h over 16 actor samples
+//   gdcbf-paper-data-rmin  the same with the dataset's smallest reward as r_min
+//   gdcbf-paper-scaled     the same with FISOR's reward scaling (episode length / return range)
 //   iql             the standard reward target (reward leaks through unsafe transitions), actor's mean
 //   extraction-only the standard target, the safety critic only choosing actions (FISOR-style)
 //   bc-all          behaviour cloning of every episode (AWR with beta 0: all weights 1), actor's mean
