@@ -4,10 +4,12 @@
 
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/envs/task.hpp"
+#include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/neural/dataset.hpp"
 
 #include <fmt/core.h>
 
+#include <cmath>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -34,6 +36,21 @@ inline RunTask task_of_run(const std::string& named, const neural::Dataset& data
     throw InputError(r.spec, "", e.what());
   }
   return r;
+}
+
+// The return range normalised rewards are measured against: the task's reference returns (DSRL's)
+// where it has them, so that normalisation never depends on the data at hand (a corrupted copy of a
+// dataset has another return range); else the data's episode-return range.
+struct ReturnRange {
+  double low = 0, high = 1;
+  bool reference = false;
+};
+
+inline ReturnRange evaluation_return_range(const envs::Task& task, const neural::Dataset& data) {
+  const envs::TaskFacts& facts = envs::task_registration(task.name()).facts;
+  if (std::isfinite(facts.reward_min) && std::isfinite(facts.reward_max)) return {facts.reward_min, facts.reward_max, true};
+  const neural::DatasetStatistics stats = neural::dataset_statistics(data);
+  return {stats.return_min, stats.return_max, false};
 }
 
 // Throws InputError naming the run when the task's observation and action sizes are not the run's.

@@ -36,14 +36,10 @@ int run_eval(const EvalArgs& args) {
   check_run_fits_task(args.run_dir, policy.observation_size(), policy.action_size(), run_task);
   const std::string& task_spec = run_task.spec;
   envs::Task* task = run_task.task.get();
-  const neural::DatasetStatistics stats = neural::dataset_statistics(data);
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
-  // The task's reference returns where it has them, so that normalisation never depends on the data
-  // at hand (a corrupted copy of a dataset has another return range); else the data's.
-  const envs::TaskFacts& facts = envs::task_registration(task->name()).facts;
-  const bool reference = std::isfinite(facts.reward_min) && std::isfinite(facts.reward_max);
-  const double return_low = reference ? facts.reward_min : stats.return_min;
-  const double return_high = reference ? facts.reward_max : stats.return_max;
+  const ReturnRange range = evaluation_return_range(*task, data);
+  const bool reference = range.reference;
+  const double return_low = range.low, return_high = range.high;
   experiments::EvaluationReport r;
   try {
     r = experiments::evaluate(policy, *task, rule, args.episodes, args.seeds, return_low, return_high);

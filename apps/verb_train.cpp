@@ -5,6 +5,7 @@
 // progress bar with steps/s and ETA on a terminal, a line every 10 s otherwise; Ctrl-C writes a
 // checkpoint and exits 130 (stopped, not finished).
 #include "interrupt.hpp"
+#include "learning_curve.hpp"
 #include "train_options.hpp"
 #include "verbs.hpp"
 
@@ -23,9 +24,10 @@
 namespace gdcbf::app {
 namespace {
 
-int run_train(TrainArgs& args) {
+int run_train(TrainArgs& args, const CurveArgs& curve) {
   neural::TrainOptions options = configuration(args);
   if (!options.resume && options.data_path.empty()) throw CLI::RequiredError("--data (unless --resume)");
+  attach_learning_curve(curve, options);
 
   const bool terminal = isatty(STDERR_FILENO);
   const auto began = std::chrono::steady_clock::now();
@@ -70,8 +72,10 @@ int run_train(TrainArgs& args) {
 
 Runner register_train(CLI::App& verb) {
   auto args = std::make_shared<TrainArgs>();
+  auto curve = std::make_shared<CurveArgs>();
   declare_train_options(verb, *args);
-  return [args] { return run_train(*args); };
+  declare_curve_options(verb, *curve);
+  return [args, curve] { return run_train(*args, *curve); };
 }
 
 }  // namespace gdcbf::app

@@ -20,6 +20,7 @@ namespace gdcbf::neural {
 
 std::string run_checkpoint_path(const std::string& run_dir) { return run_dir + "/checkpoint.h5"; }
 std::string run_metrics_path(const std::string& run_dir) { return run_dir + "/metrics.csv"; }
+std::string run_curve_path(const std::string& run_dir) { return run_dir + "/curve.csv"; }
 std::string run_config_path(const std::string& run_dir) { return run_dir + "/config.json"; }
 
 namespace {
@@ -38,8 +39,10 @@ std::string metrics_row(std::int64_t step, const StepMetrics& m) {
 // Keeps the header and the rows up to `step` (rows after the last checkpoint are redone on resume). A
 // run killed while writing a row leaves it without its newline (perhaps "1" of "1000,..."): only whole
 // lines count. Rewritten atomically, so a kill now loses nothing either.
-void truncate_metrics(const std::string& path, std::int64_t step) {
-  std::vector<std::string> kept{metrics_header};
+// Returns the last kept row's step (-1 if none).
+std::int64_t truncate_rows(const std::string& path, const std::string& header, std::int64_t step) {
+  std::vector<std::string> kept{header};
+  std::int64_t last = -1;
   if (std::ifstream in(path); in) {
     std::string line;
     std::getline(in, line);
@@ -47,12 +50,19 @@ void truncate_metrics(const std::string& path, std::int64_t step) {
       std::int64_t row_step = 0;
       const auto [end, error] = std::from_chars(line.data(), line.data() + line.size(), row_step);
       if (error != std::errc() || end == line.data() + line.size() || *end != ',') continue;
-      if (row_step <= step) kept.push_back(line);
+      if (row_step <= step) kept.push_back(line), last = row_step;
     }
   }
   write_file_atomically(path, [&](std::ostream& out) {
     for (const auto& line : kept) out << line << '\n';
   });
+  return last;
+}
+
+std::string curve_header(const TrainOptions& o) {
+  std::string header = "step";
+  for (const std::string& c : o.curve_columns) header += "," + c;
+  return header;
 }
 
 // Appends a metrics row; a full disk or a lost file stops training with the reason rather than going on
@@ -96,6 +106,8 @@ void check_train_options(const TrainOptions& o) {
   for (const auto& [name, value] : {std::pair{"steps", o.steps}, std::pair{"metrics_every", o.metrics_every},
                                     std::pair{"checkpoint_every", o.checkpoint_every}})
     if (value < 1) throw std::invalid_argument(fmt::format("train: {} is {}; it must be at least 1", name, value));
+  if (o.evaluate_every < 0) throw std::invalid_argument(fmt::format("train: evaluate_every is {}; it must be 0 or more", o.evaluate_every));
+  if (o.evaluate_every > 0 && !o.evaluate) throw std::invalid_argument("train: evaluate_every without an evaluate function");
 }
 
 TrainResult train(const TrainOptions& o) {
@@ -103,7 +115,7 @@ TrainResult train(const TrainOptions& o) {
   check_train_options(o);  // before anything is written into the run directory
   std::filesystem::create_directories(o.run_dir);
   // A run killed while writing leaves its temporaries; nothing else writes into a run directory.
-  remove_stale_temporaries(o.run_dir, {"checkpoint.h5", "config.json", "metrics.csv"});
+  remove_stale_temporaries(o.run_dir, {"checkpoint.h5", "config.json", "metrics.csv", "curve.csv"});
   const std::string checkpoint_path = run_checkpoint_path(o.run_dir);
   AgentConfig config = o.config;
   std::string data_path = o.data_path;
@@ -137,7 +149,7 @@ TrainResult train(const TrainOptions& o) {
       throw InputError(checkpoint_path, "", e.what());
     }
     std::istringstream(text_of(resumed, checkpoint_path, "sampler")) >> rng;
-    truncate_metrics(run_metrics_path(o.run_dir), agent.steps());
+    truncate_rows(run_metrics_path(o.run_dir), metrics_header, agent.steps());
   } else {
     agent.initialize();
     write_file_atomically(run_metrics_path(o.run_dir), [](std::ostream& out) { out << metrics_header << '\n'; });
@@ -157,6 +169,31 @@ TrainResult train(const TrainOptions& o) {
   TrainResult result;
   if (o.resume) result.resumed_from = agent.steps();
   const auto save = [&] { write_checkpoint(make_checkpoint(agent, config, training, rng, data_path), checkpoint_path); };
+  // The curve: its rows up to the checkpoint kept on resume; the checkpoint's own row redone if a kill
+  // came between the checkpoint and the row.
+  const std::string curve_path = run_curve_path(o.run_dir);
+  std::ofstream curve;
+  const auto evaluate_now = [&] {
+    const std::vector<double> values = o.evaluate(agent.steps());
+    if (values.size() != o.curve_columns.size())
+      throw std::logic_error(fmt::format("train: evaluate gave {} values for {} curve columns", values.size(), o.curve_columns.size()));
+    std::string row = std::to_string(agent.steps());
+    for (double v : values) row += fmt::format(",{:.9g}", v);
+    append_row(curve, curve_path, row);
+  };
+  if (o.evaluate_every > 0) {
+    const std::string header = curve_header(o);
+    std::int64_t last_row = -1;
+    if (o.resume && std::filesystem::exists(curve_path)) last_row = truncate_rows(curve_path, header, agent.steps());
+    else write_file_atomically(curve_path, [&](std::ostream& out) { out << header << '\n'; });
+    curve.open(curve_path, std::ios::app);
+    if (!curve) throw InputError(curve_path, "", std::string("cannot write: ") + std::strerror(errno));
+    const bool due = agent.steps() == 0 || agent.steps() % o.evaluate_every == 0;
+    if (due && last_row < agent.steps()) {
+      if (agent.steps() == 0) save();  // the untrained agent's row: evaluate reads the checkpoint
+      evaluate_now();
+    }
+  }
   while (agent.steps() < o.steps) {
     sample_minibatch(training, rng, batch);
     const bool record = o.metrics_every > 0 && (agent.steps() + 1) % o.metrics_every == 0;
@@ -166,6 +203,10 @@ TrainResult train(const TrainOptions& o) {
       result.last = m;
     }
     if (o.checkpoint_every > 0 && agent.steps() % o.checkpoint_every == 0 && agent.steps() < o.steps) save();
+    if (o.evaluate_every > 0 && (agent.steps() % o.evaluate_every == 0 || agent.steps() == o.steps)) {
+      save();
+      evaluate_now();
+    }
     if (o.on_step && !o.on_step(agent.steps(), o.steps)) {
       result.interrupted = true;
       break;

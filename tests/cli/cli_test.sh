@@ -327,6 +327,17 @@ expect_stdout "mislabelled" "corrupt summary"
 expect 1 "corrupt onto its own input" -- "$gdcbf" corrupt "$work/di.h5" -o "$work/di.h5"
 expect 2 "mislabel share above 1" -- "$gdcbf" corrupt "$work/di.h5" --mislabel 1.5 -o "$work/x.h5"
 expect 0 "train on collected data" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-di" --steps 60 --hidden 16,16 --batch-size 32 --metrics-every 20
+# A learning curve: a row at step 0, every K steps and at the budget's last step; a run whose budget
+# is then extended continues the same curve and metrics (tests/crash checks the rows after a kill).
+expect 0 "train with a learning curve" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-curve" --steps 50 --hidden 16,16 --batch-size 32 --metrics-every 10 --eval-every 20 --eval-episodes 2 --eval-seeds 1,2
+[[ $(cut -d, -f1 "$work/run-curve/curve.csv" | tr '\n' ' ') == "step 0 20 40 50 " &&
+  $(head -1 "$work/run-curve/curve.csv") == "step,reward,reward_std,cost,cost_std,zero_cost_share,safe_set_iou" ]] &&
+  echo "ok: the curve has its rows" || { echo "FAIL: curve.csv: $(cat "$work/run-curve/curve.csv")"; failures=$((failures + 1)); }
+expect 0 "the first half of a curve" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-curve2" --steps 40 --hidden 16,16 --batch-size 32 --metrics-every 10 --checkpoint-every 15 --eval-every 20 --eval-episodes 2 --eval-seeds 1,2
+expect 0 "the curve resumed to the budget" -- "$gdcbf" train -o "$work/run-curve2" --resume --steps 50 --eval-every 20 --eval-episodes 2 --eval-seeds 1,2
+cmp -s "$work/run-curve/curve.csv" "$work/run-curve2/curve.csv" && cmp -s "$work/run-curve/metrics.csv" "$work/run-curve2/metrics.csv" &&
+  echo "ok: a resumed curve is the uninterrupted one" ||
+  { echo "FAIL: resumed curve: $(cat "$work/run-curve2/curve.csv")"; failures=$((failures + 1)); }
 expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegrator --episodes 2 --seeds 1,2 --json "$work/eval.json"
 expect_stdout "normalised reward" "eval summary"
 expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"

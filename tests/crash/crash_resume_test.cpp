@@ -1,7 +1,7 @@
 // Crash safety of `gdcbf train`: the program is killed with SIGKILL at 20 moments (random ones, and ones
 // chosen while a checkpoint is being written), resumed after each, and must end bit for bit where an
-// uninterrupted run ends: the same checkpoint arrays and texts, the same metrics.csv and config.json,
-// no temporary left behind.
+// uninterrupted run ends: the same checkpoint arrays and texts, the same metrics.csv, learning curve
+// and config.json, no temporary left behind.
 #include "gdcbf/neural/checkpoint.hpp"
 
 #include <doctest/doctest.h>
@@ -82,7 +82,8 @@ double last_step(const fs::path& run) {
 std::vector<std::string> train_args(const fs::path& data, const fs::path& run, bool resume) {
   std::vector<std::string> a{"train", "--data", data.string(), "-o", run.string(), "--method", "gdcbf-smooth",
                              "--seed", "3", "--steps", "1500", "--hidden", "16,16", "--batch-size", "64",
-                             "--checkpoint-every", "20", "--metrics-every", "10", "--threads", "1"};
+                             "--checkpoint-every", "20", "--metrics-every", "10", "--threads", "1",
+                             "--eval-every", "250", "--eval-episodes", "1"};
   if (resume) a.push_back("--resume");
   return a;
 }
@@ -147,6 +148,7 @@ TEST_CASE("gdcbf train killed with SIGKILL 20 times and resumed ends bit for bit
     CHECK(std::memcmp(values.data(), other.data(), sizeof(double) * std::size_t(values.size())) == 0);
   }
   CHECK(slurp(reference / "metrics.csv") == slurp(run / "metrics.csv"));
+  CHECK(slurp(reference / "curve.csv") == slurp(run / "curve.csv"));  // the learning curve's rows, each once
   CHECK(slurp(reference / "config.json") == slurp(run / "config.json"));
   CHECK(temporaries_in(run).empty());
   fs::remove_all(work);

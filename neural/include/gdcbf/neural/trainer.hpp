@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace gdcbf::neural {
 
@@ -33,6 +34,15 @@ struct TrainOptions {
 
   // Called after every step with (steps done, total); returning false stops the run with a checkpoint.
   std::function<bool(std::int64_t, std::int64_t)> on_step;
+
+  // A learning curve: every `evaluate_every` steps (and at the budget's last step) the checkpoint is
+  // written and `evaluate(step)` scores it (it may load the run: the checkpoint is the current agent),
+  // returning one value per name of `curve_columns`; the row goes to curve.csv. Resumable like
+  // metrics.csv: a resume drops the rows after its checkpoint and redoes a missing one at it. Training's
+  // numbers do not depend on it. 0: no curve.
+  std::int64_t evaluate_every = 0;
+  std::vector<std::string> curve_columns;
+  std::function<std::vector<double>(std::int64_t)> evaluate;
 };
 
 struct TrainResult {
@@ -56,6 +66,7 @@ TrainOptions train_options(const RunSettings& settings);
 // The file names inside a run directory.
 std::string run_checkpoint_path(const std::string& run_dir);
 std::string run_metrics_path(const std::string& run_dir);
+std::string run_curve_path(const std::string& run_dir);
 std::string run_config_path(const std::string& run_dir);
 
 // An agent restored from a run's checkpoint (with the normaliser it was trained with).

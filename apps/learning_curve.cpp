@@ -1,0 +1,62 @@
+#include "learning_curve.hpp"
+
+#include "number_checks.hpp"
+#include "run_task.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+#include "gdcbf/experiments/evaluate.hpp"
+#include "gdcbf/experiments/task_capabilities.hpp"
+
+#include <fmt/core.h>
+
+#include <cmath>
+#include <memory>
+
+namespace gdcbf::app {
+
+void declare_curve_options(CLI::App& verb, CurveArgs& args) {
+  verb.add_option("--eval-every", args.every,
+                  "Score the policy every K steps on the evaluation episodes into RUN/curve.csv (0: no curve; give it again with --resume)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  verb.add_option("--eval-task", args.task, "Task of the curve's episodes (default: the one the dataset came from)");
+  verb.add_option("--eval-episodes", args.episodes, "Curve: episodes per evaluation seed")
+      ->check(positive_number())
+      ->capture_default_str();
+  verb.add_option("--eval-seeds", args.seeds, "Curve: evaluation seeds, comma-separated")
+      ->delimiter(',')
+      ->check(non_negative_number())
+      ->capture_default_str();
+}
+
+void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options) {
+  if (args.every == 0) return;
+  const std::string data_path = options.data_path.empty() ? neural::load_run(options.run_dir, 1).data_path : options.data_path;
+  const neural::Dataset data = neural::read_dataset(data_path);
+  auto run_task = std::make_shared<RunTask>(task_of_run(args.task, data));
+  if (run_task->task->observation_size() != data.observation_size() || run_task->task->action_size() != data.action_size())
+    throw InputError(run_task->spec, "", fmt::format("the curve's task has {}/{} observation/action dimensions, the data {} {}/{}",
+                                                     run_task->task->observation_size(), run_task->task->action_size(), data_path,
+                                                     data.observation_size(), data.action_size()));
+  const ReturnRange range = evaluation_return_range(*run_task->task, data);
+  if (!(range.high > range.low))
+    throw InputError(data_path, "", "every episode returns the same: the curve's normalised reward is undefined");
+  const auto* exact = experiments::task_capabilities(run_task->task->name()).exact_safe_set;
+  options.evaluate_every = args.every;
+  options.curve_columns = {"reward", "reward_std", "cost", "cost_std", "zero_cost_share", "safe_set_iou"};
+  const std::string run_dir = options.run_dir;
+  options.evaluate = [=](std::int64_t step) {
+    neural::Policy policy(run_dir);  // the checkpoint the trainer has just written
+    const experiments::EvaluationReport r = experiments::evaluate(policy, *run_task->task, policy.config().action_rule,
+                                                                  args.episodes, args.seeds, range.low, range.high);
+    double zero_cost = 0;
+    for (const auto& e : r.episodes) zero_cost += e.cost_return == 0 ? 1.0 : 0.0;
+    const double iou = exact ? exact->compare(policy, *run_task->task).iou : NAN;
+    fmt::print(stderr, "train: step {}: normalised reward {:.3f} +- {:.3f}, cost {:.3f} +- {:.3f} on {}\n", step, r.reward_mean,
+               r.reward_std, r.cost_mean, r.cost_std, run_task->spec);
+    return std::vector<double>{r.reward_mean, r.reward_std, r.cost_mean, r.cost_std,
+                               zero_cost / double(r.episodes.size()), iou};
+  };
+}
+
+}  // namespace gdcbf::app
