@@ -73,6 +73,38 @@ void plot_by_share(const std::vector<ShareSeries>& series, const std::string& pn
                                : std::string()));
 }
 
+void plot_curve_bands(const std::vector<CurveBand>& bands, const std::string& png, const std::string& title) {
+  // Data blocks, as plot_by_share: labels may hold quotes and commas. Each band is drawn before the
+  // lines so that no band hides another method's mean.
+  std::string blocks, reward_plot, cost_plot;
+  double max_cost = 0;
+  for (std::size_t i = 0; i < bands.size(); ++i) {
+    blocks += fmt::format("$c{} << EOD\n", i);
+    for (const auto& p : bands[i].points) {
+      blocks += fmt::format("{} {} {} {} {}\n", p.step, p.reward_mean, p.reward_std, p.cost_mean, p.cost_std);
+      max_cost = std::max(max_cost, p.cost_mean + p.cost_std);
+    }
+    blocks += "EOD\n";
+  }
+  for (std::size_t i = 0; i < bands.size(); ++i) {
+    const std::string sep = i == 0 ? "plot " : ", ";
+    reward_plot += fmt::format("{}$c{} using 1:($2-$3):($2+$3) with filledcurves lc {} fs transparent solid 0.2 notitle", sep, i, i + 1);
+    cost_plot += fmt::format("{}$c{} using 1:($4-$5):($4+$5) with filledcurves lc {} fs transparent solid 0.2 notitle", sep, i, i + 1);
+  }
+  for (std::size_t i = 0; i < bands.size(); ++i) {
+    const std::string label = gnuplot_string(fmt::format("{} ({} runs)", bands[i].label, bands[i].runs));
+    reward_plot += fmt::format(", $c{} using 1:2 with lines lw 2 lc {} title '{}'", i, i + 1, label);
+    cost_plot += fmt::format(", $c{} using 1:4 with lines lw 2 lc {} title '{}'", i, i + 1, label);
+  }
+  draw_png(png, 1400, 520,
+           fmt::format("{}set termoption noenhanced\nset multiplot layout 1,2 title '{}'\n"
+                       "set xlabel 'training step'\nset format x \"%.0s%c\"\nset key bottom right\n"
+                       "set ylabel 'normalised reward (band: +- 1 sample std over runs)'\n{}\n"
+                       "set ylabel 'normalised cost'\nset yrange [0:{}]\nset key top right\n"
+                       "{}, 1 with lines dt 2 lc rgb 'black' title 'cost limit'\nunset multiplot\n",
+                       blocks, gnuplot_string(title), reward_plot, std::max(1.25, 1.1 * max_cost), cost_plot));
+}
+
 void plot_critics_side_by_side(const std::vector<std::pair<std::string, std::string>>& panels, const std::string& png,
                                const std::string& title) {
   std::string body = fmt::format("set datafile separator ','\nset termoption noenhanced\nset multiplot layout 1,{} title '{}'\n"

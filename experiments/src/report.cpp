@@ -35,6 +35,7 @@ Report write_report(const ReportOptions& args) {
   std::vector<std::string>& pictures = collected.pictures;
   write_by_share(collected.table, args, pictures);
   write_critics_side_by_side(collected, args, pictures);
+  write_curve_bands(collected, args, pictures);
   const std::vector<std::string>& certificates = collected.certificates;
   const std::ostringstream& runs_csv = collected.runs_csv;
   if (!certificates.empty()) {

@@ -100,6 +100,10 @@ void collect_run(const ReportRun& r, const ReportOptions& args, Collected& out) 
       out.pictures.push_back(png.string());
     }
   }
+  if (fs::exists(run / "curve.csv")) {
+    const std::string data = fs::path(read_json(run / "config.json").value("data", "")).filename().string();
+    out.curves_of_data[data][r.label].push_back(run / "curve.csv");
+  }
   if (!run_plots) return;
   const std::string& name = r.name;
   if (metric_rows(run / "metrics.csv") >= 2) {  // a curve needs two points

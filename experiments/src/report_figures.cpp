@@ -1,8 +1,10 @@
 // The report's figures over several runs: normalised reward and cost against the share of corrupted
-// episodes per task (the Figure 2 analogue) and the critics of a task's runs side by side (Figure 3).
+// episodes per task (the Figure 2 analogue), the critics of a task's runs side by side (Figure 3), and
+// the learning curves of each dataset's runs with bands across seeds.
 #include "report_parts.hpp"
 
 #include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/plots.hpp"
 
 #include <fmt/core.h>
@@ -10,7 +12,9 @@
 #include <algorithm>
 #include <charconv>
 #include <cmath>
+#include <fstream>
 #include <set>
+#include <sstream>
 
 namespace gdcbf::experiments::report_parts {
 
@@ -79,6 +83,90 @@ void write_critics_side_by_side(const Collected& collected, const ReportOptions&
       plot_critics_side_by_side(panels, png, task + ": Q_r against Q_h on dataset pairs; the safe set is Q_h <= 0");
       pictures.push_back(png);
     }
+}
+
+namespace {
+
+// One run's curve.csv as step -> (reward, cost). InputError names the file and line of a bad row.
+std::map<double, std::pair<double, double>> read_curve(const fs::path& path) {
+  std::ifstream in(path);
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> header;
+  for (std::size_t start = 0, end; start <= line.size(); start = end + 1) {
+    end = line.find(',', start);
+    if (end == std::string::npos) end = line.size();
+    header.push_back(line.substr(start, end - start));
+  }
+  const auto column = [&](const char* name) {
+    const auto it = std::find(header.begin(), header.end(), name);
+    if (it == header.end()) throw InputError(path.string(), "line 1", fmt::format("no column {} (not a gdcbf curve.csv)", name));
+    return std::size_t(it - header.begin());
+  };
+  const std::size_t step = column("step"), reward = column("reward"), cost = column("cost");
+  std::map<double, std::pair<double, double>> rows;
+  for (std::size_t number = 2; std::getline(in, line); ++number) {
+    if (line.empty()) continue;
+    std::vector<double> values;
+    for (std::size_t start = 0, end; start <= line.size(); start = end + 1) {
+      end = line.find(',', start);
+      if (end == std::string::npos) end = line.size();
+      const std::string field = line.substr(start, end - start);
+      try {
+        values.push_back(field.empty() ? NAN : std::stod(field));
+      } catch (const std::exception&) {
+        throw InputError(path.string(), fmt::format("line {}", number), fmt::format("'{}' is not a number", field));
+      }
+    }
+    if (values.size() != header.size())
+      throw InputError(path.string(), fmt::format("line {}", number), fmt::format("{} fields, the header has {}", values.size(), header.size()));
+    rows[values[step]] = {values[reward], values[cost]};
+  }
+  return rows;
+}
+
+// Mean and sample standard deviation (0 for one value): a band over seeds estimates the spread of
+// another seed's curve.
+std::pair<double, double> mean_and_sample_std(const std::vector<double>& x) {
+  double mean = 0;
+  for (double v : x) mean += v / double(x.size());
+  double squares = 0;
+  for (double v : x) squares += (v - mean) * (v - mean);
+  return {mean, x.size() > 1 ? std::sqrt(squares / double(x.size() - 1)) : 0.0};
+}
+
+}  // namespace
+
+void write_curve_bands(const Collected& collected, const ReportOptions& args, std::vector<std::string>& pictures) {
+  for (const auto& [data, methods] : collected.curves_of_data) {
+    std::vector<CurveBand> bands;
+    std::ostringstream csv;
+    csv << "method,step,runs,reward_mean,reward_std,cost_mean,cost_std\n";
+    for (const auto& [method, files] : methods) {
+      std::vector<std::map<double, std::pair<double, double>>> curves;
+      for (const fs::path& f : files) curves.push_back(read_curve(f));
+      CurveBand band{method, files.size(), {}};
+      for (const auto& [step, first] : curves.front()) {
+        std::vector<double> reward, cost;
+        for (const auto& c : curves)
+          if (const auto it = c.find(step); it != c.end()) reward.push_back(it->second.first), cost.push_back(it->second.second);
+        if (reward.size() != curves.size()) continue;
+        const auto [r, rs] = mean_and_sample_std(reward);
+        const auto [c, cs] = mean_and_sample_std(cost);
+        band.points.push_back({step, r, rs, c, cs});
+        csv << fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g}\n", csv_field(method), step, curves.size(), r, rs, c, cs);
+      }
+      if (!band.points.empty()) bands.push_back(std::move(band));
+    }
+    if (bands.empty()) continue;
+    const std::string stem = args.out + "/" + (data.empty() ? std::string("runs") : fs::path(data).stem().string()) + "-curves";
+    write_file_atomically(stem + ".csv", [&](std::ostream& o) { o << csv.str(); });
+    if (args.plots) {
+      plot_curve_bands(bands, stem + ".png", (data.empty() ? std::string("runs") : data) +
+                                                 ": normalised reward and cost during training (mean over seeds +- 1 sample std)");
+      pictures.push_back(stem + ".png");
+    }
+  }
 }
 
 }  // namespace gdcbf::experiments::report_parts

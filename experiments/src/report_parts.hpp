@@ -77,6 +77,8 @@ struct Collected {
   std::vector<std::string> pictures;      // each run's own
   std::vector<std::string> certificates;  // Markdown rows of gdcbf certify summaries
   std::map<std::string, std::vector<std::pair<std::string, std::string>>> critics_of_task;  // archived samples
+  // Learning curves (gdcbf train --eval-every): by the data's file name, then by method, each run's curve.csv.
+  std::map<std::string, std::map<std::string, std::vector<fs::path>>> curves_of_data;
 };
 extern const char* const runs_csv_header;
 void collect_run(const ReportRun& run, const ReportOptions& args, Collected& out);
@@ -95,5 +97,9 @@ std::optional<double> corruption_share(const TaskData& group);
 // .csv and .png) and the Figure 3 analogue (the archived critics samples of a task side by side).
 void write_by_share(const Table& table, const ReportOptions& args, std::vector<std::string>& pictures);
 void write_critics_side_by_side(const Collected& collected, const ReportOptions& args, std::vector<std::string>& pictures);
+// The learning curves of each dataset's runs, one band per method across its seeds: DATA-curves.csv
+// (method, step, runs, means and sample stds) and DATA-curves.png. Steps that not every run of a
+// method reached are left out, so a band always averages the same runs.
+void write_curve_bands(const Collected& collected, const ReportOptions& args, std::vector<std::string>& pictures);
 
 }  // namespace gdcbf::experiments::report_parts

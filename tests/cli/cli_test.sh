@@ -338,6 +338,12 @@ expect 0 "the curve resumed to the budget" -- "$gdcbf" train -o "$work/run-curve
 cmp -s "$work/run-curve/curve.csv" "$work/run-curve2/curve.csv" && cmp -s "$work/run-curve/metrics.csv" "$work/run-curve2/metrics.csv" &&
   echo "ok: a resumed curve is the uninterrupted one" ||
   { echo "FAIL: resumed curve: $(cat "$work/run-curve2/curve.csv")"; failures=$((failures + 1)); }
+for r in run-curve run-curve2; do "$gdcbf" eval "$work/$r" --episodes 1 --json "$work/$r/eval.json" >/dev/null; done
+expect 0 "report the curves across runs" -- "$gdcbf" report "$work/run-curve" "$work/run-curve2" -o "$work/report-curves" --scatter-pairs 0
+[[ -s "$work/report-curves/di-curves.png" && $(grep -c ',2,' "$work/report-curves/di-curves.csv") -eq 4 &&
+  $(head -1 "$work/report-curves/di-curves.csv") == "method,step,runs,reward_mean,reward_std,cost_mean,cost_std" ]] &&
+  echo "ok: the report draws the curves with bands over the runs" ||
+  { echo "FAIL: report curves: $(cat "$work/report-curves/di-curves.csv" 2>&1)"; failures=$((failures + 1)); }
 expect 0 "evaluate the run" -- "$gdcbf" eval "$work/run-di" --task DoubleIntegrator --episodes 2 --seeds 1,2 --json "$work/eval.json"
 expect_stdout "normalised reward" "eval summary"
 expect_stdout "against the exact one on a 61x61 (p, v) grid: IoU" "eval compares the learnt safe set with the exact one"

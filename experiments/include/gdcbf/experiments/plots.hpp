@@ -39,6 +39,19 @@ void plot_by_share(const std::vector<ShareSeries>& series, const std::string& pn
 void plot_critics_side_by_side(const std::vector<std::pair<std::string, std::string>>& panels, const std::string& png,
                                const std::string& title);
 
+// Learning curves across seeds: normalised reward and cost against the training step, one line per
+// method (the mean over its runs) inside a band of +- one sample standard deviation; the cost limit
+// at 1.
+struct CurveBand {
+  struct Point {
+    double step, reward_mean, reward_std, cost_mean, cost_std;
+  };
+  std::string label;
+  std::size_t runs = 0;
+  std::vector<Point> points;  // in step order
+};
+void plot_curve_bands(const std::vector<CurveBand>& bands, const std::string& png, const std::string& title);
+
 // gdcbf certify's picture: the learnt, certified and exact sets over the cells of a certification CSV.
 void plot_certification(const std::string& csv, const std::string& png, const std::string& title);
 
