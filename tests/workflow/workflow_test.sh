@@ -78,6 +78,10 @@ run() {
     --configfile "$source_dir/experiments/workflow/config/smoke.yaml" \
     --config gdcbf="$gdcbf" out="$work/out" archive="$work/archive" results="$work/results" "${profile[@]}" "$@")
 }
+# No --configfile: the smoke grid by default, as Snakemake's convention of a default config has it.
+(cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" -n) >"$work/default.log" 2>&1 &&
+  grep -q "build/workflow-smoke" "$work/default.log" || { tail -5 "$work/default.log"; fail "a dry run without a config should plan the smoke grid"; }
+echo "ok: without --configfile the workflow plans the smoke grid"
 run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke grid did not run"; }
 report=$work/out/report/report.md
 [[ -s $report ]] || fail "no report"
