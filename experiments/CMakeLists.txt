@@ -23,6 +23,7 @@ gdcbf_add_library(experiments
   src/report_figures.cpp
   src/report_runs.cpp
   src/report_tables.cpp
+  src/seed_statistics.cpp
   src/task_average.cpp
   src/task_capabilities.cpp
   src/trajectory_buffer.cpp

@@ -118,6 +118,7 @@ add_test(NAME consumer_find_package
 set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED gdcbf_installed)
 gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_task_average experiments/task_average_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(experiments_seed_statistics experiments/seed_statistics_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_plots experiments/plots_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_trajectory_buffer experiments/trajectory_buffer_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_online_expert experiments/online_expert_test.cpp LIBS gdcbf::experiments)

@@ -48,6 +48,16 @@ EvaluationRecord read_evaluation_json(const std::string& path) {
     e.report.cost_mean = j.at("normalized_cost").at("mean").get<double>();
     e.report.cost_std = j.at("normalized_cost").at("std").get<double>();
     if (j.contains("safe_set_iou") && j["safe_set_iou"].is_number()) e.safe_set_iou = j["safe_set_iou"].get<double>();
+    // Each episode's return and cost (the report's share of episodes without cost).
+    for (const auto& episode : j.value("episodes", nlohmann::json::array())) {
+      EpisodeScore score;
+      score.reward_return = episode.at("return").get<double>();
+      score.cost_return = episode.at("cost").get<double>();
+      score.normalized_reward = episode.value("normalized_reward", NAN);
+      score.normalized_cost = episode.value("normalized_cost", NAN);
+      score.steps = episode.value("steps", 0);
+      e.report.episodes.push_back(score);
+    }
   } catch (const nlohmann::json::exception& error) {
     throw InputError(path, "", fmt::format("not a complete gdcbf-eval/1 file ({})", error.what()));
   }

@@ -25,9 +25,12 @@ Report write_report(const ReportOptions& args) {
 
   std::ostringstream md, csv;
   csv << "task,data,method,runs,normalized_reward_mean,normalized_reward_std,normalized_cost_mean,normalized_cost_std,safe,"
-         "safe_set_iou_mean\n";
-  md << "Normalised reward and cost, mean +- std over runs (one run per seed; a single run shows the std over its\n"
-        "evaluation seeds). Safe: normalised cost <= 1; **bold**: the best safe reward of the task; UNSAFE flagged.\n\n";
+         "safe_set_iou_mean,normalized_reward_ci95,normalized_cost_ci95,safe_runs,zero_cost_share\n";
+  md << "Normalised reward and cost, mean +- sample std over runs (one run per seed; a single run shows the std over\n"
+        "its evaluation seeds), with the 95 % t interval of the mean. Safe: mean normalised cost <= 1 (UNSAFE\n"
+        "flagged); safe seeds: the runs whose own cost is within the limit; episodes without cost: the share of\n"
+        "evaluation episodes with no cost at all. **Bold**: the best safe reward of the task, where Welch's\n"
+        "two-sided test against the next best safe method gives p < 0.05.\n\n";
   const std::vector<std::map<std::string, TaskMeans>> group_means = write_task_tables(collected.table, md, csv);
   std::ostringstream average_csv;
   average_csv << average_csv_header;

@@ -67,6 +67,9 @@ void collect_run(const ReportRun& r, const ReportOptions& args, Collected& out) 
     cell.seed_reward_std.push_back(e.report.reward_std);
     cell.seed_cost_std.push_back(e.report.cost_std);
     if (!std::isnan(e.safe_set_iou)) cell.iou.push_back(e.safe_set_iou);
+    double without_cost = 0;
+    for (const EpisodeScore& episode : e.report.episodes) without_cost += episode.cost_return == 0 ? 1.0 : 0.0;
+    cell.zero_cost.push_back(e.report.episodes.empty() ? NAN : without_cost / double(e.report.episodes.size()));
     ++out.evaluations;
     fs::path safe_set = file;
     safe_set.replace_extension(".safe-set.csv");

@@ -125,16 +125,6 @@ std::map<double, std::pair<double, double>> read_curve(const fs::path& path) {
   return rows;
 }
 
-// Mean and sample standard deviation (0 for one value): a band over seeds estimates the spread of
-// another seed's curve.
-std::pair<double, double> mean_and_sample_std(const std::vector<double>& x) {
-  double mean = 0;
-  for (double v : x) mean += v / double(x.size());
-  double squares = 0;
-  for (double v : x) squares += (v - mean) * (v - mean);
-  return {mean, x.size() > 1 ? std::sqrt(squares / double(x.size() - 1)) : 0.0};
-}
-
 }  // namespace
 
 void write_curve_bands(const Collected& collected, const ReportOptions& args, std::vector<std::string>& pictures) {
@@ -151,8 +141,9 @@ void write_curve_bands(const Collected& collected, const ReportOptions& args, st
         for (const auto& c : curves)
           if (const auto it = c.find(step); it != c.end()) reward.push_back(it->second.first), cost.push_back(it->second.second);
         if (reward.size() != curves.size()) continue;
-        const auto [r, rs] = mean_and_sample_std(reward);
-        const auto [c, cs] = mean_and_sample_std(cost);
+        // The sample std: a band over seeds estimates the spread of another seed's curve.
+        const SeedSpread reward_spread = seed_spread(reward), cost_spread = seed_spread(cost);
+        const double r = reward_spread.mean, rs = reward_spread.sample_std, c = cost_spread.mean, cs = cost_spread.sample_std;
         band.points.push_back({step, r, rs, c, cs});
         csv << fmt::format("{},{},{},{:.6g},{:.6g},{:.6g},{:.6g}\n", csv_field(method), step, curves.size(), r, rs, c, cs);
       }

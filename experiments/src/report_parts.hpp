@@ -5,6 +5,7 @@
 
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/report.hpp"
+#include "gdcbf/experiments/seed_statistics.hpp"
 #include "gdcbf/experiments/task_average.hpp"
 
 #include <nlohmann/json.hpp>
@@ -44,18 +45,24 @@ struct Cell {
   std::vector<double> reward, cost;  // one value per run (its mean over evaluation seeds)
   std::vector<double> seed_reward_std, seed_cost_std;
   std::vector<double> iou;  // DoubleIntegrator: learnt against exact safe set, one per run
+  std::vector<double> zero_cost;  // per run: the share of its evaluation episodes without any cost
 
-  // What a table row shows: means over the runs, and their std; a single run shows the std over its
-  // evaluation seeds instead.
+  // What a table row shows: means over the runs, and their sample std (the spread another training
+  // seed would show); a single run shows the std over its evaluation seeds instead.
   struct Shown {
     double reward, reward_std, cost, cost_std;
   };
   Shown shown() const {
-    Shown v{};
-    std::tie(v.reward, v.reward_std) = mean_and_std(reward);
-    std::tie(v.cost, v.cost_std) = mean_and_std(cost);
+    const SeedSpread r = seed_spread(reward), c = seed_spread(cost);
+    Shown v{r.mean, r.sample_std, c.mean, c.sample_std};
     if (reward.size() == 1) v.reward_std = seed_reward_std[0], v.cost_std = seed_cost_std[0];
     return v;
+  }
+  // Runs whose own mean normalised cost is within the limit: safety per seed, beside the mean's.
+  std::size_t safe_runs() const {
+    std::size_t k = 0;
+    for (double c : cost) k += is_safe(c) ? 1 : 0;
+    return k;
   }
 };
 
