@@ -92,12 +92,15 @@ grep -q "^### Average over the 2 task groups above" "$report" || { cat "$report"
 [[ $(($(wc -l <"$work/results/average.csv") - 1)) -eq 3 ]] || fail "results/average.csv should hold the 3 methods: $(cat "$work/results/average.csv")"
 [[ $(grep -c ",0.5,1," "$work/results/DoubleIntegrator-by-share.csv") -eq 3 && $(grep -c ",0,1," "$work/results/DoubleIntegrator-by-share.csv") -eq 3 ]] ||
   fail "results/DoubleIntegrator-by-share.csv should hold the 3 methods at shares 0 and 0.5: $(cat "$work/results/DoubleIntegrator-by-share.csv")"
-for picture in DoubleIntegrator-by-share.png DoubleIntegrator-critics-side-by-side.png; do
+for picture in DoubleIntegrator-by-share.png DoubleIntegrator-critics-side-by-side.png DoubleIntegrator-curves.png DoubleIntegrator-mislabel0.5-curves.png; do
   [[ -s "$work/results/$picture" ]] || fail "the results lack $picture"
 done
 # The published report links only what is published: every picture it names is in the results.
 linked=$(grep -oE '^!\[[^]]*\]\([^)]*\)' "$work/results/report.md" | sed -E 's/.*\(([^)]*)\)/\1/')
-[[ $(wc -w <<<"$linked") -eq 2 ]] || fail "the published report should link the 2 published pictures: $linked"
+[[ $(wc -w <<<"$linked") -eq 4 ]] || fail "the published report should link the 4 published pictures: $linked"
+# The learning curves: every run's curve.csv archived, the bands over them at steps 0, 100 and 200.
+[[ $(grep -c "^bc-safe,\|^gdcbf-smooth,\|^gdcbf-smooth-table5," "$work/results/DoubleIntegrator-curves.csv") -eq 9 ]] ||
+  fail "results/DoubleIntegrator-curves.csv should hold 3 methods x 3 steps: $(cat "$work/results/DoubleIntegrator-curves.csv")"
 for picture in $linked; do [[ -s "$work/results/$picture" ]] || fail "the published report links $picture, which the results lack"; done
 grep -q "DoubleIntegrator-mislabel0.5.h5" "$report" || fail "report lacks the mislabelled dataset"
 [[ $(($(wc -l <"$work/results/runs.csv") - 1)) -eq 6 ]] || fail "results/runs.csv should hold the 6 runs: $(cat "$work/results/runs.csv")"
@@ -114,7 +117,7 @@ echo "ok: a second run finds nothing to do"
 # are missing, the checkpoint is there; the re-run must resume from it rather than start again.
 stopped=$work/out/runs/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
 archived=$work/archive/DoubleIntegrator/mislabel0/gdcbf-smooth/base/seed1
-[[ -s $archived/eval.json && -s $archived/config.json && -s $archived/metrics.csv ]] || fail "the archive lacks a run's files: $(ls "$archived")"
+[[ -s $archived/eval.json && -s $archived/config.json && -s $archived/metrics.csv && -s $archived/curve.csv ]] || fail "the archive lacks a run's files: $(ls "$archived")"
 [[ $(($(wc -l <"$archived/critics.csv") - 1)) -eq 100 ]] || fail "the archive lacks the critics sample of a critics_runs run: $(ls "$archived")"
 [[ ! -e $work/archive/DoubleIntegrator/mislabel0/bc-safe/base/seed1/critics.csv ]] || fail "a run not in critics_runs got a critics sample"
 rm -rf "$archived" "$work/out/report" "$work/results"

@@ -15,5 +15,7 @@ train_options: "--hidden 16,16 --batch-size 64 --metrics-every 100 --checkpoint-
 eval_episodes: 2
 eval_seeds: "1,2"
 report_options: "--no-run-plots"
+curve_every: 100
+curve_episodes: 1
 critics_runs: [DoubleIntegrator/gdcbf-smooth/base/seed1, DoubleIntegrator/gdcbf-smooth-table5/base/seed1]
 critics_pairs: 100
