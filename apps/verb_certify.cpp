@@ -28,7 +28,7 @@ namespace {
 
 struct CertifyArgs {
   std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
-  int split = 1, arcs = 0, threads = 1, refine = 0, samples = 0, horizon = 1, branches = 16;
+  int split = 1, arcs = 0, threads = 0, refine = 0, samples = 0, horizon = 1, branches = 16;
   std::size_t simulate = 0, simulate_steps = 1000;
   std::uint64_t seed = 1;
   double tie_margin = 0;
@@ -201,7 +201,9 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--seed", args->seed, "With --simulate and --samples: the seed of the random states")
       ->check(non_negative_number())
       ->capture_default_str();
-  verb.add_option("--threads", args->threads, "Cells bounded in parallel")->check(number_from(1, max_threads))->capture_default_str();
+  verb.add_option("--threads", args->threads, "Cells bounded in parallel (0: all cores; the certificate does not depend on it)")
+      ->check(number_from(0, max_threads))
+      ->capture_default_str();
   verb.add_option("--bounds", args->bounds, "Network bounds: linear (CROWN, tighter) or interval (IBP)")
       ->check(CLI::IsMember({"linear", "interval"}))
       ->capture_default_str();

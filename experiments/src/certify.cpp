@@ -21,10 +21,10 @@
 namespace gdcbf::experiments {
 
 namespace {
-// The cells' team: at least one thread, and no more than a process may start (core/thread_count.hpp).
+// The cells' team: 0 is every core; no more than a process may start (core/thread_count.hpp).
 int team_size(int threads) {
   check_thread_count(threads, "certify");
-  return std::max(1, threads);
+  return threads == 0 ? omp_get_num_procs() : threads;
 }
 }  // namespace
 
@@ -75,15 +75,14 @@ void CertificationDomain::box_cells(const StateBox&, std::vector<std::uint32_t>&
 
 namespace {
 
-// Bounds of the ensemble-max Q_h(s, a) over the observation boxes for one candidate a: the max of the
-// members' bounds, elementwise (max is monotone in each argument).
-void candidate_bounds(const SafetyCritic& critic, const neural::InputBoxes& observations, const Eigen::VectorXf& action,
-                      neural::BoundMethod method, Eigen::VectorXd& lo, Eigen::VectorXd& hi) {
-  const neural::InputBoxes sa = neural::with_action(observations, action.cast<double>());
+// Bounds of the ensemble-max Q_h(s, a) over the batch's boxes for candidate j: the max of the members'
+// bounds, elementwise (max is monotone in each argument).
+void candidate_bounds(const neural::EnsembleCandidateBounds& bounder, std::size_t members, std::size_t j, Eigen::VectorXd& lo,
+                      Eigen::VectorXd& hi) {
   Eigen::VectorXd member_lo, member_hi;
-  for (std::size_t k = 0; k < critic.members.size(); ++k) {
-    neural::output_bounds(*critic.members[k], sa, member_lo, member_hi, method);
-    if (k == 0) {
+  for (std::size_t p = 0; p < members; ++p) {
+    bounder.output(p, j, member_lo, member_hi);
+    if (p == 0) {
       lo = member_lo;
       hi = member_hi;
     } else {
@@ -110,15 +109,13 @@ bool surely_within(double d, double margin) { return d + 4 * std::numeric_limits
 // eligible at a point when Q_h(a_j) - Q_h(a_l) <= margin for every l, and the policy takes the first
 // eligible one in `order`. So j is never picked in a box where some difference surely exceeds the
 // margin, nor where a candidate before it is eligible everywhere.
-std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, const Eigen::MatrixXf& candidates,
+std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, neural::EnsembleCandidateBounds& bounder, std::size_t k,
                                              const Eigen::MatrixXd& lo, const Eigen::MatrixXd& hi, neural::BoundMethod method,
-                                             double margin, const std::vector<int>& order, bool* claimed) {
-  const auto k = std::size_t(candidates.cols());
-  const neural::InputBoxes boxes = neural::normalized_observation_boxes(critic.normalizer, {lo, hi});
+                                             double margin, const std::vector<int>& order, bool* claimed, bool twin) {
+  bounder.set_boxes(neural::normalized_observation_boxes(critic.normalizer, {lo, hi}));
   const Eigen::Index nb = lo.cols();
   std::vector<Eigen::VectorXd> c_lo(k), c_hi(k);
-  for (std::size_t j = 0; j < k; ++j)
-    candidate_bounds(critic, boxes, candidates.col(Eigen::Index(j)), neural::BoundMethod::interval, c_lo[j], c_hi[j]);
+  for (std::size_t j = 0; j < k; ++j) candidate_bounds(bounder, critic.members.size(), j, c_lo[j], c_hi[j]);
   if (claimed) {
     Eigen::VectorXd min_hi = Eigen::VectorXd::Constant(nb, std::numeric_limits<double>::infinity());
     for (std::size_t j = 0; j < k; ++j) min_hi = min_hi.cwiseMin(c_hi[j]);
@@ -141,8 +138,8 @@ std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, const E
           least_hi(members, Eigen::VectorXd::Constant(nb, inf));  // per q: max over p; per p: min over q
       for (std::size_t p = 0; p < members; ++p)
         for (std::size_t q = 0; q < members; ++q) {
-          neural::difference_bounds(*critic.members[p], candidates.col(Eigen::Index(j)).cast<double>(), *critic.members[q],
-                                    candidates.col(Eigen::Index(l)).cast<double>(), boxes, m_lo, m_hi, method);
+          if (twin) bounder.difference_twin(p, j, q, l, m_lo, m_hi, method);
+          else bounder.difference(p, j, q, l, m_lo, m_hi, method);
           best_lo[q] = best_lo[q].cwiseMax(m_lo);
           least_hi[p] = least_hi[p].cwiseMin(m_hi);
         }
@@ -175,7 +172,7 @@ std::vector<std::uint32_t> choosable_per_box(const SafetyCritic& critic, const E
 
 // Which candidates the argmin can pick in one cell, and the network's claims there.
 CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options,
-                      SafetyPolicy& point, std::size_t cell) {
+                      SafetyPolicy& point, neural::EnsembleCandidateBounds& bounder, std::size_t cell) {
   const Eigen::MatrixXf& candidates = domain.candidate_actions();
   const auto k = std::size_t(candidates.cols());
   const std::vector<int> order = choice_order(candidates);
@@ -189,7 +186,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
   if (!r.learnt || !options.prove) return r;  // never certified: no bounds needed
   domain.observation_boxes(cell, options.split, lo, hi);
   r.boxes = std::size_t(lo.cols());
-  std::vector<std::uint32_t> masks = choosable_per_box(critic, candidates, lo, hi, options.bounds, options.tie_margin, order, &r.claimed);
+  std::vector<std::uint32_t> masks = choosable_per_box(critic, bounder, k, lo, hi, options.bounds, options.tie_margin, order, &r.claimed, options.twin_bounds);
   // Refinement: a box that leaves more than one candidate pickable is halved along its widest side (in
   // the network's normalised units) and both halves bounded again, up to `refine` times; the halves
   // cover the box, so the union of their masks is still sound. Settled boxes add their mask at once.
@@ -217,7 +214,7 @@ CellBounds bound_cell(const CertificationDomain& domain, const SafetyCritic& cri
       next_hi(axis, 2 * i) = middle;
       next_lo(axis, 2 * i + 1) = middle;
     }
-    masks = choosable_per_box(critic, candidates, next_lo, next_hi, options.bounds, options.tie_margin, order, nullptr);
+    masks = choosable_per_box(critic, bounder, k, next_lo, next_hi, options.bounds, options.tie_margin, order, nullptr, options.twin_bounds);
     r.boxes += std::size_t(2 * m);
     lo = std::move(next_lo);
     hi = std::move(next_hi);
@@ -235,7 +232,11 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
     std::vector<std::uint32_t> masks(boxes.size(), 0);
     constexpr std::size_t chunk = 64;  // boxes per bound call: batched matrix products
     const std::size_t chunks = (boxes.size() + chunk - 1) / chunk;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(team_size(options.threads))
+    const auto k = std::size_t(domain.candidate_actions().cols());
+#pragma omp parallel num_threads(team_size(options.threads))
+    {
+    neural::EnsembleCandidateBounds bounder(critic.members, domain.candidate_actions().cast<double>());
+#pragma omp for schedule(dynamic, 1)
     for (std::size_t c = 0; c < chunks; ++c) {
       const std::size_t first = c * chunk, last = std::min(boxes.size(), first + chunk);
       std::vector<Eigen::MatrixXd> los(last - first), his(last - first);
@@ -255,8 +256,9 @@ ChoiceOracle bounded_choices(const CertificationDomain& domain, const SafetyCrit
         at += w;
       }
       const std::vector<std::uint32_t> per_column =
-          choosable_per_box(critic, domain.candidate_actions(), lo, hi, options.bounds, options.tie_margin, order, nullptr);
+          choosable_per_box(critic, bounder, k, lo, hi, options.bounds, options.tie_margin, order, nullptr, options.twin_bounds);
       for (std::size_t col = 0; col < per_column.size(); ++col) masks[owner[col]] |= per_column[col];
+    }
     }
     return masks;
   };
@@ -417,6 +419,8 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   if (options.horizon < 1 || options.branches < 1) throw std::invalid_argument("certify: horizon and branches must be at least 1");
   if (options.horizon > 1 && !domain.steps_boxes())
     throw std::invalid_argument("certify: this task's domain has no multi-step successors (horizon 1 only)");
+  // The networks' checks, once, before any parallel region: each thread then builds its own bounder.
+  (void)neural::EnsembleCandidateBounds(critic.members, candidates.cast<double>());
   const std::size_t n = domain.cells();
   std::vector<CellBounds> bounds(n);
   std::string failure;
@@ -429,12 +433,13 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
 #pragma omp parallel num_threads(team_size(options.threads))
   {
     SafetyPolicy point(critic, candidates, 1 << 12);
+    neural::EnsembleCandidateBounds bounder(critic.members, candidates.cast<double>());
     const bool reporter = omp_get_thread_num() == 0;
 #pragma omp for schedule(dynamic, 16)
     for (std::size_t cell = 0; cell < n; ++cell) {
       if (stop.load(std::memory_order_relaxed)) continue;
       try {
-        bounds[cell] = bound_cell(domain, critic, options, point, cell);
+        bounds[cell] = bound_cell(domain, critic, options, point, bounder, cell);
       } catch (const std::exception& e) {
 #pragma omp critical
         failure = e.what();

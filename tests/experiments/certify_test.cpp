@@ -221,3 +221,66 @@ TEST_CASE("the simulation check reports violations from cells falsely marked cer
   fake.certified.assign(domain.plane_cells(), 0);
   CHECK_THROWS_AS(simulate_certified(domain, critic, fake, 500, 100, 3), std::invalid_argument);
 }
+
+namespace {
+
+// A relay barrier seen through a second hidden layer: the relay's units passed on by an identity block
+// (relu of a relu), plus small random units on both layers, so that back-substitution runs through two
+// layers of unstable neurons, as in a trained critic.
+neural::Mlp<float> deep_relay(std::mt19937_64& rng, float noise) {
+  neural::MlpShape shape;
+  shape.inputs = 5;
+  shape.hidden = {16, 16};
+  neural::Mlp<float> net(shape, 4096);
+  std::normal_distribution<float> z(0, noise);
+  for (std::size_t layer = 0; layer < 3; ++layer) {
+    for (Eigen::Index i = 0; i < net.weight(layer).size(); ++i) net.weight(layer).data()[i] = z(rng);
+    for (Eigen::Index i = 0; i < net.bias(layer).size(); ++i) net.bias(layer)(i) = z(rng);
+  }
+  net.weight(0).row(0) << 2, 1.5f, 0, 0, 1;
+  net.weight(0).row(1) << -2, -1.5f, 0, 0, -1;
+  net.bias(0).head(2).setZero();
+  net.weight(1).topRows(2).setZero();
+  net.weight(1)(0, 0) = net.weight(1)(1, 1) = 1;
+  net.bias(1).head(2).setZero();
+  net.weight(2)(0, 0) = net.weight(2)(0, 1) = 0.1f;
+  net.bias(2) << -1;
+  return net;
+}
+
+}  // namespace
+
+TEST_CASE("the shared-relaxation bounds certify exactly what the twin network's bounds certify (seed 31)") {
+  // The fast path differs from the twin's in the last bits of each bound; on these critics (one and two
+  // hidden layers, single networks and ensembles of 2, horizons 1 and 3) not one verdict may differ.
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 61, 61, 4);
+  std::mt19937_64 rng(31);
+  std::vector<neural::Mlp<float>> nets;
+  nets.push_back(relay_barrier(0));
+  nets.push_back(half_relay(true, 0.3f, 0.25f));
+  nets.push_back(half_relay(false, 0.3f, 0.25f));
+  for (int i = 0; i < 4; ++i) nets.push_back(deep_relay(rng, 0.02f));
+  const std::vector<std::pair<std::string, SafetyCritic>> critics{
+      {"relay", {{&nets[0]}, {}}},
+      {"half relays", {{&nets[1], &nets[2]}, {}}},
+      {"deep relay", {{&nets[3]}, {}}},
+      {"deep relays", {{&nets[4], &nets[5]}, {}}},
+      {"deep relays, other draws", {{&nets[6], &nets[3]}, {}}}};
+  for (const auto& [name, critic] : critics)
+    for (const int horizon : {1, 3}) {
+      CertifyOptions options{.split = 1, .threads = 2, .refine = 2, .horizon = horizon, .bounds = neural::BoundMethod::linear};
+      const CellVerdicts fast = certify(domain, critic, options);
+      options.twin_bounds = true;
+      const CellVerdicts twin = certify(domain, critic, options);
+      INFO(name << ", horizon " << horizon << ": " << fast.certified_cells << " certified (fast) against " << twin.certified_cells
+                << " (twin) of " << fast.learnt_cells << " learnt");
+      CHECK(fast.cell_certified == twin.cell_certified);
+      CHECK(fast.claimed == twin.claimed);
+      CHECK(fast.choosable_count == twin.choosable_count);
+      CHECK(fast.boxes == twin.boxes);
+      CHECK(fast.learnt_cells > 0);
+      CHECK(fast.certified_cells > 0);  // not vacuous
+      MESSAGE(name << ", horizon " << horizon << ": " << fast.certified_cells << " of " << fast.learnt_cells << " learnt cells certified by both");
+    }
+}

@@ -126,6 +126,95 @@ TEST_CASE("difference bounds of one network and of two contain the float32 diffe
   CHECK(twin_width < subtracted_width);
 }
 
+TEST_CASE("the ensemble bounder: output_bounds' and difference_bounds' numbers bit for bit on its twin path; its fast path "
+          "within 1e-6 of them and containing the float32 differences at 200 points per box (seed 43)") {
+  // The certifier's path: precomputed layers, interval passes shared between the bounds, and (fast)
+  // hidden relaxations shared between the pairs.
+  test::Draw draw(43);
+  test::Cases cases("ensemble bounder against the one-off calls", 43);
+  std::size_t case_index = 0;
+  double fast_width = 0, twin_width = 0;
+  constexpr int points = 200;
+  for (int e = 0; e < 12; ++e) {
+    const int obs = 1 + int(draw.index(5)), act = 1 + int(draw.index(2)), members = 1 + int(draw.index(3)), k = 2 + int(draw.index(3));
+    std::vector<int> hidden{int(4 + draw.index(45))};
+    for (int depth = int(draw.index(3)); depth-- > 0;) hidden.push_back(int(4 + draw.index(45)));
+    std::vector<Mlp<float>> nets;
+    for (int m = 0; m < members; ++m) nets.push_back(random_network(obs + act, hidden, draw.engine(), points));
+    std::vector<const Mlp<float>*> pointers;
+    for (const auto& n : nets) pointers.push_back(&n);
+    Eigen::MatrixXd actions(act, k);
+    for (int j = 0; j < k; ++j)
+      for (int i = 0; i < act; ++i) actions(i, j) = double(float(draw.uniform(-1, 1)));
+    EnsembleCandidateBounds bounder(pointers, actions);
+    for (int batch = 0; batch < 3; ++batch, ++case_index) {
+      const int columns = 1 + int(draw.index(5));
+      InputBoxes boxes{Eigen::MatrixXd(obs, columns), Eigen::MatrixXd(obs, columns)};
+      for (int c = 0; c < columns; ++c)
+        for (int i = 0; i < obs; ++i) {
+          const double centre = draw.uniform(-3, 3), half = draw.coin() ? draw.uniform(0, 0.5) : draw.uniform(0, 1e-3);
+          boxes.lo(i, c) = centre - half;
+          boxes.hi(i, c) = centre + half;
+        }
+      bounder.set_boxes(boxes);
+      // Each member's float32 value at each candidate, at `points` points of every box.
+      std::vector<Eigen::MatrixXf> values(std::size_t(members * k), Eigen::MatrixXf(columns, points));
+      for (int c = 0; c < columns; ++c) {
+        Eigen::MatrixXf x(obs + act, points);
+        for (int q = 0; q < points; ++q)
+          for (int i = 0; i < obs; ++i) {
+            float v = float(boxes.lo(i, c) + draw.uniform(0, 1) * (boxes.hi(i, c) - boxes.lo(i, c)));
+            if (double(v) < boxes.lo(i, c) || double(v) > boxes.hi(i, c)) v = float(boxes.lo(i, c) + boxes.hi(i, c)) / 2;
+            x(i, q) = v;
+          }
+        for (int p = 0; p < members; ++p)
+          for (int j = 0; j < k; ++j) {
+            x.bottomRows(act) = actions.col(j).cast<float>().replicate(1, points);
+            values[std::size_t(p * k + j)].row(c) = nets[std::size_t(p)].forward(x).row(0);
+          }
+      }
+      Eigen::VectorXd lo, hi, want_lo, want_hi;
+      for (int p = 0; p < members; ++p)
+        for (int j = 0; j < k; ++j) {
+          bounder.output(std::size_t(p), std::size_t(j), lo, hi);
+          output_bounds(nets[std::size_t(p)], with_action(boxes, actions.col(j)), want_lo, want_hi, BoundMethod::interval);
+          cases.expect(lo == want_lo && hi == want_hi, case_index, "ensemble {} batch {}: member {} candidate {} output bounds differ", e, batch, p, j);
+          for (int q = 0; q < members; ++q)
+            for (int l = 0; l < k; ++l)
+              for (const BoundMethod method : {BoundMethod::interval, BoundMethod::linear}) {
+                const char* name = method == BoundMethod::linear ? "linear" : "interval";
+                difference_bounds(nets[std::size_t(p)], actions.col(j), nets[std::size_t(q)], actions.col(l), boxes, want_lo, want_hi,
+                                  method);
+                bounder.difference_twin(std::size_t(p), std::size_t(j), std::size_t(q), std::size_t(l), lo, hi, method);
+                cases.expect(lo == want_lo && hi == want_hi, case_index, "ensemble {} batch {}: ({}, {}) - ({}, {}) {} twin bounds differ", e,
+                             batch, p, j, q, l, name);
+                bounder.difference(std::size_t(p), std::size_t(j), std::size_t(q), std::size_t(l), lo, hi, method);
+                const double tolerance = 1e-6 * (1 + want_lo.cwiseAbs().maxCoeff() + want_hi.cwiseAbs().maxCoeff());
+                cases.expect((lo - want_lo).cwiseAbs().maxCoeff() <= tolerance && (hi - want_hi).cwiseAbs().maxCoeff() <= tolerance, case_index,
+                             "ensemble {} batch {}: ({}, {}) - ({}, {}) {} fast bounds [{}, {}] beyond 1e-6 of the twin's [{}, {}]", e, batch, p, j,
+                             q, l, name, lo(0), hi(0), want_lo(0), want_hi(0));
+                if (method == BoundMethod::linear) fast_width += (hi - lo).sum(), twin_width += (want_hi - want_lo).sum();
+                for (int c = 0; c < columns; ++c)
+                  for (int point = 0; point < points; ++point) {
+                    const float d = values[std::size_t(p * k + j)](c, point) - values[std::size_t(q * k + l)](c, point);
+                    cases.expect(d >= lo(c) && d <= hi(c), case_index, "ensemble {} batch {} box {} point {}: ({}, {}) - ({}, {}) = {} outside {} [{}, {}]",
+                                 e, batch, c, point, p, j, q, l, d, name, lo(c), hi(c));
+                  }
+              }
+        }
+    }
+  }
+  MESSAGE("summed width of the linear difference bounds: fast " << fast_width << ", twin " << twin_width);
+  CHECK(cases.failures() == 0);
+  Mlp<float> one = random_network(3, {8, 8}, draw.engine(), 8);
+  EnsembleCandidateBounds bounder({&one}, Eigen::MatrixXd::Zero(1, 2));
+  Eigen::VectorXd lo, hi;
+  CHECK_THROWS_WITH_AS(bounder.output(0, 0, lo, hi), doctest::Contains("no boxes set"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(bounder.set_boxes(InputBoxes{Eigen::MatrixXd::Zero(3, 1), Eigen::MatrixXd::Zero(3, 1)}),
+                       doctest::Contains("3 rows, expected 2"), std::invalid_argument);
+  CHECK_THROWS_WITH_AS(EnsembleCandidateBounds({&one}, Eigen::MatrixXd::Zero(3, 2)), doctest::Contains("do not fill"), std::invalid_argument);
+}
+
 TEST_CASE("a degenerate box bounds the value within its rounding margin; a wider one contains it") {
   std::mt19937_64 rng(7);
   Mlp<float> net = random_network(3, {32, 32}, rng, 1);

@@ -101,8 +101,11 @@ struct SafetyCritic {
 
 struct CertifyOptions {
   int split = 1;  // each physical axis of a cell split this many ways for the network bounds
-  int threads = 1;  // cells in parallel (results do not depend on it)
+  int threads = 0;  // cells in parallel, 0: every core (results do not depend on it)
   int refine = 0;   // halve a box that leaves several candidates pickable, up to this many times
+  // The pairs' linear bounds by the twin network itself (neural::difference_bounds), the slower path
+  // that the shared-relaxation one replaced: kept to check the fast path's certificate against.
+  bool twin_bounds = false;
   // Multi-step successors: from each cell, follow the boxes of states that the policy's possible choices
   // reach for up to this many steps (while they stay clear of the constraint and the grid's edge) and
   // map only the last box back to cells. 1: one step, the cell abstraction's exact images. Regridding

@@ -14,6 +14,9 @@
 
 #include <Eigen/Core>
 
+#include <memory>
+#include <vector>
+
 namespace gdcbf::neural {
 
 // Interval bound propagation alone, or intersected with linear relaxation bounds (CROWN: every ReLU
@@ -47,6 +50,42 @@ void difference_bounds(const Mlp<float>& net, const InputBoxes& observations, co
 void difference_bounds(const Mlp<float>& net_a, const Eigen::VectorXd& action_a, const Mlp<float>& net_b,
                        const Eigen::VectorXd& action_b, const InputBoxes& observations, Eigen::VectorXd& out_lo,
                        Eigen::VectorXd& out_hi, BoundMethod method = BoundMethod::linear);
+
+// The bounds a certifier asks for, many times over: each member of an ensemble at each of a fixed set of
+// candidate actions (interval bounds), and the difference of any two (member p at candidate j minus
+// member q at candidate l), over batch after batch of observation boxes. The members' layers are
+// converted to double once, and a batch's interval pass of a member at a candidate is computed once and
+// shared by every bound it enters. output() gives output_bounds' interval numbers bit for bit.
+// difference() computes the twin network's linear bounds the fast way: the twin's hidden layers are
+// block diagonal, so its hidden relaxations over a box are each copy's own, computed once per member
+// and candidate and shared by every pair; only the output row is back-substituted per pair, through
+// both copies, joined where they meet the shared observation. Sound in the same way as
+// difference_bounds; it differs from it in the last bits (its sums run over each copy, not over the
+// block diagonal's zeros, and each copy's margins are its own), and certify's test compares the two
+// paths' certificates. difference_twin() is difference_bounds bit for bit, the reference.
+// Not for sharing between threads (set_boxes replaces the batch): one object per thread.
+class EnsembleCandidateBounds {
+ public:
+  // actions: one candidate per column. Throws std::invalid_argument for networks difference_bounds
+  // rejects (tanh, several outputs, a ReLU on the output), members of different depths or inputs, or
+  // actions that do not fill the inputs beside an observation.
+  EnsembleCandidateBounds(const std::vector<const Mlp<float>*>& members, const Eigen::MatrixXd& actions);
+  ~EnsembleCandidateBounds();
+  EnsembleCandidateBounds(EnsembleCandidateBounds&&) noexcept;
+
+  // The batch of (normalised) observation boxes the calls below bound over.
+  void set_boxes(const InputBoxes& observations);
+  void output(std::size_t member, std::size_t candidate, Eigen::VectorXd& lo, Eigen::VectorXd& hi) const;
+  void difference(std::size_t member_p, std::size_t candidate_j, std::size_t member_q, std::size_t candidate_l, Eigen::VectorXd& lo,
+                  Eigen::VectorXd& hi, BoundMethod method = BoundMethod::linear);
+  void difference_twin(std::size_t member_p, std::size_t candidate_j, std::size_t member_q, std::size_t candidate_l,
+                       Eigen::VectorXd& lo, Eigen::VectorXd& hi, BoundMethod method = BoundMethod::linear);
+
+  struct Impl;
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
 
 // The boxes of (observation, action) for one fixed action: the network input of a critic.
 InputBoxes with_action(const InputBoxes& observations, const Eigen::VectorXd& action);
