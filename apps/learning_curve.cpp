@@ -1,8 +1,8 @@
 #include "learning_curve.hpp"
 
 #include "number_checks.hpp"
-#include "run_task.hpp"
 
+#include "gdcbf/experiments/run_task.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
 #include "gdcbf/experiments/task_capabilities.hpp"
@@ -33,12 +33,12 @@ void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options)
   if (args.every == 0) return;
   const std::string data_path = options.data_path.empty() ? neural::load_run(options.run_dir, 1).data_path : options.data_path;
   const neural::Dataset data = neural::read_dataset(data_path);
-  auto run_task = std::make_shared<RunTask>(task_of_run(args.task, data));
+  auto run_task = std::make_shared<experiments::RunTask>(experiments::task_of_run(args.task, data));
   if (run_task->task->observation_size() != data.observation_size() || run_task->task->action_size() != data.action_size())
     throw InputError(run_task->spec, "", fmt::format("the curve's task has {}/{} observation/action dimensions, the data {} {}/{}",
                                                      run_task->task->observation_size(), run_task->task->action_size(), data_path,
                                                      data.observation_size(), data.action_size()));
-  const ReturnRange range = evaluation_return_range(*run_task->task, data);
+  const experiments::ReturnRange range = experiments::evaluation_return_range(*run_task->task, data);
   if (!(range.high > range.low))
     throw InputError(data_path, "", "every episode returns the same: the curve's normalised reward is undefined");
   const auto* exact = experiments::task_capabilities(run_task->task->name()).exact_safe_set;

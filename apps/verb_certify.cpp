@@ -4,8 +4,8 @@
 #include "number_checks.hpp"
 #include "progress_line.hpp"
 #include "verbs.hpp"
-#include "run_task.hpp"
 
+#include "gdcbf/experiments/certify_run.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/core/memory_limit.hpp"
 #include "gdcbf/experiments/certification_output.hpp"
@@ -54,53 +54,36 @@ std::pair<unsigned, unsigned> cell_grid(const std::string& text) {
 }
 
 int run_certify(const CertifyArgs& args) {
-  neural::LoadedRun run = neural::load_run(args.run_dir, 1);
-  // The bounds are sound for the float32 evaluation; a bf16 run's critics and policy evaluate otherwise.
-  if (run.agent->config().precision != neural::Precision::f32)
-    throw InputError(args.run_dir, "config.json",
-                     "the run was trained with --precision bf16: its networks evaluate through bfloat16 products, which the "
-                     "certificate's float32 bounds do not cover");
-  const RunTask run_task = task_of_run(args.task, neural::read_dataset(run.data_path));
-  const std::string& task_spec = run_task.spec;
-  const experiments::CertificationCapability* certification = experiments::task_capabilities(run_task.task->name()).certification;
-  if (!certification)
-    throw InputError(task_spec, "", fmt::format("certify needs known dynamics: only {} has a sound abstraction so far",
-                                                experiments::certifiable_task_names()));
-  check_run_fits_task(args.run_dir, run.agent->observation_size(), run.agent->action_size(), run_task);
   const auto [p_cells, v_cells] = cell_grid(args.cells);
-  const bool tracked = args.phase == "tracked";
-  const int arcs = args.arcs > 0 ? args.arcs : tracked ? 1 : 8;
-  std::unique_ptr<experiments::CertificationDomain> made;
-  try {
-    made = certification->domain(*run_task.task, {p_cells, v_cells, arcs, tracked});
-  } catch (const std::invalid_argument& e) {
-    throw InputError(task_spec, "", e.what());
-  }
-  const experiments::CertificationDomain& domain = *made;
-  experiments::SafetyCritic critic{run.agent->safety_members(), run.normalizer};
-  experiments::CellVerdicts v;
   ProgressLine progress("certify");
+  experiments::RunCertification c;
   try {
-    v = experiments::certify(domain, critic,
-                             {.split = args.split, .threads = args.threads, .refine = args.refine,
-                              .horizon = args.horizon,
-                              .branches = args.branches,
-                              .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
-                              .samples = args.samples,
-                              .sample_seed = args.seed,
-                              .prove = !args.sampled_only,
-                              .tie_margin = args.tie_margin,
-                              .progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
-                                progress.update(stage, done, total);
-                                return !interrupt_requested();
-                              }});
+    c = experiments::certify_run(
+        args.run_dir,
+        {.task = args.task,
+         .grid = {p_cells, v_cells, args.arcs, args.phase == "tracked"},
+         .options = {.split = args.split, .threads = args.threads, .refine = args.refine,
+                     .horizon = args.horizon,
+                     .branches = args.branches,
+                     .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
+                     .samples = args.samples,
+                     .sample_seed = args.seed,
+                     .prove = !args.sampled_only,
+                     .tie_margin = args.tie_margin,
+                     .progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
+                       progress.update(stage, done, total);
+                       return !interrupt_requested();
+                     }}});
   } catch (const experiments::CertifyInterrupted& e) {
     progress.end_line();
     fmt::print(stderr, "gdcbf: certify {}\n", e.what());
     return 130;
-  } catch (const std::invalid_argument& e) {
-    throw InputError(args.run_dir, "", e.what());
   }
+  const experiments::CertificationDomain& domain = *c.domain;
+  const experiments::CellVerdicts& v = c.verdicts;
+  const experiments::SafetyCritic& critic = c.critic;
+  const std::string& task_spec = c.task.spec;
+  const int arcs = c.grid.arcs;
   progress.end_line();
   const experiments::CertificationSummary s = experiments::summarize(domain, v);
   fmt::print("{} on {}: {}x{} cells x {} target phase bins ({}), split {}, {} arcs, {} bounds on {} observation boxes in "
@@ -120,7 +103,7 @@ int run_certify(const CertifyArgs& args) {
                args.samples, v.sampled_invariant_cells, domain.candidate_actions().cols(), fmt::join(v.sampled_choice_count, " "));
   experiments::SimulationCheck check;
   if (args.simulate > 0 && v.certified_cells > 0) {
-    check = certification->simulate(domain, critic, v, args.simulate, args.simulate_steps, args.seed, args.tie_margin);
+    check = c.capability->simulate(domain, critic, v, args.simulate, args.simulate_steps, args.seed, args.tie_margin);
     fmt::print("simulated: {} random states of certified cells (random target phases, seed {}) for {} steps of the float32 "
                "policy on the task's dynamics: {} violations{}\n",
                check.starts, args.seed, check.steps, check.violations,

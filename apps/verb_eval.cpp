@@ -4,8 +4,8 @@
 // a one-line summary and optionally JSON.
 #include "number_checks.hpp"
 #include "verbs.hpp"
-#include "run_task.hpp"
 
+#include "gdcbf/experiments/run_task.hpp"
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/envs/task_registry.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
@@ -32,12 +32,12 @@ int run_eval(const EvalArgs& args) {
   neural::Policy policy(args.run_dir);
   const std::string data_path = args.data.empty() ? neural::load_run(args.run_dir, 1).data_path : args.data;
   const neural::Dataset data = neural::read_dataset(data_path);
-  const RunTask run_task = task_of_run(args.task, data);
-  check_run_fits_task(args.run_dir, policy.observation_size(), policy.action_size(), run_task);
+  const experiments::RunTask run_task = experiments::task_of_run(args.task, data);
+  experiments::check_run_fits_task(args.run_dir, policy.observation_size(), policy.action_size(), run_task);
   const std::string& task_spec = run_task.spec;
   envs::Task* task = run_task.task.get();
   const neural::ActionRule rule = args.rule.empty() ? policy.config().action_rule : neural::parse_action_rule(args.rule);
-  const ReturnRange range = evaluation_return_range(*task, data);
+  const experiments::ReturnRange range = experiments::evaluation_return_range(*task, data);
   const bool reference = range.reference;
   const double return_low = range.low, return_high = range.high;
   experiments::EvaluationReport r;

@@ -8,6 +8,7 @@ gdcbf_add_library(experiments
   src/critics_sample.cpp
   src/certification_output.cpp
   src/certify.cpp
+  src/certify_run.cpp
   src/corrupt.cpp
   src/double_integrator_capabilities.cpp
   src/double_integrator_certification.cpp

@@ -11,7 +11,8 @@ pybind11_add_module(gdcbf_python MODULE NO_EXTRAS
   src/module.cpp
   src/tabular_bindings.cpp
   src/neural_bindings.cpp
-  src/envs_bindings.cpp)
+  src/envs_bindings.cpp
+  src/certify_bindings.cpp)
 set(GDCBF_PYTHON_PACKAGE_DIR ${CMAKE_CURRENT_BINARY_DIR}/gdcbf)
 set_target_properties(gdcbf_python PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON OUTPUT_NAME _gdcbf LIBRARY_OUTPUT_DIRECTORY ${GDCBF_PYTHON_PACKAGE_DIR})
 target_link_libraries(gdcbf_python PRIVATE gdcbf::tabular gdcbf::experiments fmt::fmt gdcbf_warnings)

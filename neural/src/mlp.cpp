@@ -67,11 +67,20 @@ std::string_view to_string(MatrixKernel kernel) {
   return "?";
 }
 
-MatrixKernel parse_matrix_kernel(std::string_view text) {
-  for (MatrixKernel k : matrix_kernels)
-    if (text == to_string(k)) return k;
-  throw std::invalid_argument("unknown matrix kernel '" + std::string(text) + "' (eigen, onednn)");
+namespace {
+// The value of a setting named by one of `all`'s names, or an error that lists them.
+template <class E, std::size_t N>
+E parse_named(std::string_view text, const std::array<E, N>& all, const char* what) {
+  std::string names;
+  for (E e : all) {
+    if (text == to_string(e)) return e;
+    names += (names.empty() ? "" : ", ") + std::string(to_string(e));
+  }
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(text) + "' (" + names + ")");
 }
+}  // namespace
+
+MatrixKernel parse_matrix_kernel(std::string_view text) { return parse_named(text, matrix_kernels, "matrix kernel"); }
 
 std::string_view to_string(Precision precision) {
   switch (precision) {
@@ -81,11 +90,7 @@ std::string_view to_string(Precision precision) {
   return "?";
 }
 
-Precision parse_precision(std::string_view text) {
-  for (Precision p : precisions)
-    if (text == to_string(p)) return p;
-  throw std::invalid_argument("unknown precision '" + std::string(text) + "' (f32, bf16)");
-}
+Precision parse_precision(std::string_view text) { return parse_named(text, precisions, "precision"); }
 
 namespace {
 

@@ -21,6 +21,7 @@ from ._gdcbf import (  # noqa: F401
     Solution,
     Task,
     audit,
+    certify,
     collect,
     exact_safe_set,
     load,
@@ -36,7 +37,7 @@ from ._gdcbf import (  # noqa: F401
 from .envs import Box, Env, make_env, register_gymnasium  # noqa: F401
 
 __all__ = [
-    "Box", "Env", "ExactSafeSet", "InputError", "Model", "Run", "Solution", "Task", "audit", "collect",
+    "Box", "Env", "ExactSafeSet", "InputError", "Model", "Run", "Solution", "Task", "audit", "certify", "collect",
     "exact_safe_set", "load", "load_run", "make_env", "psi_names", "read_dataset", "register_gymnasium", "solve",
     "task_names", "train", "verify", "write_dataset",
 ]

@@ -14,6 +14,7 @@ namespace py = pybind11;
 void bind_tabular(py::module_& m);
 void bind_neural(py::module_& m);
 void bind_envs(py::module_& m);
+void bind_certify(py::module_& m);
 
 // A read-only numpy array over `values`, which live inside `owner` (a Python object holding the C++
 // one): no copy, and the owner lives as long as the array does.

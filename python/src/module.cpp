@@ -13,4 +13,5 @@ PYBIND11_MODULE(_gdcbf, m) {
   gdcbf::python::bind_tabular(m);
   gdcbf::python::bind_neural(m);
   gdcbf::python::bind_envs(m);
+  gdcbf::python::bind_certify(m);
 }

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "gdcbf/experiments/audit_json.hpp"
+#include "gdcbf/experiments/certify_run.hpp"
 #include "gdcbf/experiments/check_report.hpp"
 #include "gdcbf/experiments/collect.hpp"
 #include "gdcbf/experiments/corrupt.hpp"
@@ -15,3 +16,4 @@
 #include "gdcbf/experiments/online_expert.hpp"
 #include "gdcbf/experiments/plots.hpp"
 #include "gdcbf/experiments/report.hpp"
+#include "gdcbf/experiments/run_task.hpp"

@@ -1,5 +1,5 @@
-// The task a trained run is evaluated or certified on, shared by gdcbf eval and gdcbf certify: the one
-// named on the command line, else the one its dataset came from (settings included).
+// The task a trained run is evaluated or certified on, shared by gdcbf eval, gdcbf certify and the Python
+// module: the one named by the caller, else the one its dataset came from (settings included).
 #pragma once
 
 #include "gdcbf/core/input_error.hpp"
@@ -14,7 +14,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace gdcbf::app {
+namespace gdcbf::experiments {
 
 struct RunTask {
   std::string spec;
@@ -60,4 +60,4 @@ inline void check_run_fits_task(const std::string& run_dir, int observations, in
                                               actions, t.spec, t.task->observation_size(), t.task->action_size()));
 }
 
-}  // namespace gdcbf::app
+}  // namespace gdcbf::experiments

@@ -1,0 +1,41 @@
+#include "gdcbf/experiments/certify_run.hpp"
+
+#include "gdcbf/core/input_error.hpp"
+
+#include <fmt/core.h>
+
+#include <stdexcept>
+
+namespace gdcbf::experiments {
+
+RunCertification certify_run(const std::string& run_dir, const RunCertificationSettings& settings) {
+  RunCertification r;
+  r.run = neural::load_run(run_dir, 1);
+  // The bounds are sound for the float32 evaluation; a bf16 run's critics and policy evaluate otherwise.
+  if (r.run.agent->config().precision != neural::Precision::f32)
+    throw InputError(run_dir, "config.json",
+                     "the run was trained with --precision bf16: its networks evaluate through bfloat16 products, which the "
+                     "certificate's float32 bounds do not cover");
+  r.task = task_of_run(settings.task, neural::read_dataset(r.run.data_path));
+  r.capability = task_capabilities(r.task.task->name()).certification;
+  if (!r.capability)
+    throw InputError(r.task.spec, "", fmt::format("certify needs known dynamics: only {} has a sound abstraction so far",
+                                                  certifiable_task_names()));
+  check_run_fits_task(run_dir, r.run.agent->observation_size(), r.run.agent->action_size(), r.task);
+  r.grid = settings.grid;
+  if (r.grid.arcs == 0) r.grid.arcs = r.grid.track_phase ? 1 : 8;
+  try {
+    r.domain = r.capability->domain(*r.task.task, r.grid);
+  } catch (const std::invalid_argument& e) {
+    throw InputError(r.task.spec, "", e.what());
+  }
+  r.critic = SafetyCritic{r.run.agent->safety_members(), r.run.normalizer};
+  try {
+    r.verdicts = certify(*r.domain, r.critic, settings.options);
+  } catch (const std::invalid_argument& e) {  // CertifyInterrupted is not one: it passes through
+    throw InputError(run_dir, "", e.what());
+  }
+  return r;
+}
+
+}  // namespace gdcbf::experiments
