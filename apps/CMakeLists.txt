@@ -27,6 +27,7 @@ add_library(gdcbf_learning_verbs OBJECT
   verb_report.cpp
   verb_summary.cpp
   verb_train.cpp
+  cell_grid.cpp
   learning_curve.cpp
   train_options.cpp)
 target_link_libraries(gdcbf_exact_engine_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)

@@ -1,10 +1,13 @@
 #include "learning_curve.hpp"
 
+#include "cell_grid.hpp"
 #include "number_checks.hpp"
 
-#include "gdcbf/experiments/run_task.hpp"
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/experiments/certification_output.hpp"
+#include "gdcbf/experiments/certify_run.hpp"
 #include "gdcbf/experiments/evaluate.hpp"
+#include "gdcbf/experiments/run_task.hpp"
 #include "gdcbf/experiments/task_capabilities.hpp"
 
 #include <fmt/core.h>
@@ -27,6 +30,12 @@ void declare_curve_options(CLI::App& verb, CurveArgs& args) {
       ->delimiter(',')
       ->check(non_negative_number())
       ->capture_default_str();
+  verb.add_option("--certify-every", args.certify_every,
+                  "Curve: also certify the safety policy every C steps (a multiple of --eval-every; tasks with a certification "
+                  "domain), its certified shares into curve.csv")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  verb.add_option("--certify-cells", args.certify_cells, "Curve: the certification grid, PxV")->capture_default_str();
 }
 
 void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options) {
@@ -45,6 +54,23 @@ void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options)
   options.evaluate_every = args.every;
   options.curve_columns = {"reward", "reward_std", "cost", "cost_std", "zero_cost_share", "safe_set_iou"};
   const std::string run_dir = options.run_dir;
+  // Certification beside the curve: the same checkpoint, on the curve's task, every certify_every steps
+  // and at the budget's end; NaN in the rows between.
+  experiments::RunCertificationSettings certification;
+  if (args.certify_every > 0) {
+    if (args.certify_every % args.every != 0)
+      throw InputError("--certify-every", std::to_string(args.certify_every),
+                       fmt::format("must be a multiple of --eval-every {}", args.every));
+    if (!experiments::task_capabilities(run_task->task->name()).certification)
+      throw InputError(run_task->spec, "", fmt::format("--certify-every needs known dynamics: only {} has a sound abstraction so far",
+                                                       experiments::certifiable_task_names()));
+    const auto [p_cells, v_cells] = cell_grid(args.certify_cells, "--certify-cells");
+    certification.task = run_task->spec;
+    certification.grid = {p_cells, v_cells, 0, true};
+    certification.options.threads = options.threads;
+    options.curve_columns.insert(options.curve_columns.end(), {"certified_of_learnt", "certified_of_exact"});
+  }
+  const std::int64_t budget = options.steps;
   options.evaluate = [=](std::int64_t step) {
     neural::Policy policy(run_dir);  // the checkpoint the trainer has just written
     const experiments::EvaluationReport r = experiments::evaluate(policy, *run_task->task, policy.config().action_rule,
@@ -54,8 +80,19 @@ void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options)
     const double iou = exact ? exact->compare(policy, *run_task->task).iou : NAN;
     fmt::print(stderr, "train: step {}: normalised reward {:.3f} +- {:.3f}, cost {:.3f} +- {:.3f} on {}\n", step, r.reward_mean,
                r.reward_std, r.cost_mean, r.cost_std, run_task->spec);
-    return std::vector<double>{r.reward_mean, r.reward_std, r.cost_mean, r.cost_std,
-                               zero_cost / double(r.episodes.size()), iou};
+    std::vector<double> row{r.reward_mean, r.reward_std, r.cost_mean, r.cost_std, zero_cost / double(r.episodes.size()), iou};
+    if (args.certify_every > 0) {
+      double of_learnt = NAN, of_exact = NAN;
+      if (step % args.certify_every == 0 || step == budget) {
+        const experiments::RunCertification c = experiments::certify_run(run_dir, certification);
+        const experiments::CertificationSummary s = experiments::summarize(*c.domain, c.verdicts);
+        of_learnt = s.certified_of_learnt, of_exact = s.certified_of_exact;
+        fmt::print(stderr, "train: step {}: certified {:.3f} of the learnt set, {:.3f} of the exact one ({} cells, {:.1f} s)\n", step,
+                   of_learnt, of_exact, args.certify_cells, c.verdicts.seconds);
+      }
+      row.insert(row.end(), {of_learnt, of_exact});
+    }
+    return row;
   };
 }
 

@@ -1,5 +1,6 @@
 // gdcbf certify: the cells from which a trained run's safety policy provably never violates the
 // constraint, beside the network's own claim and the exact safe set (experiments/certify.hpp).
+#include "cell_grid.hpp"
 #include "interrupt.hpp"
 #include "number_checks.hpp"
 #include "progress_line.hpp"
@@ -34,24 +35,6 @@ struct CertifyArgs {
   double tie_margin = 0;
   bool plot = true, sampled_only = false;
 };
-
-// --cells PxV, each axis 2 or more; refused beyond the memory limit before anything is built (the
-// domain, its transitions and the verdicts took 9.75 GB at 1000x1000 with the default options, about
-// 10 KB a cell; 100000x100000 ended in std::bad_alloc).
-std::pair<unsigned, unsigned> cell_grid(const std::string& text) {
-  const auto fail = [&] { throw InputError("--cells", text, "expected PxV with at least 2 cells per axis, such as 161x161"); };
-  const auto x = text.find('x');
-  if (x == std::string::npos) fail();
-  const auto axis = [&](std::string_view digits) {
-    unsigned n = 0;
-    const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-    if (ec != std::errc{} || end != digits.data() + digits.size() || n < 2) fail();
-    return n;
-  };
-  const unsigned p = axis(std::string_view(text).substr(0, x)), v = axis(std::string_view(text).substr(x + 1));
-  check_memory(double(p) * double(v), 10240.0, "--cells", text, fmt::format("a grid of {} x {} cells", p, v));
-  return {p, v};
-}
 
 int run_certify(const CertifyArgs& args) {
   const auto [p_cells, v_cells] = cell_grid(args.cells);

@@ -338,6 +338,17 @@ expect 0 "the curve resumed to the budget" -- "$gdcbf" train -o "$work/run-curve
 cmp -s "$work/run-curve/curve.csv" "$work/run-curve2/curve.csv" && cmp -s "$work/run-curve/metrics.csv" "$work/run-curve2/metrics.csv" &&
   echo "ok: a resumed curve is the uninterrupted one" ||
   { echo "FAIL: resumed curve: $(cat "$work/run-curve2/curve.csv")"; failures=$((failures + 1)); }
+# Certification beside the curve: the certified shares every --certify-every steps and at the
+# budget's end, NaN in the rows between; a cadence off the curve's and a bad grid are refused.
+expect 0 "train with certification on the curve" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve" --steps 50 --hidden 16,16 --batch-size 32 --metrics-every 10 --eval-every 10 --eval-episodes 1 --certify-every 20 --certify-cells 11x11
+[[ $(head -1 "$work/run-certcurve/curve.csv") == *",safe_set_iou,certified_of_learnt,certified_of_exact" &&
+  $(awk -F, 'NR > 1 { printf "%s:%s ", $1, ($NF == "nan" ? "-" : "c") }' "$work/run-certcurve/curve.csv") == "0:c 10:- 20:c 30:- 40:c 50:c " ]] &&
+  echo "ok: the curve holds the certified shares at steps 0, 20, 40 and 50" ||
+  { echo "FAIL: certified curve: $(cat "$work/run-certcurve/curve.csv")"; failures=$((failures + 1)); }
+expect 1 "certification off the curve's cadence" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve2" --steps 50 --eval-every 10 --certify-every 15
+expect_stderr "must be a multiple of --eval-every 10" "the cadence is named"
+expect 1 "certification on a one-cell axis" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve2" --steps 50 --eval-every 10 --certify-every 20 --certify-cells 1x5
+[[ ! -e "$work/run-certcurve2" ]] && echo "ok: a refused run writes nothing" || { echo "FAIL: a refused run left $work/run-certcurve2"; failures=$((failures + 1)); }
 for r in run-curve run-curve2; do "$gdcbf" eval "$work/$r" --episodes 1 --json "$work/$r/eval.json" >/dev/null; done
 expect 0 "report the curves across runs" -- "$gdcbf" report "$work/run-curve" "$work/run-curve2" -o "$work/report-curves" --scatter-pairs 0
 [[ -s "$work/report-curves/di-curves.png" && $(grep -c ',2,' "$work/report-curves/di-curves.csv") -eq 4 &&
