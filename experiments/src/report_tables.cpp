@@ -108,6 +108,8 @@ void write_average_table(const std::vector<std::map<std::string, TaskMeans>>& gr
     std::vector<std::map<std::string, TaskMeans>> all_safe;
     for (const auto& means : group_means)
       if (std::all_of(means.begin(), means.end(), [](const auto& m) { return is_safe(m.second.cost); })) all_safe.push_back(means);
+    if (all_safe.empty() && group_means.size() > 1)
+      md << fmt::format("No task group has every method safe: there is no average over safe groups.\n\n");
     if (!all_safe.empty() && all_safe.size() < group_means.size()) {
       md << fmt::format("Over the {} of {} task groups where every method is safe:\n\n"
                         "| method | tasks | normalised reward | normalised cost |\n|---|---|---|---|\n",
