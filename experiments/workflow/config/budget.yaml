@@ -3,9 +3,10 @@
 # snapshots replayed, docs/dsrl-generator.md), with a learning curve every 2.5e4 steps: where each
 # plateaus, and whether the ranking changes with the budget. The report's DATA-curves.csv/png hold the
 # bands over seeds; results-to-docs.py copies them into docs/results.md.
-# Compute (measured on this 2-core machine, one core a run): 2 x 64 about 12 min (BC 2 min) a run,
-# 2 x 256 about 2 h (BC 15 min): about 45 core-hours for the whole grid, so it runs task by task
-# (TASK_ORDER in run-tables.sh), each finished run archived under experiments/results/runs-dsrl.
+# Compute, measured on this 2-core machine with a run per core and the other core busy: gdcbf-paper
+# at 2 x 64 about 18 min a run (465 steps/s), BC-Safe at 2 x 256 40 min (211 steps/s, the actor alone);
+# the Q-learning methods at 2 x 256 about 2.3 h a run (60 steps/s). About 70 core-hours for the grid, so
+# it runs task by task and size by size, each finished run archived under experiments/results/runs-dsrl.
 gdcbf: build/release/apps/gdcbf
 out: build/workflow-dsrl
 archive: experiments/results/runs-dsrl
