@@ -82,6 +82,11 @@ run() {
 (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" -n) >"$work/default.log" 2>&1 &&
   grep -q "build/workflow-smoke" "$work/default.log" || { tail -5 "$work/default.log"; fail "a dry run without a config should plan the smoke grid"; }
 echo "ok: without --configfile the workflow plans the smoke grid"
+# More seeds for one method (Table 1's 5-seed rows): its extra seeds on every share, the others as before.
+planned=$( (cd "$work" && snakemake -s "$source_dir/experiments/workflow/Snakefile" --configfile "$source_dir/experiments/workflow/config/smoke.yaml" \
+  --config out="$work/plan" 'method_seeds={bc-safe: [1, 2]}' -n) 2>&1 | grep -c "^rule train:")
+[[ $planned -eq 8 ]] || fail "method_seeds should plan bc-safe's second seed on both shares (8 trainings): $planned"
+echo "ok: method_seeds plans a method's extra seeds"
 run >"$work/first.log" 2>&1 || { tail -40 "$work/first.log"; fail "the smoke grid did not run"; }
 report=$work/out/report/report.md
 [[ -s $report ]] || fail "no report"
