@@ -44,7 +44,8 @@ std::vector<std::map<std::string, TaskMeans>> write_task_tables(const Table& tab
       }
     }
     const double p = best && runner_up ? welch_p_value(best->reward, runner_up->reward) : NAN;
-    const bool bold = best && (!runner_up || std::isnan(p) || p < 0.05);
+    // Without a runner-up there is nothing to tell apart; with one, Welch's test needs two runs of each.
+    const bool bold = best && (!runner_up || p < 0.05);
     bool any_iou = false;
     for (const auto& [method, cell] : methods) any_iou = any_iou || !cell.iou.empty();
     md << fmt::format("### {}\n\n| method | runs | normalised reward | 95 % CI | normalised cost | 95 % CI | safe seeds | "
@@ -74,6 +75,8 @@ std::vector<std::map<std::string, TaskMeans>> write_task_tables(const Table& tab
     if (best && runner_up && !std::isnan(p))
       md << fmt::format("\nBest safe reward {} against {}: Welch's two-sided p = {:.2g}{}.\n", best_name, runner_up_name, p,
                         bold ? "" : ", not distinguishable at 0.05: no bold");
+    else if (best && runner_up)
+      md << fmt::format("\nBest safe reward {} against {}: Welch's test needs two runs of each: no bold.\n", best_name, runner_up_name);
     md << '\n';
   }
   return group_means;
