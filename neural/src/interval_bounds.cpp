@@ -299,12 +299,23 @@ void check_pair(const std::vector<Layer>& layers_a, const std::vector<Layer>& la
   if (layers_a.back().relu || layers_b.back().relu) throw std::invalid_argument("difference bounds: the output layer must be linear");
 }
 
+// The first layer of a network of (observation, action) at a fixed action: a layer of the observation
+// alone, the action's part folded into the bias.
+Layer folded_first_layer(const Layer& first, const Eigen::VectorXd& action, Eigen::Index obs) {
+  Layer f;
+  f.relu = first.relu;
+  f.w = first.w.leftCols(obs);
+  f.b = first.b + first.w.rightCols(action.size()) * action;
+  f.abs_w = f.w.cwiseAbs();
+  f.abs_b = f.b.cwiseAbs();
+  return f;
+}
+
 // Both networks side by side on the shared observation: the actions go into the first layer's bias,
 // the hidden layers are block-diagonal, the output layer is [w_a, -w_b]. Its linear bounds keep what
 // the two copies have in common.
 std::vector<Layer> twin_layers(const std::vector<Layer>& layers_a, const Eigen::VectorXd& action_a, const std::vector<Layer>& layers_b,
                                const Eigen::VectorXd& action_b, Eigen::Index obs) {
-  const Eigen::Index act = action_a.size();
   std::vector<Layer> twin(layers_a.size());
   for (std::size_t k = 0; k < layers_a.size(); ++k) {
     const Layer &la = layers_a[k], &lb = layers_b[k];
@@ -312,12 +323,11 @@ std::vector<Layer> twin_layers(const std::vector<Layer>& layers_a, const Eigen::
     t.relu = la.relu;
     const Eigen::Index ra = la.w.rows(), rb = lb.w.rows();
     if (k == 0) {
+      const Layer fa = folded_first_layer(la, action_a, obs), fb = folded_first_layer(lb, action_b, obs);
       t.w.resize(ra + rb, obs);
-      t.w.topRows(ra) = la.w.leftCols(obs);
-      t.w.bottomRows(rb) = lb.w.leftCols(obs);
+      t.w << fa.w, fb.w;
       t.b.resize(ra + rb);
-      t.b.head(ra) = la.b + la.w.rightCols(act) * action_a;
-      t.b.tail(rb) = lb.b + lb.w.rightCols(act) * action_b;
+      t.b << fa.b, fb.b;
     } else if (k + 1 < layers_a.size()) {
       t.w = Eigen::MatrixXd::Zero(ra + rb, la.w.cols() + lb.w.cols());
       t.w.topLeftCorner(ra, la.w.cols()) = la.w;
@@ -405,10 +415,7 @@ EnsembleCandidateBounds::EnsembleCandidateBounds(const std::vector<const Mlp<flo
   for (const auto& layers : impl_->members)
     for (Eigen::Index j = 0; j < actions.cols(); ++j) {
       std::vector<Layer> f = layers;
-      f[0].b = layers[0].b + layers[0].w.rightCols(actions.rows()) * actions.col(j);
-      f[0].w = layers[0].w.leftCols(obs).eval();
-      f[0].abs_w = f[0].w.cwiseAbs();
-      f[0].abs_b = f[0].b.cwiseAbs();
+      f[0] = folded_first_layer(layers[0], actions.col(j), obs);
       impl_->folded.push_back(std::move(f));
     }
 }
