@@ -168,7 +168,11 @@ TrainResult train(const TrainOptions& o) {
   Minibatch batch(data.observation_size(), data.action_size(), config.batch_size);
   TrainResult result;
   if (o.resume) result.resumed_from = agent.steps();
-  const auto save = [&] { write_checkpoint(make_checkpoint(agent, config, training, rng, data_path), checkpoint_path); };
+  std::int64_t saved_at = -1;  // the step of the last checkpoint written by this call
+  const auto save = [&] {
+    write_checkpoint(make_checkpoint(agent, config, training, rng, data_path), checkpoint_path);
+    saved_at = agent.steps();
+  };
   // The curve: its rows up to the checkpoint kept on resume; the checkpoint's own row redone if a kill
   // came between the checkpoint and the row.
   const std::string curve_path = run_curve_path(o.run_dir);
@@ -202,17 +206,16 @@ TrainResult train(const TrainOptions& o) {
       append_row(metrics, run_metrics_path(o.run_dir), metrics_row(agent.steps(), m));
       result.last = m;
     }
-    if (o.checkpoint_every > 0 && agent.steps() % o.checkpoint_every == 0 && agent.steps() < o.steps) save();
-    if (o.evaluate_every > 0 && (agent.steps() % o.evaluate_every == 0 || agent.steps() == o.steps)) {
-      save();
-      evaluate_now();
-    }
+    // One checkpoint write per step, whether the checkpoint cadence, the curve's or the budget's end asks.
+    const bool evaluate_due = o.evaluate_every > 0 && (agent.steps() % o.evaluate_every == 0 || agent.steps() == o.steps);
+    if (evaluate_due || (o.checkpoint_every > 0 && agent.steps() % o.checkpoint_every == 0 && agent.steps() < o.steps)) save();
+    if (evaluate_due) evaluate_now();
     if (o.on_step && !o.on_step(agent.steps(), o.steps)) {
       result.interrupted = true;
       break;
     }
   }
-  save();
+  if (saved_at != agent.steps()) save();
   result.steps_done = agent.steps();
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return result;
