@@ -18,10 +18,7 @@ namespace gdcbf::experiments::report_parts {
 namespace {
 
 // A mean's 95 % interval as the tables print it ("-" for a single run).
-std::string interval(const std::vector<double>& x) {
-  const SeedSpread s = seed_spread(x);
-  return std::isnan(s.ci95) ? std::string("-") : fmt::format("+- {:.3f}", s.ci95);
-}
+std::string interval(const SeedSpread& s) { return std::isnan(s.ci95) ? std::string("-") : fmt::format("+- {:.3f}", s.ci95); }
 
 }  // namespace
 
@@ -62,11 +59,11 @@ std::vector<std::map<std::string, TaskMeans>> write_task_tables(const Table& tab
         iou = cell.iou.empty() ? " |" : fmt::format(" {:.3f} +- {:.3f} |", m, sd);
       }
       const double zero_cost = seed_spread(cell.zero_cost).mean;
+      const SeedSpread reward_spread = seed_spread(cell.reward), cost_spread = seed_spread(cell.cost);
       md << fmt::format("| {} | {} | {} | {} | {:.3f} +- {:.3f} | {} | {}/{} | {} | {} |{}\n", method, cell.reward.size(),
-                        bold && &cell == best ? "**" + reward + "**" : reward, interval(cell.reward), c, cs, interval(cell.cost),
+                        bold && &cell == best ? "**" + reward + "**" : reward, interval(reward_spread), c, cs, interval(cost_spread),
                         cell.safe_runs(), cell.reward.size(), std::isnan(zero_cost) ? std::string("-") : fmt::format("{:.2f}", zero_cost),
                         safe ? "safe" : "UNSAFE", iou);
-      const SeedSpread reward_spread = seed_spread(cell.reward), cost_spread = seed_spread(cell.cost);
       csv << fmt::format("{},{},{},{},{:.6g},{:.6g},{:.6g},{:.6g},{},{},{:.6g},{:.6g},{},{:.6g}\n", group.task, group.data, csv_field(method),
                          cell.reward.size(), r, rs, c, cs, safe ? 1 : 0,
                          cell.iou.empty() ? std::string() : fmt::format("{:.6g}", mean_and_std(cell.iou).first),
