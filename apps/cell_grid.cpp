@@ -1,9 +1,7 @@
 #include "cell_grid.hpp"
 
 #include "gdcbf/core/input_error.hpp"
-#include "gdcbf/core/memory_limit.hpp"
-
-#include <fmt/core.h>
+#include "gdcbf/experiments/certify_run.hpp"
 
 #include <charconv>
 #include <string_view>
@@ -17,11 +15,11 @@ std::pair<unsigned, unsigned> cell_grid(const std::string& text, const std::stri
   const auto axis = [&](std::string_view digits) {
     unsigned n = 0;
     const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), n);
-    if (ec != std::errc{} || end != digits.data() + digits.size() || n < 2) fail();
+    if (ec != std::errc{} || end != digits.data() + digits.size()) fail();
     return n;
   };
   const unsigned p = axis(std::string_view(text).substr(0, x)), v = axis(std::string_view(text).substr(x + 1));
-  check_memory(double(p) * double(v), 10240.0, option, text, fmt::format("a grid of {} x {} cells", p, v));
+  experiments::check_certification_grid(p, v, option, text);
   return {p, v};
 }
 

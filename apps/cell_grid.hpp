@@ -1,7 +1,5 @@
 // A certification grid given as PxV on the command line (gdcbf certify --cells, gdcbf train
-// --certify-cells): each axis 2 or more, and refused beyond the memory limit before anything is built
-// (the domain, its transitions and the verdicts took 9.75 GB at 1000x1000 with the default options,
-// about 10 KB a cell; 100000x100000 ended in std::bad_alloc).
+// --certify-cells), checked as experiments::check_certification_grid checks every caller's.
 #pragma once
 
 #include <string>

@@ -6,23 +6,17 @@
 #include "progress_line.hpp"
 #include "verbs.hpp"
 
-#include "gdcbf/experiments/certify_run.hpp"
-#include "gdcbf/core/input_error.hpp"
-#include "gdcbf/core/memory_limit.hpp"
-#include "gdcbf/experiments/certification_output.hpp"
-#include "gdcbf/experiments/plots.hpp"
-#include "gdcbf/experiments/task_capabilities.hpp"
-#include "gdcbf/neural/trainer.hpp"
 #include "gdcbf/core/atomic_file.hpp"
+#include "gdcbf/experiments/certification_output.hpp"
+#include "gdcbf/experiments/certify_run.hpp"
+#include "gdcbf/experiments/plots.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
 
-#include <charconv>
 #include <filesystem>
 #include <memory>
 #include <string_view>
-#include <utility>
 
 namespace gdcbf::app {
 namespace {

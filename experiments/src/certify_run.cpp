@@ -1,12 +1,18 @@
 #include "gdcbf/experiments/certify_run.hpp"
 
 #include "gdcbf/core/input_error.hpp"
+#include "gdcbf/core/memory_limit.hpp"
 
 #include <fmt/core.h>
 
 #include <stdexcept>
 
 namespace gdcbf::experiments {
+
+void check_certification_grid(std::uint32_t cells_x, std::uint32_t cells_y, const std::string& source, const std::string& text) {
+  if (cells_x < 2 || cells_y < 2) throw InputError(source, text, "expected PxV with at least 2 cells per axis, such as 161x161");
+  check_memory(double(cells_x) * double(cells_y), 10240.0, source, text, fmt::format("a grid of {} x {} cells", cells_x, cells_y));
+}
 
 RunCertification certify_run(const std::string& run_dir, const RunCertificationSettings& settings) {
   RunCertification r;

@@ -6,6 +6,7 @@
 #include "gdcbf/experiments/certification_output.hpp"
 #include "gdcbf/experiments/certify_run.hpp"
 
+#include <fmt/core.h>
 #include <pybind11/stl.h>
 
 #include <string>
@@ -21,7 +22,7 @@ py::dict certify(const py::object& run, const std::string& task, std::pair<unsig
   const std::string run_dir = py::isinstance<py::str>(run) ? run.cast<std::string>() : run.attr("run_dir").cast<std::string>();
   if (phase != "tracked" && phase != "any") throw InputError("phase", phase, "expected tracked or any");
   if (bounds != "linear" && bounds != "interval") throw InputError("bounds", bounds, "expected linear or interval");
-  if (cells.first < 2 || cells.second < 2) throw InputError("cells", "", "at least 2 cells per axis");
+  experiments::check_certification_grid(cells.first, cells.second, "cells", fmt::format("{}x{}", cells.first, cells.second));
   bool interrupted_by_signal = false;
   experiments::RunCertification c;
   try {

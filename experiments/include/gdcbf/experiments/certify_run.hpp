@@ -9,6 +9,7 @@
 #include "gdcbf/experiments/task_capabilities.hpp"
 #include "gdcbf/neural/trainer.hpp"
 
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -31,6 +32,12 @@ struct RunCertification {
   CertificationGrid grid;  // as used (arcs resolved)
   CellVerdicts verdicts;
 };
+
+// A grid of cells_x x cells_y cells as a caller asked for it (`text`, from `source`): at least 2 cells
+// per axis, and refused beyond the memory limit before anything is built (the domain, its transitions
+// and the verdicts took 9.75 GB at 1000x1000 with the default options, about 10 KB a cell;
+// 100000x100000 ended in std::bad_alloc). Throws InputError naming source and text.
+void check_certification_grid(std::uint32_t cells_x, std::uint32_t cells_y, const std::string& source, const std::string& text);
 
 // Throws InputError for a run trained in bf16 (the bounds cover float32 evaluation), a task without a
 // certification domain, a grid the task's settings refuse, or a run whose sizes are not the task's;
