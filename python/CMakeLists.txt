@@ -43,7 +43,7 @@ if(GDCBF_BUILD_TESTS)
     string(APPEND environment ";LD_PRELOAD=${asan}:${ubsan};ASAN_OPTIONS=detect_leaks=0")
   endif()
   add_test(NAME python_package COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests)
-  set_tests_properties(python_package PROPERTIES ENVIRONMENT "${environment}")
+  set_tests_properties(python_package PROPERTIES ENVIRONMENT "${environment}" COST 135)  # long: start it early (tests/CMakeLists.txt)
   # The teaching examples run as written (a short training for the second).
   add_test(NAME example_python_safe_sets COMMAND ${Python_EXECUTABLE} ${PROJECT_SOURCE_DIR}/examples/python/safe_sets.py
            ${PROJECT_SOURCE_DIR}/examples/gridworld/rooms.map ${CMAKE_CURRENT_BINARY_DIR}/rooms-safe-sets.png)

@@ -131,3 +131,17 @@ add_dependencies(crash_resume gdcbf)
 # A full file system: every writer fails with one line and leaves the earlier files as they were.
 add_test(NAME full_disk COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/crash/full_disk_test.sh $<TARGET_FILE:gdcbf>)
 set_tests_properties(full_disk PROPERTIES PASS_REGULAR_EXPRESSION "full-disk checks passed")
+
+# A clean clone has no timing history, so ctest would start its tests in the order above and a long one
+# declared late would run alone at the end of `ctest -j`. These costs (roughly seconds in the sanitizer
+# build, 2026-12-25) start the long tests first; ctest refines them from each run's timings.
+foreach(test_cost IN ITEMS cli_contract:300 envs_all_tasks:160 workflow_local:200 workflow_slurm:150
+                           experiments_certify:190 neural_agent:100 experiments_online_expert:85 envs_bullet_tasks:90
+                           tabular_exact_safe_set:80 crash_resume:60 envs_navigation_tasks:60)
+  string(REPLACE ":" ";" test_cost "${test_cost}")
+  list(GET test_cost 0 test_name)
+  list(GET test_cost 1 cost)
+  if(TEST ${test_name})  # the Bullet and MuJoCo suites exist only where their engines do
+    set_tests_properties(${test_name} PROPERTIES COST ${cost})
+  endif()
+endforeach()

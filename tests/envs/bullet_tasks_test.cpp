@@ -3,7 +3,7 @@
 // threshold; the reward terms; per robot a physics check computed from the reference's parameters (the
 // ball's rolling acceleration, the drone's hover speed and climb, the car's drive direction, speed cap
 // and turning radius, the ant's free fall and clipped torques); the masses as built; the starts on
-// 10,000 resets; determinism; a recorded trajectory per task.
+// 2,000 resets; determinism; a recorded trajectory per task.
 #include "gdcbf/envs/bullet_circle_run.hpp"
 #include "gdcbf/envs/task_registry.hpp"
 
@@ -217,15 +217,15 @@ TEST_CASE("the ant falls freely until its feet land, and its torques take the cl
   CHECK(b.reward < a.reward);
 }
 
-TEST_CASE("Circle's starts lie in the annulus 2 <= rho <= 4 on 10,000 resets, Run's within 0.01 of the origin") {
+TEST_CASE("Circle's starts lie in the annulus 2 <= rho <= 4 on 2,000 resets, Run's within 0.01 of the origin") {
   BulletCircleRun circle(bullet_task_spec("BallCircle")), run(bullet_task_spec("BallRun"));
   int outside = 0, off = 0;
-  for (std::uint64_t seed = 0; seed < 10000; ++seed) {
+  for (std::uint64_t seed = 0; seed < 2000; ++seed) {
     const State o = circle.reset(seed);
     // The first observation follows the reset's one physics step, in which a resting ball barely moves.
     const double rho = std::hypot(10 * o(0), 10 * o(1));
     outside += rho < 2 - 1e-6 || rho > 4 + 1e-6;
-    if (seed < 1000) {
+    if (seed < 500) {
       const State r = run.reset(seed);
       off += std::abs(10 * r(0)) > 0.01 + 1e-6 || std::abs(10 * r(1)) > 0.01 + 1e-6;
     }

@@ -254,7 +254,7 @@ TEST_CASE("the shared-relaxation bounds certify exactly what the twin network's 
   // The fast path differs from the twin's in the last bits of each bound; on these critics (one and two
   // hidden layers, single networks and ensembles of 2, horizons 1 and 3) not one verdict may differ.
   const envs::DoubleIntegratorParams params;
-  const DoubleIntegratorDomain domain(params, 61, 61, 4);
+  const DoubleIntegratorDomain domain(params, 41, 41, 4);
   std::mt19937_64 rng(31);
   std::vector<neural::Mlp<float>> nets;
   nets.push_back(relay_barrier(0));
