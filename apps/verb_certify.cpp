@@ -23,7 +23,7 @@ namespace {
 
 struct CertifyArgs {
   std::string run_dir, task, cells = "81x81", json, bounds = "linear", phase = "tracked";
-  int split = 1, arcs = 0, threads = 0, refine = 0, samples = 0, horizon = 1, branches = 16;
+  int split = 1, arcs = 0, threads = 0, refine = 0, samples = 0, horizon = 1, branches = 16, subdivide = 0;
   std::size_t simulate = 0, simulate_steps = 1000;
   std::uint64_t seed = 1;
   double tie_margin = 0;
@@ -41,6 +41,7 @@ int run_certify(const CertifyArgs& args) {
          .grid = {p_cells, v_cells, args.arcs, args.phase == "tracked"},
          .options = {.split = args.split, .threads = args.threads, .refine = args.refine,
                      .horizon = args.horizon,
+                     .subdivide = args.subdivide,
                      .branches = args.branches,
                      .bounds = args.bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
                      .samples = args.samples,
@@ -74,12 +75,16 @@ int run_certify(const CertifyArgs& args) {
   fmt::print("learnt-safe cells: {} certified, {} certainly doomed (the network is wrong there), {} not certified "
              "(bounds or abstraction too coarse); certified outside the exact set: {}\n",
              v.certified_cells, v.learnt_doomed, v.learnt_uncertified, v.certified_outside_exact);
+  for (std::size_t l = 0; l < v.subdivisions.size(); ++l)
+    fmt::print("subdivision {}: {} pieces of the open cells bounded, {} plane pieces certified ({} with their centre outside the "
+               "exact set)\n",
+               l + 1, v.subdivisions[l].bounded_cells, v.subdivisions[l].certified_pieces, v.subdivisions[l].certified_outside_exact);
   if (args.samples > 0)
     fmt::print("sampled diagnostic (not a proof): the policy's choice at {} random states per cell keeps {} learnt-safe cells "
                "invariant; learnt cells by candidates seen picked (0..{}): {}\n",
                args.samples, v.sampled_invariant_cells, domain.candidate_actions().cols(), fmt::join(v.sampled_choice_count, " "));
   experiments::SimulationCheck check;
-  if (args.simulate > 0 && v.certified_cells > 0) {
+  if (args.simulate > 0 && (v.certified_cells > 0 || !v.piece_lo.empty())) {
     check = c.capability->simulate(domain, critic, v, args.simulate, args.simulate_steps, args.seed, args.tie_margin);
     fmt::print("simulated: {} random states of certified cells (random target phases, seed {}) for {} steps of the float32 "
                "policy on the task's dynamics: {} violations{}\n",
@@ -101,7 +106,8 @@ int run_certify(const CertifyArgs& args) {
     if (args.plot) {
       experiments::plot_certification(csv, png, fmt::format("{}: certified {:.0f} % of the learnt set, {:.0f} % of the exact one",
                                                             args.run_dir, 100 * s.certified_of_learnt,
-                                                            100 * s.certified_of_exact));
+                                                            100 * s.certified_of_exact),
+                                      !v.subdivisions.empty());
       fmt::print("wrote {}\n", png);
     }
   }
@@ -129,6 +135,11 @@ Runner register_certify(CLI::App& verb) {
   verb.add_option("--refine", args->refine,
                   "Halve a box that leaves several candidates pickable, up to this many times")
       ->check(number_from(0, 16))
+      ->capture_default_str();
+  verb.add_option("--subdivide", args->subdivide,
+                  "Split the learnt cells left uncertified 2 x 2 and certify the pieces again, up to this many times "
+                  "(the pieces may enter what is certified already)")
+      ->check(number_from(0, 8))
       ->capture_default_str();
   verb.add_option("--horizon", args->horizon,
                   "Follow the boxes of states the policy's choices reach for up to this many steps before mapping them back "

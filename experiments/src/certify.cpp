@@ -72,6 +72,7 @@ bool CertificationDomain::box_may_violate(const StateBox&) const {
 void CertificationDomain::box_cells(const StateBox&, std::vector<std::uint32_t>&, bool&) const {
   throw std::logic_error("certify: this domain has no multi-step successors");
 }
+CertificationDomain::Subdivision CertificationDomain::subdivided() const { return {}; }
 
 namespace {
 
@@ -377,30 +378,197 @@ Successors closed_loop_successors(const CertificationDomain& domain, const Certi
   return r;
 }
 
-// The greatest set of cells that are not unsafe and whose successors all lie in it: the exact engine's
-// graph fixed point on the closed loop as a finite model (one choice per cell, to all its successors;
-// unsafe cells and `out`, for leaving the grid, are absorbing and unsafe).
-std::vector<std::uint8_t> closed_loop_invariant(const std::vector<std::uint8_t>& unsafe, const Successors& successors) {
+// The greatest set of cells that are not unsafe and whose successors all lie in it or in `known_safe`
+// (an invariant set found before, empty if none): the exact engine's graph fixed point on the closed
+// loop as a finite model of the cells it has to decide (one choice per cell, to all its successors),
+// with two absorbing sinks: `out` (unsafe cells, leaving the grid) and `safe` (the known invariant set).
+std::vector<std::uint8_t> closed_loop_invariant(const std::vector<std::uint8_t>& unsafe, const Successors& successors,
+                                                const std::vector<std::uint8_t>& known_safe = {}) {
   const std::size_t n = unsafe.size();
+  const auto is_known = [&](std::size_t cell) { return !known_safe.empty() && known_safe[cell]; };
+  std::vector<tabular::Index> state_of(n, 0);
+  tabular::Index decided = 0;
+  for (std::size_t cell = 0; cell < n; ++cell)
+    if (!unsafe[cell] && !is_known(cell)) state_of[cell] = decided++;
+  const tabular::Index out = decided, safe = decided + 1;
+  const auto target = [&](std::size_t cell) { return is_known(cell) ? safe : unsafe[cell] ? out : state_of[cell]; };
   tabular::ModelBuilder builder("certify", 0.99);
   for (std::size_t cell = 0; cell < n; ++cell) {
+    if (unsafe[cell] || is_known(cell)) continue;
     builder.add_state(std::to_string(cell));
-    builder.add_choice("policy", 0.0, unsafe[cell] ? 1.0 : 0.0);
+    builder.add_choice("policy", 0.0, 0.0);
     const std::vector<std::uint32_t>& next = successors.cells[cell];
     const bool leaves = successors.leaves[cell] != 0;
-    if (unsafe[cell] || (next.empty() && !leaves)) {
-      builder.add_successor(tabular::Index(unsafe[cell] ? n : cell), 1.0);
+    if (next.empty() && !leaves) {
+      builder.add_successor(state_of[cell], 1.0);
       continue;
     }
     const double share = 1.0 / double(next.size() + (leaves ? 1 : 0));
-    for (const std::uint32_t s : next) builder.add_successor(s, share);
-    if (leaves) builder.add_successor(tabular::Index(n), share);
+    for (const std::uint32_t s : next) builder.add_successor(target(s), share);
+    if (leaves) builder.add_successor(out, share);
   }
   builder.add_state("out");
   builder.add_choice("policy", 0.0, 1.0);
-  builder.add_successor(tabular::Index(n), 1.0);
+  builder.add_successor(out, 1.0);
+  builder.add_state("safe");
+  builder.add_choice("policy", 0.0, 0.0);
+  builder.add_successor(safe, 1.0);
   const tabular::ExactSafeSet fixed_point = tabular::compute_exact_safe_set(builder.finish("certify"));
-  return {fixed_point.safe_state.begin(), fixed_point.safe_state.begin() + std::ptrdiff_t(n)};
+  std::vector<std::uint8_t> invariant(n, 0);
+  for (std::size_t cell = 0; cell < n; ++cell)
+    if (!unsafe[cell] && !is_known(cell)) invariant[cell] = fixed_point.safe_state[std::size_t(state_of[cell])];
+  return invariant;
+}
+
+// One grid's certificate: the bounds of the `active` cells (every cell if empty), then the greatest
+// invariant set of the closed loop among them, into which the `known_safe` cells may also be entered.
+struct LevelCertificate {
+  std::vector<CellBounds> bounds;
+  std::vector<std::uint8_t> unsafe, invariant;
+};
+
+LevelCertificate certify_level(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options,
+                               const std::vector<std::uint8_t>& active, const std::vector<std::uint8_t>& known_safe,
+                               const std::string& stage) {
+  const Eigen::MatrixXf& candidates = domain.candidate_actions();
+  const std::size_t n = domain.cells();
+  const auto is_active = [&](std::size_t cell) { return active.empty() || active[cell]; };
+  LevelCertificate r{std::vector<CellBounds>(n), std::vector<std::uint8_t>(n), {}};
+  std::size_t total = 0;
+  for (std::size_t cell = 0; cell < n; ++cell) total += is_active(cell);
+  std::string failure;
+  std::atomic<std::size_t> bounded{0};
+  std::atomic<bool> stop{false};
+  const auto report = [&](std::size_t done) {
+    if (options.progress && !options.progress(stage, done, total)) stop = true;
+  };
+  report(0);
+#pragma omp parallel num_threads(team_size(options.threads))
+  {
+    SafetyPolicy point(critic, candidates, 1 << 12);
+    neural::EnsembleCandidateBounds bounder(critic.members, candidates.cast<double>());
+    const bool reporter = omp_get_thread_num() == 0;
+#pragma omp for schedule(dynamic, 16)
+    for (std::size_t cell = 0; cell < n; ++cell) {
+      if (!is_active(cell) || stop.load(std::memory_order_relaxed)) continue;
+      try {
+        r.bounds[cell] = bound_cell(domain, critic, options, point, bounder, cell);
+      } catch (const std::exception& e) {
+#pragma omp critical
+        failure = e.what();
+      }
+      const std::size_t done = bounded.fetch_add(1, std::memory_order_relaxed) + 1;
+      if (reporter) report(done);
+    }
+  }
+  if (!failure.empty()) throw std::invalid_argument(failure);
+  if (stop) throw CertifyInterrupted(fmt::format("interrupted after bounding {} of {} cells: nothing is certified", bounded.load(), total));
+  report(total);
+  // Cells the network does not claim safe (at their centre) and violating cells are unsafe. (Safety
+  // rests on the invariance and on no certified cell violating; Q_h <= 0 only decides which cells may
+  // be certified.) Known-safe cells are not followed: the earlier certificate holds for them.
+  std::vector<std::uint8_t> skip(n);
+  for (std::size_t cell = 0; cell < n; ++cell) {
+    r.unsafe[cell] = !is_active(cell) ? !(known_safe.empty() ? false : known_safe[cell]) : !r.bounds[cell].learnt || domain.violates(cell);
+    skip[cell] = r.unsafe[cell] || (!known_safe.empty() && known_safe[cell]);
+  }
+  if (!options.prove) {
+    r.invariant.assign(n, 0);
+    return r;
+  }
+  std::vector<std::uint32_t> choosable(n);
+  for (std::size_t cell = 0; cell < n; ++cell) choosable[cell] = r.bounds[cell].choosable;
+  r.invariant = closed_loop_invariant(r.unsafe, closed_loop_successors(domain, options, skip, choosable, bounded_choices(domain, critic, options)),
+                                      known_safe);
+  return r;
+}
+
+// Whether every state of box `inner` lies in box `outer` (the same layer), as the doubles say.
+bool box_inside(const StateBox& inner, const StateBox& outer) {
+  if (inner.layer != outer.layer) return false;
+  for (std::size_t d = 0; d < inner.lo.size(); ++d)
+    if (!(inner.lo[d] >= outer.lo[d] && inner.hi[d] <= outer.hi[d])) return false;
+  return true;
+}
+
+// Adaptive subdivision (CertifyOptions::subdivide): the learnt cells the last certificate left open
+// are split and certified again, with what is certified so far as a known invariant set. Each level's
+// certified pieces keep the union invariant: a piece's successors lie in certified pieces or in the
+// known set, whose own successors stay in it (proofs/certification.md, "Subdivision"). Fills the
+// per-plane-cell shares, `certified` (share 1), the per-level counts and the partial pieces.
+void subdivide(const CertificationDomain& domain, const SafetyCritic& critic, const CertifyOptions& options,
+               const LevelCertificate& base, CellVerdicts& r) {
+  const std::size_t planes = domain.plane_cells();
+  const CertificationDomain* coarse = &domain;
+  CertificationDomain::Subdivision finest;  // owns the current level's domain once there is one
+  std::vector<std::uint8_t> safe = base.invariant, open(base.invariant.size());
+  std::vector<std::uint32_t> to_base(base.invariant.size());
+  for (std::size_t cell = 0; cell < open.size(); ++cell) {
+    open[cell] = base.bounds[cell].learnt && !base.invariant[cell];
+    to_base[cell] = std::uint32_t(domain.plane_cell(cell));
+  }
+  const auto plane_safe = [](const CertificationDomain& d, const std::vector<std::uint8_t>& cells) {
+    std::vector<std::uint8_t> plane(d.plane_cells(), 1);
+    for (std::size_t cell = 0; cell < cells.size(); ++cell) plane[d.plane_cell(cell)] &= cells[cell];
+    return plane;
+  };
+  std::vector<std::uint8_t> coarse_plane = plane_safe(domain, safe);
+  for (int level = 1; level <= options.subdivide; ++level) {
+    CertificationDomain::Subdivision sub = coarse->subdivided();
+    if (!sub.domain) throw std::invalid_argument("certify: this task's domain cannot be subdivided");
+    const CertificationDomain& fine = *sub.domain;
+    const std::size_t n = fine.cells();
+    std::vector<std::uint8_t> known(n, 0), active(n, 0);
+    std::vector<std::uint32_t> fine_to_base(n);
+    CellVerdicts::Subdivided stats;
+    for (std::size_t cell = 0; cell < n; ++cell) {
+      const std::uint32_t parent = sub.parent[cell];
+      fine_to_base[cell] = to_base[parent];
+      // A piece belongs to the known invariant set only where the doubles show it inside its parent.
+      if (safe[parent] && box_inside(fine.cell_state_box(cell), coarse->cell_state_box(parent))) known[cell] = 1;
+      else active[cell] = open[parent] || safe[parent];  // a piece the rounding leaves outside: its own proof
+      stats.bounded_cells += active[cell];
+    }
+    const LevelCertificate level_certificate =
+        certify_level(fine, critic, options, active, known, fmt::format("cells bounded (subdivision {})", level));
+    std::vector<std::uint8_t> next_safe(n), next_open(n);
+    for (std::size_t cell = 0; cell < n; ++cell) {
+      next_safe[cell] = known[cell] || level_certificate.invariant[cell];
+      next_open[cell] = active[cell] && level_certificate.bounds[cell].learnt && !level_certificate.invariant[cell];
+    }
+    const std::vector<std::uint8_t> fine_plane = plane_safe(fine, next_safe);
+    for (std::size_t p = 0; p < fine.plane_cells(); ++p)
+      if (fine_plane[p] && !coarse_plane[coarse->plane_cell(sub.parent[p])]) {
+        ++stats.certified_pieces;
+        stats.certified_outside_exact += fine.has_truth() && !fine.exact_safe(p);
+      }
+    r.subdivisions.push_back(stats);
+    safe = std::move(next_safe);
+    open = std::move(next_open);
+    to_base = std::move(fine_to_base);
+    coarse_plane = fine_plane;
+    finest = std::move(sub);
+    coarse = finest.domain.get();
+  }
+  // Shares from the finest level: each plane cell there is one of 4^levels equal pieces of its base cell.
+  r.certified_share.assign(planes, 0);
+  const double piece = 1.0 / double(coarse->plane_cells() / planes);
+  for (std::size_t p = 0; p < coarse->plane_cells(); ++p)
+    if (coarse_plane[p]) r.certified_share[to_base[p]] += piece;
+  r.certified_share_cells = 0;
+  for (std::size_t p = 0; p < planes; ++p) {
+    r.certified_share[p] = std::min(1.0, r.certified_share[p]);
+    if (options.subdivide > 0) r.certified[p] = r.certified_share[p] >= 1 - 1e-9;
+    r.certified_share_cells += r.certified_share[p];
+  }
+  if (options.subdivide == 0) return;
+  std::vector<double> lo, hi;
+  for (std::size_t p = 0; p < coarse->plane_cells(); ++p)
+    if (coarse_plane[p] && !r.certified[to_base[p]]) {
+      coarse->cell_box(p, lo, hi);
+      r.piece_lo.push_back(lo);
+      r.piece_hi.push_back(hi);
+    }
 }
 
 }  // namespace
@@ -421,51 +589,12 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
     throw std::invalid_argument("certify: this task's domain has no multi-step successors (horizon 1 only)");
   // The networks' checks, once, before any parallel region: each thread then builds its own bounder.
   (void)neural::EnsembleCandidateBounds(critic.members, candidates.cast<double>());
+  if (options.subdivide < 0 || options.subdivide > 8) throw std::invalid_argument("certify: subdivide must be 0 to 8");
   const std::size_t n = domain.cells();
-  std::vector<CellBounds> bounds(n);
-  std::string failure;
-  std::atomic<std::size_t> bounded{0};
-  std::atomic<bool> stop{false};
-  const auto report = [&](std::string_view stage, std::size_t done, std::size_t total) {
-    if (options.progress && !options.progress(stage, done, total)) stop = true;
-  };
-  report("cells bounded", 0, n);
-#pragma omp parallel num_threads(team_size(options.threads))
-  {
-    SafetyPolicy point(critic, candidates, 1 << 12);
-    neural::EnsembleCandidateBounds bounder(critic.members, candidates.cast<double>());
-    const bool reporter = omp_get_thread_num() == 0;
-#pragma omp for schedule(dynamic, 16)
-    for (std::size_t cell = 0; cell < n; ++cell) {
-      if (stop.load(std::memory_order_relaxed)) continue;
-      try {
-        bounds[cell] = bound_cell(domain, critic, options, point, bounder, cell);
-      } catch (const std::exception& e) {
-#pragma omp critical
-        failure = e.what();
-      }
-      const std::size_t done = bounded.fetch_add(1, std::memory_order_relaxed) + 1;
-      if (reporter) report("cells bounded", done, n);
-    }
-  }
-  if (!failure.empty()) throw std::invalid_argument(failure);
-  if (stop) throw CertifyInterrupted(fmt::format("interrupted after bounding {} of {} cells: nothing is certified", bounded.load(), n));
-  report("cells bounded", n, n);
-
-  // Cells the network does not claim safe (at their centre) and violating cells are unsafe. (Safety
-  // rests on the invariance and on no certified cell violating; Q_h <= 0 only decides which cells may
-  // be certified.)
-  std::vector<std::uint8_t> learnt(n), unsafe(n);
-  std::vector<std::uint32_t> choosable(n);
-  for (std::size_t cell = 0; cell < n; ++cell) {
-    learnt[cell] = bounds[cell].learnt;
-    unsafe[cell] = !learnt[cell] || domain.violates(cell);
-    choosable[cell] = bounds[cell].choosable;
-  }
-  const std::vector<std::uint8_t> invariant =
-      options.prove ? closed_loop_invariant(unsafe, closed_loop_successors(domain, options, unsafe, choosable,
-                                                                           bounded_choices(domain, critic, options)))
-                    : std::vector<std::uint8_t>(n, 0);
+  const LevelCertificate base = certify_level(domain, critic, options, {}, {}, "cells bounded");
+  const std::vector<CellBounds>& bounds = base.bounds;
+  const std::vector<std::uint8_t>& unsafe = base.unsafe;
+  const std::vector<std::uint8_t>& invariant = base.invariant;
 
   // Per plane cell: a flag holds when it holds over every domain cell above it.
   CellVerdicts r;
@@ -483,6 +612,7 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
     plane_choosable[p] |= bounds[cell].choosable;
     r.boxes += bounds[cell].boxes;
   }
+  subdivide(domain, critic, options, base, r);
   r.exact.assign(planes, 0);
   r.doomed.assign(planes, 0);
   r.choosable_count.assign(k + 1, 0);

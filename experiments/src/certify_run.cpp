@@ -6,6 +6,7 @@
 #include <fmt/core.h>
 
 #include <stdexcept>
+#include <string>
 
 namespace gdcbf::experiments {
 
@@ -34,6 +35,11 @@ RunCertification certify_run(const std::string& run_dir, const RunCertificationS
     r.domain = r.capability->domain(*r.task.task, r.grid);
   } catch (const std::invalid_argument& e) {
     throw InputError(r.task.spec, "", e.what());
+  }
+  if (settings.options.subdivide > 0 && settings.options.subdivide <= 8) {  // the finest level's per-cell records
+    const double scale = double(1u << (2 * settings.options.subdivide));
+    check_memory(double(r.domain->cells()) * scale, 256.0, "subdivide", std::to_string(settings.options.subdivide),
+                 fmt::format("{} subdivisions of {} cells", settings.options.subdivide, r.domain->cells()));
   }
   r.critic = SafetyCritic{r.run.agent->safety_members(), r.run.normalizer};
   try {

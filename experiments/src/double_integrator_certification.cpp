@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <stdexcept>
 
@@ -41,7 +42,7 @@ void sin_bounds(double a, double b, double& lo, double& hi) {
 
 DoubleIntegratorDomain::DoubleIntegratorDomain(const envs::DoubleIntegratorParams& params, std::uint32_t p_cells,
                                                std::uint32_t v_cells, int arcs, bool track_phase)
-    : params_(params), spec_(grid_of(params, p_cells, v_cells)), abstraction_(spec_), arcs_(arcs), bins_(1) {
+    : params_(params), spec_(grid_of(params, p_cells, v_cells)), abstraction_(spec_), arcs_(arcs), bins_(1), track_phase_(track_phase) {
   if (arcs < 1) throw std::invalid_argument("certify: phases must be at least 1");
   if (track_phase) {
     const double steps = params.target_period / params.dt;
@@ -52,6 +53,19 @@ DoubleIntegratorDomain::DoubleIntegratorDomain(const envs::DoubleIntegratorParam
   }
   candidates_.resize(1, 3);
   for (int a = 0; a < 3; ++a) candidates_(0, a) = float(spec_.force(a));
+}
+
+CertificationDomain::Subdivision DoubleIntegratorDomain::subdivided() const {
+  if (spec_.p_cells > (1u << 15) || spec_.v_cells > (1u << 15)) throw std::invalid_argument("certify: too many cells to subdivide");
+  auto fine = std::make_unique<DoubleIntegratorDomain>(params_, 2 * spec_.p_cells, 2 * spec_.v_cells, arcs_, track_phase_);
+  std::vector<std::uint32_t> parent(fine->cells());
+  const std::size_t fine_plane = fine->plane_cells();
+  for (std::size_t cell = 0; cell < parent.size(); ++cell) {
+    const std::size_t p = cell % fine_plane, layer = cell / fine_plane;
+    const std::size_t ip = p % fine->spec_.p_cells, iv = p / fine->spec_.p_cells;
+    parent[cell] = std::uint32_t(ip / 2 + iv / 2 * spec_.p_cells + layer * plane_cells());
+  }
+  return {std::move(fine), std::move(parent)};
 }
 
 void DoubleIntegratorDomain::phase_range(std::size_t layer, double& lo, double& hi) const {

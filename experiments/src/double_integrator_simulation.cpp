@@ -15,18 +15,28 @@ SimulationCheck simulate_certified(const DoubleIntegratorDomain& domain, const S
   std::vector<std::size_t> certified;
   for (std::size_t cell = 0; cell < domain.plane_cells() && cell < verdicts.certified.size(); ++cell)
     if (verdicts.certified[cell]) certified.push_back(cell);
-  if (certified.empty()) throw std::invalid_argument("simulate: no certified cell to start from");
+  if (certified.empty() && verdicts.piece_lo.empty()) throw std::invalid_argument("simulate: no certified cell to start from");
   if (starts == 0) throw std::invalid_argument("simulate: starts must be at least 1");
   const envs::DoubleIntegratorParams& params = domain.params();
   const envs::DoubleIntegratorDynamics dynamics = params.dynamics();
   const double w = 2 * std::numbers::pi / params.target_period;
   std::mt19937_64 rng(seed);
-  std::uniform_int_distribution<std::size_t> pick(0, certified.size() - 1);
+  // Without subdivision, a certified cell uniformly; with it, a certified cell or piece by its area.
+  std::vector<double> area;
+  std::vector<double> lo, hi;
+  for (const std::size_t cell : certified) {
+    domain.cell_box(cell, lo, hi);
+    area.push_back((hi[0] - lo[0]) * (hi[1] - lo[1]));
+  }
+  for (std::size_t i = 0; i < verdicts.piece_lo.size(); ++i)
+    area.push_back((verdicts.piece_hi[i][0] - verdicts.piece_lo[i][0]) * (verdicts.piece_hi[i][1] - verdicts.piece_lo[i][1]));
+  std::uniform_int_distribution<std::size_t> pick(0, certified.empty() ? 0 : certified.size() - 1);
+  std::discrete_distribution<std::size_t> pick_by_area(area.begin(), area.end());
   std::uniform_real_distribution<double> unit(0.0, 1.0);
   constexpr std::size_t batch = 4000;
   SafetyPolicy policy(critic, domain.candidate_actions(), int(batch), tie_margin);
   SimulationCheck r{starts, steps, 0, {}};
-  std::vector<double> lo, hi, phase;
+  std::vector<double> phase;
   std::vector<envs::DoubleIntegratorState> x;
   std::vector<std::uint8_t> alive;
   std::vector<int> actions;
@@ -36,7 +46,14 @@ SimulationCheck simulate_certified(const DoubleIntegratorDomain& domain, const S
     phase.resize(n);
     alive.assign(n, 1);
     for (std::size_t i = 0; i < n; ++i) {
-      domain.cell_box(certified[pick(rng)], lo, hi);
+      if (verdicts.piece_lo.empty()) {
+        domain.cell_box(certified[pick(rng)], lo, hi);
+      } else if (const std::size_t c = pick_by_area(rng); c < certified.size()) {
+        domain.cell_box(certified[c], lo, hi);
+      } else {
+        lo = verdicts.piece_lo[c - certified.size()];
+        hi = verdicts.piece_hi[c - certified.size()];
+      }
       x[i] = {lo[0] + unit(rng) * (hi[0] - lo[0]), lo[1] + unit(rng) * (hi[1] - lo[1])};
       phase[i] = 2 * std::numbers::pi * unit(rng);
     }

@@ -155,9 +155,13 @@ void plot_safe_set(const std::string& csv, const std::string& png, const std::st
                        gnuplot_string(title), gnuplot_string(csv)));
 }
 
-void plot_certification(const std::string& csv, const std::string& png, const std::string& title) {
-  // One filled rectangle per cell (CSV columns p_lo,p_hi,v_lo,v_hi,learnt,certified,exact): learnt but not
-  // certified in orange, certified in green, exact-safe cells the network does not claim in grey.
+void plot_certification(const std::string& csv, const std::string& png, const std::string& title, bool shares) {
+  // One filled rectangle per cell (CSV columns p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,...): learnt but not
+  // certified in orange, certified in green, exact-safe cells the network does not claim in grey, and
+  // with the tenth column (subdivision) cells certified in part in light green.
+  const std::string partly = shares ? ", \\\n     '' skip 1 using ($10>0 && $6==0 ? ($1+$2)/2 : 1/0):(($3+$4)/2):(($2-$1)/2):(($4-$3)/2) "
+                                      "with boxxyerror lc rgb '#98df8a' title 'certified in part'"
+                                    : "";
   draw_png(png, 900, 720,
            fmt::format("set datafile separator ','\nstats '{1}' skip 1 using 1:3 nooutput\nxmin = STATS_min_x\n"
                        "ymin = STATS_min_y\nstats '{1}' skip 1 using 2:4 nooutput\nset xrange [xmin:STATS_max_x]\n"
@@ -168,8 +172,8 @@ void plot_certification(const std::string& csv, const std::string& png, const st
                        "     '' skip 1 using ($5>0 && $6==0 ? ($1+$2)/2 : 1/0):(($3+$4)/2):(($2-$1)/2):(($4-$3)/2) "
                        "with boxxyerror lc rgb '#ff9f40' title 'learnt, not certified', \\\n"
                        "     '' skip 1 using ($6>0 ? ($1+$2)/2 : 1/0):(($3+$4)/2):(($2-$1)/2):(($4-$3)/2) "
-                       "with boxxyerror lc rgb '#2ca02c' title 'certified'\n",
-                       gnuplot_string(title), gnuplot_string(csv)));
+                       "with boxxyerror lc rgb '#2ca02c' title 'certified'{2}\n",
+                       gnuplot_string(title), gnuplot_string(csv), partly));
 }
 
 }  // namespace gdcbf::experiments

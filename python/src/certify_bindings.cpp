@@ -17,7 +17,7 @@ namespace gdcbf::python {
 namespace {
 
 py::dict certify(const py::object& run, const std::string& task, std::pair<unsigned, unsigned> cells, const std::string& phase,
-                 int arcs, int split, int refine, int horizon, int branches, const std::string& bounds, double tie_margin, int threads,
+                 int arcs, int split, int refine, int horizon, int subdivide, int branches, const std::string& bounds, double tie_margin, int threads,
                  bool progress) {
   const std::string run_dir = py::isinstance<py::str>(run) ? run.cast<std::string>() : run.attr("run_dir").cast<std::string>();
   if (phase != "tracked" && phase != "any") throw InputError("phase", phase, "expected tracked or any");
@@ -29,7 +29,7 @@ py::dict certify(const py::object& run, const std::string& task, std::pair<unsig
     c = experiments::certify_run(
         run_dir, {.task = task,
                   .grid = {cells.first, cells.second, arcs, phase == "tracked"},
-                  .options = {.split = split, .threads = threads, .refine = refine, .horizon = horizon, .branches = branches,
+                  .options = {.split = split, .threads = threads, .refine = refine, .horizon = horizon, .subdivide = subdivide, .branches = branches,
                               .bounds = bounds == "interval" ? neural::BoundMethod::interval : neural::BoundMethod::linear,
                               .tie_margin = tie_margin,
                               .progress = [&](std::string_view stage, std::size_t done, std::size_t total) {
@@ -67,6 +67,7 @@ py::dict certify(const py::object& run, const std::string& task, std::pair<unsig
   d["exact"] = copy_of<std::uint8_t, bool>(v.exact);
   d["doomed"] = copy_of<std::uint8_t, bool>(v.doomed);
   d["claimed"] = copy_of<std::uint8_t, bool>(v.claimed);
+  d["certified_share"] = copy_of<double, double>(v.certified_share);
   d["learnt_area"] = s.learnt_area;
   d["certified_area"] = s.certified_area;
   d["exact_area"] = s.exact_area;
@@ -84,11 +85,12 @@ py::dict certify(const py::object& run, const std::string& task, std::pair<unsig
 void bind_certify(py::module_& m) {
   m.def("certify", &certify, py::arg("run"), py::kw_only(), py::arg("task") = "", py::arg("cells") = std::pair<unsigned, unsigned>{81, 81},
         py::arg("phase") = "tracked", py::arg("arcs") = 0, py::arg("split") = 1, py::arg("refine") = 0, py::arg("horizon") = 1,
-        py::arg("branches") = 16, py::arg("bounds") = "linear", py::arg("tie_margin") = 0.0, py::arg("threads") = 0,
+        py::arg("subdivide") = 0, py::arg("branches") = 16, py::arg("bounds") = "linear", py::arg("tie_margin") = 0.0, py::arg("threads") = 0,
         py::arg("progress") = true,
         "gdcbf certify on a run (a Run or its directory): where its safety policy provably keeps the task safe for ever. "
         "A dict: per cell of the plane (rows of 'lo' and 'hi', one column per axis in 'axes') the flags 'learnt', 'certified', "
-        "'exact', 'doomed', 'claimed', and the areas and shares gdcbf certify prints.");
+        "'exact', 'doomed', 'claimed', 'certified_share' (the share of each cell's area certified: 0 or 1 without "
+        "subdivide), and the areas and shares gdcbf certify prints.");
 }
 
 }  // namespace gdcbf::python

@@ -45,3 +45,21 @@ def test_certify_refuses_bad_options(run):
         gdcbf.certify(run.run_dir, bounds="exact")
     with pytest.raises(gdcbf.InputError, match="at least 2 cells"):
         gdcbf.certify(run, cells=(1, 10))
+
+
+def test_subdivided_certificate_equals_the_command_line(run, tmp_path, gdcbf_cli):
+    # The shares of each cell's area certified after subdividing the open cells, from both front ends.
+    ours = gdcbf.certify(run, cells=(21, 17), subdivide=2, threads=2, progress=False)
+    plain = gdcbf.certify(run, cells=(21, 17), threads=2, progress=False)
+    gdcbf_cli("certify", run.run_dir, "--cells", "21x17", "--subdivide", 2, "--threads", 1, "--json", tmp_path / "s.json",
+              "--no-plot")
+    with open(tmp_path / "s.csv") as f:
+        rows = list(csv.DictReader(f))
+    assert np.array_equal(ours["certified_share"], np.array([float(r["certified_share"]) for r in rows]))
+    assert np.array_equal(plain["certified_share"], plain["certified"].astype(float))
+    assert np.all((ours["certified_share"] >= 0) & (ours["certified_share"] <= 1))
+    assert np.all(ours["certified"] >= plain["certified"])  # nothing certified before is lost
+    assert ours["certified_of_learnt"] >= plain["certified_of_learnt"]
+    summary = json.loads((tmp_path / "s.json").read_text())
+    assert summary["subdivide"] == 2 and [level["level"] for level in summary["subdivision"]] == [1, 2]
+    assert summary["share"]["certified_of_learnt"] == pytest.approx(ours["certified_of_learnt"], rel=1e-12)

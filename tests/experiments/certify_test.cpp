@@ -119,6 +119,44 @@ TEST_CASE("the certified cells of a relay barrier lie inside the closed-form saf
   check_certified_states_stay_safe(domain, net, v, 17);
 }
 
+TEST_CASE("subdividing the cells left open certifies more of the relay barrier, inside the closed form and never violated (seed 37)") {
+  // A coarse grid leaves a wide undecided rim; each subdivision bounds only its pieces, which may enter
+  // the cells certified before. Each level must add area, keep what was certified, put no certified
+  // piece outside the closed form, and keep random states of the certified cells and pieces safe.
+  const envs::DoubleIntegratorParams params;
+  const DoubleIntegratorDomain domain(params, 41, 41, 4);
+  const neural::Mlp<float> net = relay_barrier(0);
+  const SafetyCritic critic{{&net}, neural::Normalizer{}};
+  CertifyOptions options{.split = 1, .threads = 2, .refine = 2, .bounds = neural::BoundMethod::linear};
+  const CellVerdicts plain = certify(domain, critic, options);
+  // Without subdivision the shares are the flags.
+  REQUIRE(plain.certified_share.size() == plain.certified.size());
+  for (std::size_t p = 0; p < plain.certified.size(); ++p) CHECK(plain.certified_share[p] == double(plain.certified[p]));
+  CHECK(plain.certified_share_cells == double(plain.certified_cells));
+  CHECK(plain.piece_lo.empty());
+  double previous = plain.certified_share_cells;
+  for (const int levels : {1, 2}) {
+    options.subdivide = levels;
+    const CellVerdicts v = certify(domain, critic, options);
+    CAPTURE(levels);
+    MESSAGE("relay barrier on 41 x 41: " << plain.certified_cells << " cells certified, " << v.certified_share_cells << " with "
+                                         << levels << " subdivisions (" << v.piece_lo.size() << " partial pieces, " << v.seconds
+                                         << " s)");
+    REQUIRE(v.subdivisions.size() == std::size_t(levels));
+    CHECK(v.certified_share_cells > previous);
+    CHECK(v.subdivisions.back().certified_pieces > 0);
+    for (const auto& level : v.subdivisions) CHECK(level.certified_outside_exact == 0);
+    for (std::size_t p = 0; p < plain.certified.size(); ++p) {
+      if (plain.certified[p]) CHECK(v.certified[p]);  // nothing certified before is lost
+      CHECK(v.certified_share[p] >= 0);
+      CHECK(v.certified_share[p] <= 1);
+      if (v.certified_share[p] > 0) CHECK(v.learnt[p]);
+    }
+    check_certified_states_stay_safe(domain, net, v, 37);
+    previous = v.certified_share_cells;
+  }
+}
+
 TEST_CASE("multi-step successors certify more of the relay barrier, still inside the closed form and never violated (seed 19)") {
   const envs::DoubleIntegratorParams params;
   const DoubleIntegratorDomain domain(params, 81, 81, 4);

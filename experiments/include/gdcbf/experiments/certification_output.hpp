@@ -16,7 +16,8 @@ struct CertificationSummary {
 };
 CertificationSummary summarize(const CertificationDomain& domain, const CellVerdicts& v);
 
-// Header: the domain's axes as lo/hi pairs (p_lo,p_hi,v_lo,v_hi), then learnt,certified,exact,doomed,claimed.
+// Header: the domain's axes as lo/hi pairs (p_lo,p_hi,v_lo,v_hi), then learnt,certified,exact,doomed,claimed,
+// and with subdivision certified_share (the share of the cell's area certified).
 void write_certification_csv(const CertificationDomain& domain, const CellVerdicts& v, std::ostream& out);
 
 struct CertificationRecord {

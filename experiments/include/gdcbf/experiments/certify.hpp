@@ -25,6 +25,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -91,6 +92,16 @@ class CertificationDomain {
   virtual bool exact_safe(std::size_t) const { return false; }
   virtual bool certainly_doomed(std::size_t) const { return false; }
   virtual bool has_truth() const { return false; }
+  // For CertifyOptions::subdivide: the same domain with every plane cell split in two along each plane
+  // axis (layers unchanged), and each of its cells' parent cell here. A domain without it returns an
+  // empty domain pointer.
+  struct Subdivision;
+  virtual Subdivision subdivided() const;
+};
+
+struct CertificationDomain::Subdivision {
+  std::unique_ptr<CertificationDomain> domain;
+  std::vector<std::uint32_t> parent;  // per cell of `domain`
 };
 
 // The safety critic as trained: ensemble members (the policy takes their max) and the normaliser.
@@ -112,6 +123,11 @@ struct CertifyOptions {
   // every step lets the abstraction gain up to a cell per step on the real system; once per excursion
   // gains it once.
   int horizon = 1;
+  // Adaptive subdivision: after the grid's certificate, every learnt cell it leaves uncertified is split
+  // 2 x 2 (CertificationDomain::subdivided) and certified again, with the cells already certified as a
+  // known invariant set that the new pieces may enter; this many times, each on the pieces the last one
+  // left uncertified. Only the undecided region is bounded again, at the finer resolution.
+  int subdivide = 0;
   int branches = 16;  // at most this many boxes followed per cell; past it the excursion ends early
   neural::BoundMethod bounds = neural::BoundMethod::linear;
   // Diagnostic, not a proof: the policy's actual choice at this many random states per cell, and the
@@ -154,6 +170,20 @@ struct CellVerdicts {
   std::vector<std::uint8_t> sampled_invariant;
   std::size_t sampled_invariant_cells = 0;
   std::vector<std::size_t> sampled_choice_count;
+  // Per plane cell, the share of its area certified: 0 or 1 without subdivision; with it, the share of
+  // its finest pieces that are certified over every layer. `certified` is share == 1.
+  std::vector<double> certified_share;
+  double certified_share_cells = 0;      // their sum: the certified area in cells
+  // With CertifyOptions::subdivide, per level (1, 2, ...): the pieces bounded (domain cells), and the
+  // plane pieces it certified over every layer where their parent was not, of which how many have
+  // their centre outside the exact set.
+  struct Subdivided {
+    std::size_t bounded_cells = 0, certified_pieces = 0, certified_outside_exact = 0;
+  };
+  std::vector<Subdivided> subdivisions;
+  // The finest certified plane pieces of the plane cells that are not wholly certified (box per piece,
+  // lo and hi per axis): with the certified cells, where a simulation check may start.
+  std::vector<std::vector<double>> piece_lo, piece_hi;
   std::size_t boxes = 0;                 // observation boxes bounded
   double seconds = 0;
 };

@@ -43,6 +43,9 @@ class DoubleIntegratorDomain final : public CertificationDomain {
   // Even full braking, which makes every future sampled position as small as any force sequence can,
   // passes the limit at some step from every state of the cell (and the same on the other side).
   bool certainly_doomed(std::size_t cell) const override;
+  // Twice the cells along p and v over the same ranges (the same phase tracking and arcs): the new cells'
+  // edges are the old ones' where they meet, since the widths halve exactly in binary arithmetic.
+  Subdivision subdivided() const override;
 
   const tabular::DoubleIntegratorGridSpec& spec() const { return spec_; }
   const envs::DoubleIntegratorParams& params() const { return params_; }
@@ -52,6 +55,7 @@ class DoubleIntegratorDomain final : public CertificationDomain {
   tabular::DoubleIntegratorGridSpec spec_;
   tabular::DoubleIntegratorAbstraction abstraction_;
   int arcs_, bins_;
+  bool track_phase_;
   Eigen::MatrixXf candidates_;
 
   // The phase range [theta_lo, theta_hi] of a layer (phase bin).

@@ -53,6 +53,7 @@ struct CurveBand {
 void plot_curve_bands(const std::vector<CurveBand>& bands, const std::string& png, const std::string& title);
 
 // gdcbf certify's picture: the learnt, certified and exact sets over the cells of a certification CSV.
-void plot_certification(const std::string& csv, const std::string& png, const std::string& title);
+// shares: the CSV has the certified_share column (gdcbf certify --subdivide).
+void plot_certification(const std::string& csv, const std::string& png, const std::string& title, bool shares = false);
 
 }  // namespace gdcbf::experiments
