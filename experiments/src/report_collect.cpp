@@ -99,7 +99,8 @@ void collect_run(const ReportRun& r, const ReportOptions& args, Collected& out) 
     const fs::path cells = file.parent_path() / j.value("csv", "");
     if (run_plots && fs::exists(cells)) {
       const fs::path png = fs::path(args.out) / (r.name + "-" + file.stem().string() + ".png");
-      plot_certification(cells.string(), png.string(), r.name + ": certified (green), learnt only (orange), exact only (grey)");
+      plot_certification(cells.string(), png.string(), r.name + ": certified (green), learnt only (orange), exact only (grey)",
+                         j.contains("subdivision"));
       out.pictures.push_back(png.string());
     }
   }

@@ -484,6 +484,12 @@ if [[ $code -ne 130 ]] || ! grep -q "^gdcbf: certify interrupted after bounding 
 else
   echo "ok: SIGINT during certify exits 130 and says nothing is certified"
 fi
+expect 0 "certify with subdivision" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --subdivide 2 --simulate 200 --json "$work/certify-sub.json"
+expect_stdout "^subdivision 2: [0-9]* pieces of the open cells bounded" "certify reports each subdivision level"
+[[ $(head -1 "$work/certify-sub.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed,certified_share" &&
+   $(wc -l <"$work/certify-sub.csv") -eq 442 ]] && grep -q '"subdivide": 2' "$work/certify-sub.json" &&
+  echo "ok: certify --subdivide writes the shares" || { echo "FAIL: certify --subdivide files"; failures=$((failures + 1)); }
+expect 2 "certify --subdivide beyond its range" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --subdivide 9
 expect 0 "certify with multi-step excursions and the sampled diagnostic" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --horizon 4 --samples 8
 expect_stdout "sampled diagnostic (not a proof)" "certify reports the sampled diagnostic"
 expect 2 "certify --sampled-only without samples" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --sampled-only
