@@ -9,6 +9,7 @@ gdcbf_add_library(tabular
   src/check_operator.cpp
   src/dataset_restriction.cpp
   src/double_integrator_grid.cpp
+  src/dubins_grid.cpp
   src/drn.cpp
   src/exact_safe_set.cpp
   src/file_io.cpp

@@ -51,6 +51,7 @@ gdcbf_add_suite(tabular_value_iteration tabular/value_iteration_test.cpp LIBS gd
 gdcbf_add_suite(tabular_solve_settings tabular/solve_settings_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_exact_safe_set tabular/exact_safe_set_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_double_integrator_grid tabular/double_integrator_grid_test.cpp LIBS gdcbf::tabular)
+gdcbf_add_suite(tabular_dubins_grid tabular/dubins_grid_test.cpp LIBS gdcbf::tabular)
 gdcbf_add_suite(tabular_explicit_formats tabular/explicit_formats_test.cpp LIBS gdcbf::tabular)
 # The parsing primitives of tabular/src are tested against the standard library's.
 target_include_directories(tabular_explicit_formats PRIVATE ${PROJECT_SOURCE_DIR}/tabular/src)

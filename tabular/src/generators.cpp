@@ -367,6 +367,27 @@ Model generate(const std::string& text) {
     check_model_size(cells, 3 * cells, 3 * 6 * cells, text, size);
     return double_integrator_grid(g);
   }
+  if (spec.generator == "dubins") {
+    spec.expect_positional(1, "dubins:XxY[:bins=B][:speed=V][:dt=D][:room=R][:radius=P][:gamma=G]");
+    const std::string& size = spec.positional[0];
+    const auto x = size.find('x');
+    if (x == std::string::npos) throw InputError(text, size, "expected XxY cells, e.g. 64x64");
+    DubinsGridSpec g;
+    g.x_cells = spec.parse_number<std::uint32_t>(size, size.substr(0, x));
+    g.y_cells = spec.parse_number<std::uint32_t>(size, size.substr(x + 1));
+    g.dynamics.heading_bins = spec.take<int>("bins", g.dynamics.heading_bins);
+    g.dynamics.speed = spec.take<double>("speed", g.dynamics.speed);
+    g.dynamics.dt = spec.take<double>("dt", g.dynamics.dt);
+    g.dynamics.room = spec.take<double>("room", g.dynamics.room);
+    g.dynamics.pillar_radius = spec.take<double>("radius", g.dynamics.pillar_radius);
+    g.gamma = spec.take_gamma();
+    spec.finish();
+    if (g.dynamics.heading_bins < 3 || g.dynamics.heading_bins > 4096) throw InputError(text, "bins", "3 to 4096 heading bins");
+    if (double(g.x_cells) * g.y_cells * g.dynamics.heading_bins > 1e7) throw InputError(text, size, "at most 1e7 cells");
+    const double cells = double(g.cells()) + 1;
+    check_model_size(cells, 3 * cells, 3 * 9 * cells, text, size);
+    return dubins_grid(g);
+  }
   if (spec.generator == "random") {
     spec.expect_positional(1, "random:N[:actions=A][:branching=B][:unsafe=F][:skew=K][:seed=S][:gamma=G]");
     RandomMdpSpec r;

@@ -5,11 +5,13 @@
 //   gen:corridor:N[:slip=P][:gamma=G]
 //   gen:chute:N[:gamma=G]
 //   gen:double-integrator:PxV[:dt=D][:force=F][:limit=L][:gamma=G]
+//   gen:dubins:XxY[:bins=B][:speed=V][:dt=D][:room=R][:radius=P][:gamma=G]
 //   gen:random:N[:actions=A][:branching=B][:unsafe=F][:skew=K][:seed=S][:gamma=G]
 // ASCII maps (`#` wall, `H` hazard, `G` goal, `S` start, `.` free) load from .map files.
 #pragma once
 
 #include "gdcbf/tabular/double_integrator_grid.hpp"
+#include "gdcbf/tabular/dubins_grid.hpp"
 #include "gdcbf/tabular/model.hpp"
 
 #include <cstdint>
