@@ -36,6 +36,10 @@ void declare_curve_options(CLI::App& verb, CurveArgs& args) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   verb.add_option("--certify-cells", args.certify_cells, "Curve: the certification grid, PxV")->capture_default_str();
+  verb.add_option("--certify-subdivide", args.certify_subdivide,
+                  "Curve: subdivide the cells the certificate leaves open this many times (gdcbf certify --subdivide)")
+      ->check(CLI::Range(0, 8))
+      ->capture_default_str();
 }
 
 void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options) {
@@ -68,6 +72,7 @@ void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options)
     certification.task = run_task->spec;
     certification.grid = {p_cells, v_cells, 0, true};
     certification.options.threads = options.threads;
+    certification.options.subdivide = args.certify_subdivide;
     options.curve_columns.insert(options.curve_columns.end(), {"certified_of_learnt", "certified_of_exact"});
   }
   const std::int64_t budget = options.steps;

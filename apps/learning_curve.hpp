@@ -21,6 +21,7 @@ struct CurveArgs {
   std::vector<std::uint64_t> seeds{1};
   std::int64_t certify_every = 0;  // 0: no certification; else a multiple of `every`
   std::string certify_cells = "121x121";
+  int certify_subdivide = 0;  // gdcbf certify --subdivide
 };
 
 void declare_curve_options(CLI::App& verb, CurveArgs& args);

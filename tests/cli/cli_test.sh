@@ -345,6 +345,8 @@ expect 0 "train with certification on the curve" -- "$gdcbf" train --data "$work
   $(awk -F, 'NR > 1 { printf "%s:%s ", $1, ($NF == "nan" ? "-" : "c") }' "$work/run-certcurve/curve.csv") == "0:c 10:- 20:c 30:- 40:c 50:c " ]] &&
   echo "ok: the curve holds the certified shares at steps 0, 20, 40 and 50" ||
   { echo "FAIL: certified curve: $(cat "$work/run-certcurve/curve.csv")"; failures=$((failures + 1)); }
+expect 0 "train with subdivided certification on the curve" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve3" --steps 20 --hidden 16,16 --batch-size 32 --metrics-every 10 --eval-every 10 --eval-episodes 1 --certify-every 20 --certify-cells 11x11 --certify-subdivide 1
+expect 2 "a subdivision past 8 on the curve" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve4" --steps 20 --eval-every 10 --certify-every 20 --certify-subdivide 9
 expect 1 "certification off the curve's cadence" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve2" --steps 50 --eval-every 10 --certify-every 15
 expect_stderr "must be a multiple of --eval-every 10" "the cadence is named"
 expect 1 "certification on a one-cell axis" -- "$gdcbf" train --data "$work/di.h5" -o "$work/run-certcurve2" --steps 50 --eval-every 10 --certify-every 20 --certify-cells 1x5
