@@ -15,6 +15,8 @@ endif()
 gdcbf_add_library(envs
   src/double_integrator.cpp
   src/double_integrator_behaviour.cpp
+  src/dubins_car.cpp
+  src/dubins_car_behaviour.cpp
   src/registry.cpp)
 target_link_libraries(gdcbf_envs PUBLIC gdcbf::envs_dynamics Eigen3::Eigen PRIVATE fmt::fmt $<BUILD_INTERFACE:gdcbf_warnings>)
 

@@ -39,6 +39,7 @@ gdcbf_add_suite(neural_engines_agree neural/engines_agree_test.cpp LIBS gdcbf::n
 gdcbf_add_suite(envs_registry envs/registry_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(envs_tasks envs/tasks_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(envs_all_tasks envs/all_tasks_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(envs_dubins_car envs/dubins_car_test.cpp LIBS gdcbf::envs)
 if(GDCBF_WITH_BULLET)
   gdcbf_add_suite(envs_bullet_tasks envs/bullet_tasks_test.cpp LIBS gdcbf::envs)
 endif()

@@ -7,6 +7,7 @@
 namespace gdcbf::envs {
 
 std::vector<TaskRegistration> double_integrator_registrations();
+std::vector<TaskRegistration> dubins_car_registrations();
 #ifdef GDCBF_WITH_MUJOCO
 std::vector<TaskRegistration> mujoco_velocity_registrations();
 std::vector<TaskRegistration> safety_navigation_registrations();
@@ -43,7 +44,7 @@ TaskSettings settings_of(std::string_view spec) {
 const std::vector<TaskRegistration>& task_registry() {
   static const std::vector<TaskRegistration> all = [] {
     std::vector<TaskRegistration> out;
-    for (auto* family : {&double_integrator_registrations,
+    for (auto* family : {&double_integrator_registrations, &dubins_car_registrations,
 #ifdef GDCBF_WITH_BULLET
                          &bullet_circle_run_registrations,
 #endif
