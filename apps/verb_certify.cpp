@@ -64,10 +64,15 @@ int run_certify(const CertifyArgs& args) {
   const int arcs = c.grid.arcs;
   progress.end_line();
   const experiments::CertificationSummary s = experiments::summarize(domain, v);
-  fmt::print("{} on {}: {}x{} cells x {} target phase bins ({}), split {}, {} arcs, {} bounds on {} observation boxes in "
-             "{:.1f} s\n",
-             args.run_dir, task_spec, p_cells, v_cells, domain.phase_bins(), args.phase, args.split, arcs, args.bounds, v.boxes,
-             v.seconds);
+  const std::vector<std::string> axes = domain.axis_names();
+  if (domain.phase_bins() > 1 || axes.size() == 2)
+    fmt::print("{} on {}: {}x{} cells x {} target phase bins ({}), split {}, {} arcs, {} bounds on {} observation boxes in "
+               "{:.1f} s\n",
+               args.run_dir, task_spec, p_cells, v_cells, domain.phase_bins(), args.phase, args.split, arcs, args.bounds, v.boxes,
+               v.seconds);
+  else  // the grid's third axis is part of the cells (DubinsCar's heading bins)
+    fmt::print("{} on {}: {} cells over ({}), split {}, {} arcs, {} bounds on {} observation boxes in {:.1f} s\n", args.run_dir,
+               task_spec, domain.cells(), fmt::join(axes, ", "), args.split, arcs, args.bounds, v.boxes, v.seconds);
   if (args.tie_margin > 0)
     fmt::print("policy: the least force whose Q_h is within {:g} of the smallest (tie margin), not the plain argmin\n", args.tie_margin);
   fmt::print("area: learnt {:.4f}, certified {:.4f}, exact {:.4f}; certified / learnt {:.3f}, certified / exact {:.3f}\n",
@@ -103,7 +108,9 @@ int run_certify(const CertifyArgs& args) {
                                            args.branches, args.tie_margin, check.starts, check.steps, check.violations},
                                           domain, v, args.json);
     fmt::print("wrote {} and {}\n", args.json, csv);
-    if (args.plot) {
+    if (args.plot && axes.size() != 2) {
+      fmt::print("no picture: the cells have {} axes\n", axes.size());
+    } else if (args.plot) {
       experiments::plot_certification(csv, png, fmt::format("{}: certified {:.0f} % of the learnt set, {:.0f} % of the exact one",
                                                             args.run_dir, 100 * s.certified_of_learnt,
                                                             100 * s.certified_of_exact),

@@ -12,6 +12,8 @@ gdcbf_add_library(experiments
   src/corrupt.cpp
   src/double_integrator_capabilities.cpp
   src/double_integrator_certification.cpp
+  src/dubins_car_capabilities.cpp
+  src/dubins_certification.cpp
   src/double_integrator_simulation.cpp
   src/double_integrator_safe_set.cpp
   src/episode_streams.cpp

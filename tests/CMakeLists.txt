@@ -119,6 +119,7 @@ add_test(NAME consumer_find_package
           --test-command gdcbf_consumer)
 set_tests_properties(consumer_find_package PROPERTIES FIXTURES_REQUIRED gdcbf_installed)
 gdcbf_add_suite(experiments_certify experiments/certify_test.cpp LIBS gdcbf::experiments)
+gdcbf_add_suite(experiments_dubins_certification experiments/dubins_certification_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_task_average experiments/task_average_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_seed_statistics experiments/seed_statistics_test.cpp LIBS gdcbf::experiments)
 gdcbf_add_suite(experiments_plots experiments/plots_test.cpp LIBS gdcbf::experiments)

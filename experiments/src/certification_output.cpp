@@ -57,6 +57,7 @@ void write_certification_json(const CertificationRecord& record, const Certifica
                    {"branches", record.branches},
                    {"tie_margin", record.tie_margin},
                    {"csv", record.csv},
+                   {"axes", domain.axis_names()},
                    {"candidate_actions", std::vector<float>(domain.candidate_actions().data(),
                                                             domain.candidate_actions().data() + domain.candidate_actions().size())},
                    {"area", {{"cell", s.cell_area}, {"learnt", s.learnt_area}, {"claimed", s.claimed_area},

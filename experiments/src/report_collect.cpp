@@ -97,7 +97,8 @@ void collect_run(const ReportRun& r, const ReportOptions& args, Collected& out) 
                                        j.at("area").at("exact").get<double>(), share("certified_of_learnt"),
                                        share("certified_of_exact")));
     const fs::path cells = file.parent_path() / j.value("csv", "");
-    if (run_plots && fs::exists(cells)) {
+    const bool plane = !j.contains("axes") || j.at("axes").size() == 2;  // the picture is of a plane
+    if (run_plots && plane && fs::exists(cells)) {
       const fs::path png = fs::path(args.out) / (r.name + "-" + file.stem().string() + ".png");
       plot_certification(cells.string(), png.string(), r.name + ": certified (green), learnt only (orange), exact only (grey)",
                          j.contains("subdivision"));

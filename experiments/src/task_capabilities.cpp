@@ -7,12 +7,14 @@
 namespace gdcbf::experiments {
 
 TaskCapabilities double_integrator_capabilities();
+TaskCapabilities dubins_car_capabilities();
 
 namespace {
 
 const std::vector<std::pair<std::string_view, TaskCapabilities>>& table() {
   static const std::vector<std::pair<std::string_view, TaskCapabilities>> entries{
       {"DoubleIntegrator", double_integrator_capabilities()},
+      {"DubinsCar", dubins_car_capabilities()},
   };
   return entries;
 }
