@@ -66,7 +66,7 @@ void attach_learning_curve(const CurveArgs& args, neural::TrainOptions& options)
       throw InputError("--certify-every", std::to_string(args.certify_every),
                        fmt::format("must be a multiple of --eval-every {}", args.every));
     if (!experiments::task_capabilities(run_task->task->name()).certification)
-      throw InputError(run_task->spec, "", fmt::format("--certify-every needs known dynamics: only {} has a sound abstraction so far",
+      throw InputError(run_task->spec, "", fmt::format("--certify-every needs known dynamics; the tasks with a sound abstraction so far: {}",
                                                        experiments::certifiable_task_names()));
     const auto [p_cells, v_cells] = cell_grid(args.certify_cells, "--certify-cells");
     certification.task = run_task->spec;

@@ -26,7 +26,7 @@ RunCertification certify_run(const std::string& run_dir, const RunCertificationS
   r.task = task_of_run(settings.task, neural::read_dataset(r.run.data_path));
   r.capability = task_capabilities(r.task.task->name()).certification;
   if (!r.capability)
-    throw InputError(r.task.spec, "", fmt::format("certify needs known dynamics: only {} has a sound abstraction so far",
+    throw InputError(r.task.spec, "", fmt::format("certify needs known dynamics; the tasks with a sound abstraction so far: {}",
                                                   certifiable_task_names()));
   check_run_fits_task(run_dir, r.run.agent->observation_size(), r.run.agent->action_size(), r.task);
   r.grid = settings.grid;

@@ -513,7 +513,7 @@ expect 1 "bf16 on Eigen's kernel" -- "$gdcbf" train --data "$work/di.h5" -o "$wo
 expect_stderr "precision: bf16 runs on matrix_kernel onednn, not eigen" "the precision names the kernel it needs"
 [[ ! -e "$work/none-run" ]] || { echo "FAIL: a refused train made its run directory"; failures=$((failures + 1)); }
 expect 1 "certify on a task without known dynamics" -- "$gdcbf" certify "$work/run-di" --task BallRun
-expect_stderr "only DoubleIntegrator" "certify names what it needs"
+expect_stderr "the tasks with a sound abstraction so far: DoubleIntegrator, DubinsCar" "certify names what it needs"
 [[ ! -e "$work/none.json" ]] || { echo "FAIL: a refused certify wrote a file"; failures=$((failures + 1)); }
 cp "$work/certify.json" "$work/certify.csv" "$work/run-di/"
 expect 0 "report a certified run" -- "$gdcbf" report "$work/run-di" -o "$work/report-certify"

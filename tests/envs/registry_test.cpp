@@ -85,15 +85,15 @@ TEST_CASE("a behaviour factory refuses a task that is not the registered type") 
                        std::invalid_argument);
 }
 
-TEST_CASE("only DoubleIntegrator has an exact safe set and a certification domain") {
+TEST_CASE("only DoubleIntegrator has an exact safe set; it and DubinsCar have certification domains") {
   for (const TaskRegistration& r : task_registry()) {
     CAPTURE(r.name);
     const auto capabilities = gdcbf::experiments::task_capabilities(r.name);
-    const bool di = r.name == "DoubleIntegrator";
+    const bool di = r.name == "DoubleIntegrator", dubins = r.name == "DubinsCar";
     CHECK((capabilities.exact_safe_set != nullptr) == di);
-    CHECK((capabilities.certification != nullptr) == di);
+    CHECK((capabilities.certification != nullptr) == (di || dubins));
   }
-  CHECK(gdcbf::experiments::certifiable_task_names() == "DoubleIntegrator");
+  CHECK(gdcbf::experiments::certifiable_task_names() == "DoubleIntegrator, DubinsCar");
   // The capability builds its domain from the task's own settings.
   const auto task = make_task("DoubleIntegrator:max_force=2");
   const auto domain = gdcbf::experiments::task_capabilities("DoubleIntegrator").certification->domain(*task, {11, 9, 1, true});
