@@ -562,6 +562,10 @@ void subdivide(const CertificationDomain& domain, const SafetyCritic& critic, co
     r.certified_share_cells += r.certified_share[p];
   }
   if (options.subdivide == 0) return;
+  if (coarse->has_truth() && coarse->truth_depends_on_grid()) {
+    r.finest_exact.assign(planes, 1);
+    for (std::size_t p = 0; p < coarse->plane_cells(); ++p) r.finest_exact[to_base[p]] &= std::uint8_t(coarse->exact_safe(p));
+  }
   std::vector<double> lo, hi;
   for (std::size_t p = 0; p < coarse->plane_cells(); ++p)
     if (coarse_plane[p] && !r.certified[to_base[p]]) {
@@ -617,7 +621,7 @@ CellVerdicts certify(const CertificationDomain& domain, const SafetyCritic& crit
   r.doomed.assign(planes, 0);
   r.choosable_count.assign(k + 1, 0);
   for (std::size_t p = 0; p < planes; ++p) {
-    r.exact[p] = domain.exact_safe(p);
+    r.exact[p] = r.finest_exact.empty() ? domain.exact_safe(p) : r.finest_exact[p];
     r.doomed[p] = domain.certainly_doomed(p);
     r.learnt_cells += r.learnt[p];
     r.claimed_cells += r.claimed[p];

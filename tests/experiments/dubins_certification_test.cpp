@@ -94,3 +94,29 @@ TEST_CASE("the simulation check reports violations from cells falsely marked cer
   MESSAGE(marked << " cells marked; " << check.violations << " of 500 starts violate; first: " << check.first_violation);
   CHECK(check.violations > 450);
 }
+
+TEST_CASE("with subdivision, DubinsCar's truth is read on the finest grid: a cell is exact where all its pieces are") {
+  // The engine's safe set is an inner approximation that a finer grid enlarges, so cells certified
+  // through pieces are judged against the finer grid's set.
+  const DubinsDomain domain(envs::DubinsCarParams{}, 24, 24);
+  REQUIRE(domain.truth_depends_on_grid());
+  neural::MlpShape shape;
+  shape.inputs = 5;
+  shape.hidden = {4};
+  neural::Mlp<float> net(shape, 4096);
+  net.parameters().setZero();
+  net.bias(1)(0) = -1;  // claims every cell
+  const SafetyCritic critic{{&net}, neural::Normalizer{}};
+  const CellVerdicts v = certify(domain, critic, {.threads = 2, .subdivide = 1});
+  const CertificationDomain::Subdivision sub = domain.subdivided();
+  REQUIRE(v.finest_exact.size() == domain.cells());
+  std::vector<std::uint8_t> all(domain.cells(), 1);
+  for (std::size_t cell = 0; cell < sub.domain->cells(); ++cell) all[sub.parent[cell]] &= std::uint8_t(sub.domain->exact_safe(cell));
+  std::size_t finer = 0;
+  for (std::size_t cell = 0; cell < domain.cells(); ++cell) {
+    CHECK(v.exact[cell] == all[cell]);
+    finer += all[cell] && !domain.exact_safe(cell);
+  }
+  MESSAGE(finer << " cells exact on the finer grid only");
+  CHECK(finer > 0);  // the finer grid proves more than the coarse one
+}

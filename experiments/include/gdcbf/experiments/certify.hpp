@@ -92,6 +92,10 @@ class CertificationDomain {
   virtual bool exact_safe(std::size_t) const { return false; }
   virtual bool certainly_doomed(std::size_t) const { return false; }
   virtual bool has_truth() const { return false; }
+  // Whether the truth is itself a grid's (an inner approximation that a finer grid enlarges, as the
+  // exact engine's set for DubinsCar) rather than the system's (DoubleIntegrator's closed form). With
+  // subdivision, such a truth is then read on the finest level: a cell is exact where all its pieces are.
+  virtual bool truth_depends_on_grid() const { return false; }
   // For CertifyOptions::subdivide: the same domain with every plane cell split in two along each plane
   // axis (layers unchanged), and each of its cells' parent cell here. A domain without it returns an
   // empty domain pointer.
@@ -184,6 +188,9 @@ struct CellVerdicts {
   // The finest certified plane pieces of the plane cells that are not wholly certified (box per piece,
   // lo and hi per axis): with the certified cells, where a simulation check may start.
   std::vector<std::vector<double>> piece_lo, piece_hi;
+  // With subdivision on a domain whose truth depends on the grid: per plane cell, the finest level's
+  // truth (all of its pieces exact); empty otherwise.
+  std::vector<std::uint8_t> finest_exact;
   std::size_t boxes = 0;                 // observation boxes bounded
   double seconds = 0;
 };

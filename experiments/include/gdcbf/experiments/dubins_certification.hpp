@@ -35,6 +35,7 @@ class DubinsDomain final : public CertificationDomain {
   void cell_box(std::size_t plane_cell, std::vector<double>& lo, std::vector<double>& hi) const override;
   std::vector<std::string> axis_names() const override { return {"x", "y", "theta"}; }
   bool has_truth() const override { return true; }
+  bool truth_depends_on_grid() const override { return true; }
   // The cell in the exact engine's greatest invariant set.
   bool exact_safe(std::size_t cell) const override { return exact_[cell] != 0; }
   Subdivision subdivided() const override;
