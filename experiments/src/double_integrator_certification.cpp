@@ -1,5 +1,7 @@
 #include "gdcbf/experiments/double_integrator_certification.hpp"
 
+#include "gdcbf/core/arc_bounds.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -20,22 +22,6 @@ tabular::DoubleIntegratorGridSpec grid_of(const envs::DoubleIntegratorParams& pa
   spec.p_range = 1.2 * params.position_limit;
   spec.v_range = 1.6 * std::sqrt(params.max_force * params.position_limit);
   return spec;
-}
-
-// Bounds of sin over the arc [a, b] (b - a <= 2 pi): the ends, and +-1 where a crest lies inside.
-void sin_bounds(double a, double b, double& lo, double& hi) {
-  lo = std::min(std::sin(a), std::sin(b));
-  hi = std::max(std::sin(a), std::sin(b));
-  const double two_pi = 2 * std::numbers::pi;
-  const auto contains = [&](double x) {  // some x + 2 pi k in [a, b]
-    const double k = std::ceil((a - x) / two_pi);
-    return x + k * two_pi <= b;
-  };
-  if (contains(std::numbers::pi / 2)) hi = 1;
-  if (contains(-std::numbers::pi / 2)) lo = -1;
-  // sin and the arc's ends in double are within a few ulps; the margin covers them many times.
-  lo -= 1e-12;
-  hi += 1e-12;
 }
 
 }  // namespace
@@ -117,8 +103,8 @@ void DoubleIntegratorDomain::box_observations(const StateBox& box, Eigen::Matrix
     const double t0 = ph == 0 ? theta_lo : theta_lo + (theta_hi - theta_lo) * ph / arcs_;
     const double t1 = ph + 1 == arcs_ ? theta_hi : theta_lo + (theta_hi - theta_lo) * (ph + 1) / arcs_;
     double s_lo, s_hi, c_lo, c_hi;
-    sin_bounds(t0, t1, s_lo, s_hi);
-    sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo, c_hi);  // cos x = sin(x + pi/2)
+    arc_sin_bounds(t0, t1, s_lo, s_hi);
+    arc_sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo, c_hi);  // cos x = sin(x + pi/2)
     lo(2, ph) = a * s_lo;
     hi(2, ph) = a * s_hi;
     lo(3, ph) = a * w * c_lo;

@@ -1,5 +1,7 @@
 #include "gdcbf/experiments/dubins_certification.hpp"
 
+#include "gdcbf/core/arc_bounds.hpp"
+
 #include "gdcbf/tabular/exact_safe_set.hpp"
 
 #include <fmt/format.h>
@@ -20,21 +22,6 @@ tabular::DubinsGridSpec grid_of(const envs::DubinsCarParams& params, std::uint32
   spec.y_cells = y_cells;
   spec.dynamics = params.dynamics;
   return spec;
-}
-
-// Bounds of sin over the arc [a, b] (b - a <= 2 pi), widened for libm's rounding.
-void sin_bounds(double a, double b, double& lo, double& hi) {
-  lo = std::min(std::sin(a), std::sin(b));
-  hi = std::max(std::sin(a), std::sin(b));
-  const double two_pi = 2 * std::numbers::pi;
-  const auto contains = [&](double x) {
-    const double k = std::ceil((a - x) / two_pi);
-    return x + k * two_pi <= b;
-  };
-  if (contains(std::numbers::pi / 2)) hi = 1;
-  if (contains(-std::numbers::pi / 2)) lo = -1;
-  lo -= 1e-12;
-  hi += 1e-12;
 }
 
 tabular::DubinsBox dubins_box(const StateBox& box) { return {box.lo[0], box.hi[0], box.lo[1], box.hi[1], int(box.layer)}; }
@@ -75,8 +62,8 @@ void DubinsDomain::box_observations(const StateBox& box, Eigen::MatrixXd& lo, Ei
     const double t0 = k == 0 ? theta_lo : theta_lo + (theta_hi - theta_lo) * k / arcs_;
     const double t1 = k + 1 == arcs_ ? theta_hi : theta_lo + (theta_hi - theta_lo) * (k + 1) / arcs_;
     double s_lo, s_hi, c_lo, c_hi;
-    sin_bounds(t0, t1, s_lo, s_hi);
-    sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo, c_hi);
+    arc_sin_bounds(t0, t1, s_lo, s_hi);
+    arc_sin_bounds(t0 + std::numbers::pi / 2, t1 + std::numbers::pi / 2, c_lo, c_hi);
     lo.col(k) << box.lo[0], box.lo[1], c_lo, s_lo;
     hi.col(k) << box.hi[0], box.hi[1], c_hi, s_hi;
   }

@@ -1,5 +1,7 @@
 #include "gdcbf/tabular/dubins_grid.hpp"
 
+#include "gdcbf/core/arc_bounds.hpp"
+
 #include "gdcbf/core/input_error.hpp"
 #include "gdcbf/tabular/model_builder.hpp"
 
@@ -17,21 +19,6 @@ namespace {
 // truth, and the parameters' products within a few; 1e-12 covers them many times over at the room's
 // scale (metres), and costs nothing a cell of 1e-3 m or more would notice.
 constexpr double slack = 1e-12;
-
-// Bounds of sin over the arc [a, b] (b - a <= 2 pi): the ends, and +-1 where a crest lies inside.
-void sin_bounds(double a, double b, double& lo, double& hi) {
-  lo = std::min(std::sin(a), std::sin(b));
-  hi = std::max(std::sin(a), std::sin(b));
-  const double two_pi = 2 * std::numbers::pi;
-  const auto contains = [&](double x) {  // some x + 2 pi k in [a, b]
-    const double k = std::ceil((a - x) / two_pi);
-    return x + k * two_pi <= b;
-  };
-  if (contains(std::numbers::pi / 2)) hi = 1;
-  if (contains(-std::numbers::pi / 2)) lo = -1;
-  lo -= slack;
-  hi += slack;
-}
 
 }  // namespace
 
@@ -60,8 +47,8 @@ DubinsBox DubinsAbstraction::step_box(const DubinsBox& box, int s) const {
   // Headings theta in [b, b + 1] bins move along the chord at phi = theta + s bin / 2.
   const double phi_lo = box.bin * bin + 0.5 * s * bin, phi_hi = (box.bin + 1) * bin + 0.5 * s * bin;
   double s_lo, s_hi, c_lo, c_hi;
-  sin_bounds(phi_lo, phi_hi, s_lo, s_hi);
-  sin_bounds(phi_lo + std::numbers::pi / 2, phi_hi + std::numbers::pi / 2, c_lo, c_hi);  // cos x = sin(x + pi/2)
+  arc_sin_bounds(phi_lo, phi_hi, s_lo, s_hi);
+  arc_sin_bounds(phi_lo + std::numbers::pi / 2, phi_hi + std::numbers::pi / 2, c_lo, c_hi);  // cos x = sin(x + pi/2)
   const double c = d.chord(s);
   const auto widen = [](double x) { return slack * (1 + std::abs(x)); };
   DubinsBox next{box.x_lo + c * c_lo, box.x_hi + c * c_hi, box.y_lo + c * s_lo, box.y_hi + c * s_hi, ((box.bin + s) % bins + bins) % bins};
