@@ -10,6 +10,7 @@
 #include "gdcbf/experiments/certification_output.hpp"
 #include "gdcbf/experiments/certify_run.hpp"
 #include "gdcbf/experiments/plots.hpp"
+#include "gdcbf/neural/interval_lipschitz.hpp"
 
 #include <fmt/core.h>
 #include <fmt/ranges.h>
@@ -73,6 +74,10 @@ int run_certify(const CertifyArgs& args) {
   else  // the grid's third axis is part of the cells (DubinsCar's heading bins)
     fmt::print("{} on {}: {} cells over ({}), split {}, {} arcs, {} bounds on {} observation boxes in {:.1f} s\n", args.run_dir,
                task_spec, domain.cells(), fmt::join(axes, ", "), args.split, arcs, args.bounds, v.boxes, v.seconds);
+  std::vector<double> lipschitz;
+  for (const neural::Mlp<float>* member : critic.members)
+    lipschitz.push_back(neural::interval_lipschitz_bound(*member, 0, c.run.agent->observation_size()));
+  fmt::print("Q_h members' interval Lipschitz bounds in the normalised observation: {:.4g}\n", fmt::join(lipschitz, ", "));
   if (args.tie_margin > 0)
     fmt::print("policy: the least force whose Q_h is within {:g} of the smallest (tie margin), not the plain argmin\n", args.tie_margin);
   fmt::print("area: learnt {:.4f}, certified {:.4f}, exact {:.4f}; certified / learnt {:.3f}, certified / exact {:.3f}\n",
@@ -105,7 +110,7 @@ int run_certify(const CertifyArgs& args) {
     write_file_atomically(csv, [&](std::ostream& out) { experiments::write_certification_csv(domain, v, out); });
     experiments::write_certification_json({args.run_dir, task_spec, std::filesystem::path(csv).filename().string(), p_cells,
                                            v_cells, args.split, arcs, domain.phase_bins(), args.refine, args.horizon,
-                                           args.branches, args.tie_margin, check.starts, check.steps, check.violations},
+                                           args.branches, args.tie_margin, check.starts, check.steps, check.violations, lipschitz},
                                           domain, v, args.json);
     fmt::print("wrote {} and {}\n", args.json, csv);
     if (args.plot && axes.size() != 2) {

@@ -18,6 +18,7 @@ gdcbf_add_library(neural
   src/gaussian_actor.cpp
   src/h5_attributes.cpp
   src/interval_bounds.cpp
+  src/interval_lipschitz.cpp
   src/mlp.cpp
   src/onednn_bf16_products.cpp
   src/onednn_products.cpp

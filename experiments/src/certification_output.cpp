@@ -71,6 +71,7 @@ void write_certification_json(const CertificationRecord& record, const Certifica
                    {"learnt_cells_by_choosable_candidates", v.choosable_count},
                    {"boxes_bounded", v.boxes},
                    {"seconds", v.seconds}};
+  if (!record.critic_interval_lipschitz.empty()) j["qh_interval_lipschitz_bounds"] = record.critic_interval_lipschitz;
   if (record.simulated_starts > 0)
     j["simulation"] = {{"starts", record.simulated_starts}, {"steps", record.simulated_steps},
                        {"violations", record.simulated_violations}};

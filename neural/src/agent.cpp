@@ -2,6 +2,7 @@
 
 #include "gdcbf/core/losses.hpp"
 #include "gdcbf/neural/batch_targets.hpp"
+#include "gdcbf/neural/interval_lipschitz.hpp"
 #include "task_graph.hpp"
 
 #include <omp.h>
@@ -251,9 +252,11 @@ void Agent::run_task(int task, const Minibatch& b) {
   const std::size_t k = std::size_t(t.member);
   const auto part = [&](const FloatMatrix& m) { return m.middleCols(t.first, t.count); };
   const auto into = [&](FloatArray& out, const auto& values) { out.segment(t.first, t.count) = values.row(0).transpose().array(); };
-  const auto finish = [&](TrainedNetwork& net) {
+  const auto finish = [&](TrainedNetwork& net, double lipschitz_weight = 0) {
     net.gradient.setZero();
     net.net.backward(net.d_out.leftCols(n), net.gradient);
+    if (lipschitz_weight > 0)
+      add_interval_lipschitz_gradient(net.net, 0, observations_, float(lipschitz_weight), net.gradient);
     net.gradient_norm = adam_step(adam_, net.adam, net.net.parameters(), net.gradient);
   };
   switch (t.kind) {
@@ -301,7 +304,7 @@ void Agent::run_task(int task, const Minibatch& b) {
       TrainedNetwork& net = qh_[k];
       net.residual.head(n) = y_h_.head(n) - net.output.head(n);
       net.loss = regress_qh(config_, net.residual, n, net.d_out);
-      finish(net);
+      finish(net, config_.qh_interval_lipschitz);
       soft_update(qh_target_[k].parameters(), net.net.parameters(), config_.target_rate);
       return;
     }

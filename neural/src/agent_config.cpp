@@ -135,6 +135,8 @@ const std::vector<Field>& fields() {
       {{"qh_gumbel_beta", "", "Temperature of the gumbel Q_h loss (exp(u/b) - u/b - 1 of the residual u)"}, &C::qh_gumbel_beta},
       {{"tau_h", "", "Expectile of V_h, in [0, 1]"}, &C::tau_h},
       {{"cost_scale", "", "M: h = M c where c > 0 (M g where g > 0)"}, &C::cost_scale},
+      {{"qh_interval_lipschitz", "", "Weight of each Q_h member's interval Lipschitz bound in the observation, added to its loss (helps gdcbf certify; 0: off)"},
+       &C::qh_interval_lipschitz},
       {{"safety_signal", "", "h from: cost (-1 or M c, the paper) or constraint (the dataset's signed constraints g)"},
        &C::safety_signal},
       {{"reward_target", "", "safety-aware (Eq. 12), standard (IQL), extraction-only (FISOR-style)"}, &C::reward_target},
@@ -432,6 +434,7 @@ void validate(const AgentConfig& c) {
   positive("huber_delta", c.huber_delta);
   positive("qh_gumbel_beta", c.qh_gumbel_beta);
   positive("cost_scale", c.cost_scale);
+  non_negative("qh_interval_lipschitz", c.qh_interval_lipschitz);
   positive("max_weight", c.max_weight);
   non_negative("beta", c.beta);
   if (c.max_episode_steps < 0) fail("max_episode_steps", c.max_episode_steps, "is negative (0: the data's longest episode)");

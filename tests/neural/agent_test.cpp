@@ -6,6 +6,7 @@
 #include "gdcbf/experiments/model_dataset.hpp"
 
 #include "gdcbf/neural/agent.hpp"
+#include "gdcbf/neural/interval_lipschitz.hpp"
 #include "gdcbf/neural/trainer.hpp"
 #include "gdcbf/tabular/exact_safe_set.hpp"
 #include "gdcbf/tabular/generators.hpp"
@@ -13,6 +14,7 @@
 #include "support/one_thread_team.hpp"
 
 #include <doctest/doctest.h>
+#include <fmt/ranges.h>
 #include <omp.h>
 
 #include <atomic>
@@ -100,6 +102,7 @@ FloatMatrix pairs_of(const tabular::Model& m) {
 // Trains an agent for `steps` on the dataset of the model; returns Q_h and Q_r of every choice.
 struct Critics {
   FloatVector q_h, q_r;
+  std::vector<double> qh_lipschitz;  // each Q_h member's interval Lipschitz bound in the observation
 };
 Critics train_on(const tabular::Model& m, const AgentConfig& config, int steps) {
   const test::OneThreadTeam one_thread;
@@ -114,12 +117,14 @@ Critics train_on(const tabular::Model& m, const AgentConfig& config, int steps) 
     agent.train_step(batch, false);
   }
   const FloatMatrix sa = pairs_of(m);
-  Critics out{FloatVector(sa.cols()), FloatVector(sa.cols())};
+  Critics out{FloatVector(sa.cols()), FloatVector(sa.cols()), {}};
   for (Eigen::Index c = 0; c < sa.cols(); c += config.batch_size) {
     const Eigen::Index k = std::min<Eigen::Index>(config.batch_size, sa.cols() - c);
     agent.safety_value(sa.middleCols(c, k), out.q_h.segment(c, k));
     agent.reward_value(sa.middleCols(c, k), out.q_r.segment(c, k));
   }
+  for (const Mlp<float>* member : agent.safety_members())
+    out.qh_lipschitz.push_back(interval_lipschitz_bound(*member, 0, data.observation_size()));
   return out;
 }
 
@@ -188,6 +193,23 @@ TEST_CASE("the learnt Q_h's sign matches the exact safe set of a gridworld on at
   const double share = double(agree) / double(m.num_choices());
   INFO("agreement " << agree << " of " << m.num_choices());
   CHECK(share >= 0.95);
+}
+
+TEST_CASE("the interval Lipschitz penalty shrinks every Q_h member's bound and keeps the sign of Q_h on a gridworld") {
+  const tabular::Model m = tabular::grid_world({{"S.H.", "....", ".H..", "...G"}, 0.0, 0.9});
+  const tabular::ExactSafeSet exact = tabular::compute_exact_safe_set(m);
+  AgentConfig config = small_config();
+  config.psi = PsiKind::smooth;
+  const Critics plain = train_on(m, config, 3000);
+  config.qh_interval_lipschitz = 1e-3;
+  const Critics penalised = train_on(m, config, 3000);
+  std::size_t agree = 0;
+  for (tabular::Index c = 0; c < m.num_choices(); ++c) agree += (penalised.q_h(c) <= 0) == bool(exact.safe_choice[c]);
+  INFO("bounds plain " << fmt::format("{}", fmt::join(plain.qh_lipschitz, ", ")) << ", penalised "
+                       << fmt::format("{}", fmt::join(penalised.qh_lipschitz, ", ")) << "; agreement " << agree << " of "
+                       << m.num_choices());
+  for (std::size_t k = 0; k < plain.qh_lipschitz.size(); ++k) CHECK(penalised.qh_lipschitz[k] < 0.5 * plain.qh_lipschitz[k]);
+  CHECK(double(agree) / double(m.num_choices()) >= 0.95);
 }
 
 TEST_CASE("training from a checkpoint continues bit for bit, and 1, 2 and 3 threads give the same numbers, on every kind of product") {

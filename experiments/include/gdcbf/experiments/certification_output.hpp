@@ -6,6 +6,7 @@
 
 #include <ostream>
 #include <string>
+#include <vector>
 
 namespace gdcbf::experiments {
 
@@ -28,6 +29,9 @@ struct CertificationRecord {
   double tie_margin = 0;  // the policy certified (CertifyOptions::tie_margin)
   // The check on the real dynamics (double_integrator_simulation.hpp), when run: starts 0 means none.
   std::size_t simulated_starts = 0, simulated_steps = 0, simulated_violations = 0;
+  // Each Q_h member's interval Lipschitz bound in the normalised observation (interval_lipschitz.hpp):
+  // what the remedy --qh-interval-lipschitz makes small. Empty: not written.
+  std::vector<double> critic_interval_lipschitz;
 };
 // Written atomically.
 void write_certification_json(const CertificationRecord& record, const CertificationDomain& domain, const CellVerdicts& v,

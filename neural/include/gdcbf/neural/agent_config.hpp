@@ -58,6 +58,9 @@ struct AgentConfig {
   double qh_gumbel_beta = 1.0;  // temperature of the Gumbel Q_h loss: smaller leans further to the maximum
   double tau_h = 0.15;        // V_h: expectile of the ensemble's max Q_h (a low expectile ~ min over actions)
   double cost_scale = 1.0;    // M: h = -1 where cost 0, else M cost (or M g where g > 0)
+  // Our certification remedy, not the paper's: lambda of lambda * P added to each Q_h member's loss,
+  // with P its interval Lipschitz bound in the observation (interval_lipschitz.hpp). 0: off.
+  double qh_interval_lipschitz = 0.0;
   SafetySignal safety_signal = SafetySignal::cost;
 
   // Reward critic and actor.
