@@ -117,10 +117,11 @@ def test_a_runs_record_trains_the_same_run_from_python_and_the_command_line(data
     gdcbf.write_dataset(data, str(path))
     gdcbf_cli("train", "--data", path, "-o", tmp_path / "cli", "--steps", 130, "--metrics-every", 20,
               "--checkpoint-every", 60, "--psi", "additive", "--hidden", "16,16", "--batch-size", 32, "--seed", 3,
-              "--threads", 1)
+              "--qh-interval-lipschitz", 1e-3, "--threads", 1)
     record_path = tmp_path / "cli" / "config.json"
     record = json.loads(record_path.read_text())
     assert record["steps"] == 130 and record["metrics_every"] == 20 and record["checkpoint_every"] == 60
+    assert record["qh_interval_lipschitz"] == 1e-3
     assert record["data"] == str(path) and record["data_checksum"].startswith("crc32:")
     runs = {
         "keywords": lambda out: gdcbf.train(str(path), out, progress=False, **record),
