@@ -32,8 +32,12 @@ add_library(gdcbf_learning_verbs OBJECT
   train_options.cpp)
 target_link_libraries(gdcbf_exact_engine_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)
 target_link_libraries(gdcbf_learning_verbs PUBLIC ${gdcbf_cli_libraries} PRIVATE gdcbf_warnings)
+# The two share one precompiled header (the same flags and headers).
+gdcbf_precompile(gdcbf_exact_engine_verbs <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
+if(GDCBF_PCH)
+  target_precompile_headers(gdcbf_learning_verbs REUSE_FROM gdcbf_exact_engine_verbs)
+endif()
 foreach(verbs gdcbf_exact_engine_verbs gdcbf_learning_verbs)
-  gdcbf_precompile(${verbs} <CLI/CLI.hpp> <fmt/format.h> <nlohmann/json.hpp> <Eigen/Core>)
   set_target_properties(${verbs} PROPERTIES UNITY_BUILD ${GDCBF_PCH} UNITY_BUILD_BATCH_SIZE 5)
 endforeach()
 

@@ -56,16 +56,8 @@ void BM_gemm(benchmark::State& state) {
   state.counters["GFLOP/s"] = benchmark::Counter(flops * 1e-9, benchmark::Counter::kIsIterationInvariantRate);
 }
 
-void BM_train_step(benchmark::State& state) {
-  const int obs = int(state.range(0)), act = int(state.range(1)), width = int(state.range(2)),
-            threads = int(state.range(3));
-  omp_set_num_threads(threads);
-  gdcbf::neural::AgentConfig config;  // Table 5: batch 512, ensembles of 2
-  config.hidden = {width, width};
-  const ProductKind& kind = product_kinds[std::size_t(state.range(4))];
-  config.matrix_kernel = kind.kernel;
-  config.precision = kind.precision;
-  state.SetLabel(kind.name);
+// Steps of an agent on one fixed random minibatch (the step's cost does not depend on the values).
+void time_train_steps(benchmark::State& state, const gdcbf::neural::AgentConfig& config, int obs, int act) {
   gdcbf::neural::Agent agent(config, obs, act, -1.0);
   agent.initialize();
   gdcbf::neural::Minibatch batch(obs, act, config.batch_size);
@@ -86,6 +78,29 @@ void BM_train_step(benchmark::State& state) {
   state.counters["MFLOP/step"] = agent.flops_per_step() * 1e-6;
 }
 
+void BM_train_step(benchmark::State& state) {
+  const int obs = int(state.range(0)), act = int(state.range(1)), width = int(state.range(2)),
+            threads = int(state.range(3));
+  omp_set_num_threads(threads);
+  gdcbf::neural::AgentConfig config;  // Table 5: batch 512, ensembles of 2
+  config.hidden = {width, width};
+  const ProductKind& kind = product_kinds[std::size_t(state.range(4))];
+  config.matrix_kernel = kind.kernel;
+  config.precision = kind.precision;
+  state.SetLabel(kind.name);
+  time_train_steps(state, config, obs, act);
+}
+
+// What the certification remedy (--qh-interval-lipschitz) adds to a step: off against on, one thread.
+void BM_train_step_interval_lipschitz(benchmark::State& state) {
+  const int obs = int(state.range(0)), act = int(state.range(1)), width = int(state.range(2));
+  omp_set_num_threads(1);
+  gdcbf::neural::AgentConfig config;
+  config.hidden = {width, width};
+  config.qh_interval_lipschitz = state.range(3) ? 1e-3 : 0.0;
+  time_train_steps(state, config, obs, act);
+}
+
 }  // namespace
 
 BENCHMARK(BM_gemm)
@@ -101,6 +116,12 @@ BENCHMARK(BM_train_step)
     ->ArgsProduct({{4}, {1}, {64}, {1, 2}, {0, 1, 2}})
     ->ArgsProduct({{8}, {2}, {64}, {1, 2}, {0, 1, 2}})
     ->ArgNames({"obs", "act", "width", "threads", "kernel"})
+    ->UseRealTime()
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_train_step_interval_lipschitz)
+    ->ArgsProduct({{4}, {1}, {64}, {0, 1}})
+    ->ArgsProduct({{40}, {2}, {256}, {0, 1}})
+    ->ArgNames({"obs", "act", "width", "lipschitz"})
     ->UseRealTime()
     ->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

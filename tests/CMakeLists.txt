@@ -4,12 +4,28 @@ find_package(doctest REQUIRED)
 add_library(gdcbf_doctest_main OBJECT support/doctest_main.cpp)
 target_link_libraries(gdcbf_doctest_main PUBLIC doctest::doctest)
 
+# One precompiled header of what the suites include, compiled once and reused by every suite (it was
+# compiled into each suite's first object before). GCC takes a reused header only where the options
+# that shape it agree, so its owner is an executable like the suites (-fPIE, not an object library's
+# -fPIC), and every suite gets OpenMP (-fopenmp defines _OPENMP) and EIGEN_DONT_PARALLELIZE, which
+# gdcbf::neural and gdcbf::tabular give most of them anyway. doctest_main.cpp cannot use it: it
+# defines DOCTEST_CONFIG_IMPLEMENT_WITH_MAIN before doctest.h.
+add_executable(gdcbf_test_header support/precompiled_header_owner.cpp)
+target_link_libraries(gdcbf_test_header PRIVATE gdcbf_doctest_main gdcbf::core fmt::fmt Eigen3::Eigen OpenMP::OpenMP_CXX gdcbf_warnings)
+target_compile_definitions(gdcbf_test_header PUBLIC EIGEN_DONT_PARALLELIZE)
+gdcbf_precompile(gdcbf_test_header <doctest/doctest.h> <fmt/format.h> <Eigen/Core> <algorithm> <cmath> <random> <string> <vector>)
+
 # gdcbf_add_suite(NAME source... [LIBS lib...]): one executable, one CTest test.
 function(gdcbf_add_suite name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-  target_link_libraries(${name} PRIVATE gdcbf_doctest_main gdcbf::core fmt::fmt gdcbf_warnings ${ARG_LIBS})
+  target_link_libraries(${name} PRIVATE gdcbf_doctest_main gdcbf::core fmt::fmt OpenMP::OpenMP_CXX gdcbf_warnings ${ARG_LIBS})
+  target_compile_definitions(${name} PRIVATE EIGEN_DONT_PARALLELIZE)
+  if(GDCBF_PCH)
+    target_precompile_headers(${name} REUSE_FROM gdcbf_test_header)
+    target_compile_options(${name} PRIVATE -Winvalid-pch)  # says so if a suite's options ever part from it
+  endif()
   add_test(NAME ${name} COMMAND ${name})
 endfunction()
 
