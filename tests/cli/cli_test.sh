@@ -472,6 +472,12 @@ expect 0 "certify a run" -- "$gdcbf" certify "$work/run-di" --cells 21x21 --phas
 [[ -s "$work/certify.png" && $(wc -l <"$work/certify.csv") -eq 442 && $(head -1 "$work/certify.csv") == "p_lo,p_hi,v_lo,v_hi,learnt,certified,exact,doomed,claimed" ]] &&
   grep -q '"format": "gdcbf-certify/1"' "$work/certify.json" && echo "ok: certify files" ||
   { echo "FAIL: certify files"; failures=$((failures + 1)); }
+# The critic's interval Lipschitz bounds (what --qh-interval-lipschitz shrinks), one per member.
+"$gdcbf" certify "$work/run-di" --cells 21x21 --phase any --arcs 2 --no-plot --json "$work/certify-lip.json" >"$work/certify-lip.out" 2>&1
+grep -Eq "^Q_h members' interval Lipschitz bounds in the normalised observation: [0-9.e+-]+, [0-9.e+-]+$" "$work/certify-lip.out" &&
+  tr -d ' \n' <"$work/certify-lip.json" | grep -Eq '"qh_interval_lipschitz_bounds":\[[0-9.e+-]+,[0-9.e+-]+\]' &&
+  echo "ok: certify reports each member's interval Lipschitz bound" ||
+  { echo "FAIL: certify's interval Lipschitz bounds: $(cat "$work/certify-lip.out")"; failures=$((failures + 1)); }
 # Ctrl-C while the abstraction is built or its cells are bounded (several seconds at 300x300): exit 130
 # at once, saying nothing is certified (no partial proof).
 "$gdcbf" certify "$work/run-di" --cells 300x300 --no-plot >"$work/certify-int.out" 2>"$work/certify-int.err" &
